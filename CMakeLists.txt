@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.22)
+project(MRNAV VERSION 0.1.0 LANGUAGES CXX)
+
+option(MRNAV_BUILD_TESTS "Build unit, integration and system tests" ON)
+option(MRNAV_BUILD_BENCHMARKS "Build Google Benchmark executables" ON)
+option(MRNAV_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(MRNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/tools/cmake)
+include(MrnavHelpers)
+include(MrnavDependencies)
+
+if(MRNAV_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+add_subdirectory(common)
+add_subdirectory(sim)
+add_subdirectory(services)
+add_subdirectory(tools)
+if(MRNAV_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

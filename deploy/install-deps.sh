@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs every Debian package MRNAV builds, tests and runs with.
+# Idempotent: does nothing when all packages are present; runs `apt-get update` only when needed.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake pkg-config git
+  # middleware
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
+  # math, geometry, physics, optimisation
+  libeigen3-dev liboctomap-dev libfcl-dev libccd-dev libbullet-dev libceres-dev libalglib-dev
+  # configuration, logging, CLI, serialisation
+  libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # plots and process-level tests
+  python3 python3-matplotlib python3-numpy iproute2 procps
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${#missing[@]} missing packages: ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+# Update the package lists only when they are absent or a first install attempt fails.
+if ! ls /var/lib/apt/lists/*_Packages >/dev/null 2>&1; then
+  $SUDO apt-get update
+fi
+if ! $SUDO apt-get install -y --no-install-recommends "${missing[@]}"; then
+  $SUDO apt-get update
+  $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,7 @@
+file(GLOB MRNAV_SERVICE_DIRS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT MRNAV_SERVICE_DIRS)
+foreach(service IN LISTS MRNAV_SERVICE_DIRS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${service}/CMakeLists.txt)
+    add_subdirectory(${service})
+  endif()
+endforeach()

@@ -1,0 +1,6 @@
+add_subdirectory(unit)
+foreach(suite IN ITEMS integration system)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()

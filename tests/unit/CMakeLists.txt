@@ -1,0 +1,7 @@
+# One test executable per library, mirroring common/ and sim/.
+set(MRNAV_UNIT_SUITES core geometry splines qp collision map search planning scenario lab control prediction)
+foreach(suite IN LISTS MRNAV_UNIT_SUITES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()
