@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The README's main command: on a fresh Debian 12 machine, installs what MRNAV needs, builds it,
+# and runs one forest experiment of Table 4.3 (32 robots swapping through a random forest with
+# RLSS), printing the dissertation-style table and writing a plot.
+#
+#   ./deploy/demo.sh [SCENARIO.yaml] [extra mrnav-experiment flags...]
+#
+# Output goes to out/demo/ (summary.json, per-robot CSVs, trajectories.png).
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+scenario="${1:-deploy/scenarios/rlss/table4_3_exp3.yaml}"
+shift || true
+out="out/demo"
+
+./deploy/install-deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMRNAV_BUILD_TESTS=OFF -DMRNAV_BUILD_BENCHMARKS=OFF
+cmake --build build -j2 --target mrnav-experiment
+
+mkdir -p "$out"
+./build/bin/mrnav-experiment run "$scenario" --runs 1 --out "$out" "$@"
+python3 tools/plot/plot_trajectories.py "$out" -o "$out/trajectories.png"
+echo "demo: table above; results in $out/summary.json, plot in $out/trajectories.png"
