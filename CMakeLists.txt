@@ -27,6 +27,7 @@ if(MRNAV_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(sim)
 add_subdirectory(services)

@@ -7,7 +7,7 @@ packages=(
   # toolchain
   build-essential cmake pkg-config git
   # middleware
-  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
+  libfastrtps-dev libfastcdr-dev libtinyxml2-dev fastddsgen fastdds-tools default-jre-headless
   # math, geometry, physics, optimisation
   libeigen3-dev liboctomap-dev libfcl-dev libccd-dev libbullet-dev libceres-dev libalglib-dev
   # configuration, logging, CLI, serialisation
