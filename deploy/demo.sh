@@ -18,6 +18,10 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMRNAV_BUILD_TESTS=OFF -DMRNAV_B
 cmake --build build -j2 --target mrnav-experiment
 
 mkdir -p "$out"
+# Debian's interpreter has the matplotlib that install-deps.sh installed; a python3 earlier on
+# PATH (pyenv, venv) may not.
+python="${MRNAV_PYTHON:-/usr/bin/python3}"
+[ -x "$python" ] || python=python3
 ./build/bin/mrnav-experiment run "$scenario" --runs 1 --out "$out" "$@"
-python3 tools/plot/plot_trajectories.py "$out" -o "$out/trajectories.png"
+"$python" tools/plot/plot_trajectories.py "$out" -o "$out/trajectories.png"
 echo "demo: table above; results in $out/summary.json, plot in $out/trajectories.png"

@@ -1,6 +1,9 @@
 #include "core/config.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 namespace mrnav::core {
@@ -51,6 +54,23 @@ std::string describeNode(const YAML::Node& node) {
       return "a map";
   }
   return "?";
+}
+
+std::string shortestRoundTrip(double value) {
+  if (std::isnan(value)) {
+    return ".nan";
+  }
+  if (std::isinf(value)) {
+    return value > 0 ? ".inf" : "-.inf";
+  }
+  char buffer[40];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
+    if (std::strtod(buffer, nullptr) == value) {
+      break;
+    }
+  }
+  return buffer;
 }
 
 void Loader::reportUnknown() const {

@@ -87,6 +87,8 @@ template <class T, class A>
 struct IsVector<std::vector<T, A>> : std::true_type {};
 
 std::string describeNode(const YAML::Node& node);
+/// Shortest decimal text that reads back as exactly `value` (0.1 prints as "0.1").
+std::string shortestRoundTrip(double value);
 
 class Loader {
  public:
@@ -249,6 +251,8 @@ class Printer {
       e_ << YAML::EndSeq;
     } else if constexpr (std::is_enum_v<F>) {
       e_ << std::string(toString(field));
+    } else if constexpr (std::is_floating_point_v<F>) {
+      e_ << shortestRoundTrip(static_cast<double>(field));
     } else {
       e_ << field;
     }

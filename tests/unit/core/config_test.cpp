@@ -109,6 +109,15 @@ TEST(Config, DescribeRoundTrips) {
   EXPECT_EQ(back.mode, Mode::kSlow);
 }
 
+TEST(Config, DescribePrintsShortestRoundTripNumbers) {
+  Inner c;
+  c.gain = 0.1;
+  EXPECT_EQ(describeConfig(c), "gain: 0.1");
+  c.gain = 1.0 / 3.0;
+  EXPECT_DOUBLE_EQ(loadConfig<Inner>(YAML::Load(describeConfig(c))).gain, 1.0 / 3.0);
+  EXPECT_EQ(loadConfig<Inner>(YAML::Load(describeConfig(c))).gain, 1.0 / 3.0);
+}
+
 TEST(Config, MissingFileIsConfigError) {
   EXPECT_THROW((void)loadYamlFile("/nonexistent/definitely/missing.yaml"), ConfigError);
 }
