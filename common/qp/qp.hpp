@@ -36,20 +36,28 @@ struct Problem {
   [[nodiscard]] double maxViolation(const VectorX& x) const;
 };
 
-/// Incremental, triplet-based construction of a Problem.
+/// Incremental, triplet-based construction of a Problem (duplicate entries are summed). Every
+/// index must lie in [0, numVariables()) (std::out_of_range otherwise); values are not checked
+/// here but by Solver::solve.
 class ProblemBuilder {
  public:
+  /// All bounds free, H = 0, c = 0; throws std::invalid_argument unless num_variables > 0.
   explicit ProblemBuilder(int num_variables);
   [[nodiscard]] int numVariables() const { return n_; }
   [[nodiscard]] int numConstraints() const { return static_cast<int>(lower_.size()); }
   /// Adds `value` to H(i, j) and H(j, i) (once when i == j), i.e. to the term 0.5 x'Hx.
   void addHessian(int i, int j, double value);
-  /// Adds a dense block `block` to H at variable indices `index` (must be symmetric).
+  /// Adds a dense block `block` to H at variable indices `index` (must be symmetric and
+  /// index.size() square, std::invalid_argument otherwise).
   void addHessianBlock(const std::vector<int>& index, const MatrixX& block);
+  /// Adds `value` to c_i.
   void addLinear(int i, double value);
-  /// Adds the row lower <= sum coeff_k x_{index_k} <= upper; returns its row index.
+  /// Adds the row lower <= sum coeff_k x_{index_k} <= upper; returns its row index
+  /// (std::invalid_argument when the two vectors differ in size).
   int addRow(const std::vector<int>& index, const std::vector<double>& coeff, double lower, double upper);
+  /// Sets lower <= x_i <= upper (replacing earlier bounds of x_i).
   void setBounds(int i, double lower, double upper);
+  /// The assembled problem; the builder stays usable.
   [[nodiscard]] Problem build() const;
 
  private:
@@ -87,25 +95,30 @@ struct Result {
 
 /// Backends. See docs/qp.md for tolerances and measured speed.
 enum class Backend {
-  kAlglibSparseIpm,  ///< ALGLIB minqp sparse interior point (default)
+  kAlglibSparseIpm,  ///< ALGLIB minqp sparse interior point
   kAlglibDenseIpm,   ///< ALGLIB minqp dense interior point
-  kAlglibDenseAul,   ///< ALGLIB minqp dense augmented Lagrangian
+  kAlglibDenseAul,   ///< ALGLIB minqp dense augmented Lagrangian (strictly convex problems only)
+  kMrnavIpm,         ///< project-owned sparse Mehrotra predictor-corrector interior point (default)
 };
 [[nodiscard]] const char* toString(Backend b);
 [[nodiscard]] bool parseEnum(const std::string& text, Backend& b);
 
 struct SolverSettings {
-  Backend backend{Backend::kAlglibSparseIpm};
-  /// Stopping tolerance on scaled primal/dual residuals and gap.
+  /// Backend; kMrnavIpm is the fastest on the RLSS trajectory QP (docs/qp.md).
+  Backend backend{Backend::kMrnavIpm};
+  /// Stopping tolerance on scaled primal/dual residuals and gap, > 0 (ALGLIB's eps; relative
+  /// residual tolerance of kMrnavIpm, see docs/qp.md).
   double tolerance{1e-7};
-  /// Iteration cap, 0 = backend default.
+  /// Iteration cap, >= 0, 0 = backend default (kMrnavIpm: 100; ALGLIB AUL: outer iterations,
+  /// default 20; ALGLIB IPMs have no cap and ignore it).
   int max_iterations{0};
-  /// Accepted residual violation of a returned kOptimal solution [constraint units].
+  /// Accepted residual violation of a returned kOptimal solution [constraint units], > 0.
   double feasibility_tolerance{1e-6};
 };
 
 /// A QP solver (non-virtual public interface, Drake NVI): `solve` validates the problem, times
-/// the call, computes the violation and never throws for solver-side failures.
+/// the call, computes the violation and never throws for solver-side failures. `solve` keeps no
+/// state between calls, so one Solver may be used from several threads at once.
 class Solver {
  public:
   explicit Solver(SolverSettings settings) : settings_(settings) {}
@@ -122,7 +135,8 @@ class Solver {
   SolverSettings settings_;
 };
 
-/// Creates the backend named in `settings`.
+/// Creates the backend named in `settings`; throws std::invalid_argument for a non-positive
+/// tolerance or feasibility_tolerance or a negative max_iterations.
 [[nodiscard]] std::unique_ptr<Solver> makeSolver(const SolverSettings& settings = SolverSettings());
 
 }  // namespace mrnav::qp

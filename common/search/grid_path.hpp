@@ -32,4 +32,9 @@ struct GridPathQuery {
                                                      const GridPathQuery& query,
                                                      const core::StopCondition& stop = core::StopCondition());
 
+/// Whether `shape` (at the origin) translated along the segment a -> b touches no obstacle
+/// (closed sets: touching collides); exact for boxes, the workspace is not checked.
+[[nodiscard]] bool sweepFree(const map::ObstacleMap& obstacles, const geometry::AlignedBox& shape,
+                             const Vector3& a, const Vector3& b);
+
 }  // namespace mrnav::search

@@ -1,0 +1,3 @@
+mrnav_library(NAME bvc
+  SOURCES buffered_voronoi.cpp integrator_mpc.cpp ebvc_planner.cpp
+  PUBLIC_DEPS mrnav::planning mrnav::qp mrnav::map)

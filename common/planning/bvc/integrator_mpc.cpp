@@ -1,0 +1,320 @@
+#include "planning/bvc/integrator_mpc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace mrnav::planning::bvc {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr const char* kAxisName[3] = {"x", "y", "z"};
+
+double factorial(int k) {
+  double f = 1.0;
+  for (int i = 2; i <= k; ++i) {
+    f *= i;
+  }
+  return f;
+}
+
+double binomial(int n, int k) {
+  double c = 1.0;
+  for (int i = 1; i <= k; ++i) {
+    c = c * (n - k + i) / i;
+  }
+  return c;
+}
+
+// Variable layout of the sparse MPC QP, one block per step k = 0..M-1: u_k (3 values) followed
+// by x_{k+1} (3 axes x order derivatives). x_0 is data, not a variable.
+struct Layout {
+  int order;
+  int steps;
+  [[nodiscard]] int block() const { return 3 * (order + 1); }
+  [[nodiscard]] int size() const { return steps * block(); }
+  [[nodiscard]] int input(int k, int axis) const { return k * block() + axis; }
+  [[nodiscard]] int state(int k, int axis, int d) const {
+    return (k - 1) * block() + 3 + axis * order + d;
+  }
+};
+
+void checkProblem(const IntegratorChain& chain, const MpcProblem& p) {
+  const auto fail = [](const std::string& what) {
+    throw std::invalid_argument("solveMpc: " + what);
+  };
+  const auto m = static_cast<std::size_t>(p.steps);
+  const auto n = static_cast<std::size_t>(chain.order());
+  if (p.steps < 1) {
+    fail("steps must be >= 1");
+  }
+  if (p.initial_state.size() != n) {
+    fail("initial_state must hold order = " + std::to_string(n) + " derivatives");
+  }
+  for (const auto& v : p.initial_state) {
+    if (!v.allFinite()) {
+      fail("initial_state must be finite");
+    }
+  }
+  if (!p.goal.allFinite()) {
+    fail("goal must be finite");
+  }
+  if (p.goal_weights.size() != m || p.input_weights.size() != m) {
+    fail("goal_weights and input_weights must hold steps entries");
+  }
+  for (double w : p.goal_weights) {
+    if (!(w >= 0.0) || !std::isfinite(w)) {
+      fail("goal_weights must be finite and >= 0");
+    }
+  }
+  for (double w : p.input_weights) {
+    if (!(w > 0.0) || !std::isfinite(w)) {
+      fail("input_weights must be finite and > 0");
+    }
+  }
+  if (p.derivative_limits.size() != n) {
+    fail("derivative_limits must hold order entries");
+  }
+  for (double l : p.derivative_limits) {
+    if (!(l > 0.0)) {
+      fail("derivative_limits must be > 0 (+infinity for none)");
+    }
+  }
+  if (!(p.tolerance >= 0.0)) {
+    fail("tolerance must be >= 0");
+  }
+}
+
+// Describes the first constraint of the MPC that `state` (x_k) violates by more than `tol`.
+std::string violation(const MpcProblem& p, const std::vector<Vector3>& state, double tol) {
+  std::ostringstream s;
+  const Vector3& pos = state[0];
+  for (int axis = 0; axis < 3; ++axis) {
+    if (pos[axis] < p.position_bounds.min()[axis] - tol ||
+        pos[axis] > p.position_bounds.max()[axis] + tol) {
+      s << "position " << kAxisName[axis] << " = " << pos[axis] << " outside the workspace ["
+        << p.position_bounds.min()[axis] << ", " << p.position_bounds.max()[axis] << "]";
+      return s.str();
+    }
+  }
+  for (std::size_t d = 1; d < state.size(); ++d) {
+    const double limit = p.derivative_limits[d - 1];
+    const double worst = state[d].cwiseAbs().maxCoeff();
+    if (worst > limit + tol) {
+      s << "derivative " << d << " per-axis magnitude " << worst << " exceeds its bound " << limit;
+      return s.str();
+    }
+  }
+  for (std::size_t f = 0; f < p.cell.size(); ++f) {
+    const double d = p.cell[f].signedDistance(pos);
+    if (d > tol) {
+      s << "position outside cell face " << f << " by " << d << " m";
+      return s.str();
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+IntegratorChain::IntegratorChain(int order, double time_step)
+    : order_(order), time_step_(time_step) {
+  if (order < 1) {
+    throw std::invalid_argument("IntegratorChain: order must be >= 1");
+  }
+  if (!(time_step > 0.0) || !std::isfinite(time_step)) {
+    throw std::invalid_argument("IntegratorChain: time_step must be finite and > 0");
+  }
+  a_ = MatrixX::Zero(order, order);
+  b_ = VectorX::Zero(order);
+  for (int r = 0; r < order; ++r) {
+    for (int s = r; s < order; ++s) {
+      a_(r, s) = std::pow(time_step, s - r) / factorial(s - r);
+    }
+    b_(r) = std::pow(time_step, order - r) / factorial(order - r);
+  }
+}
+
+IntegratorChain IntegratorChain::forContinuity(int continuity, double time_step) {
+  return IntegratorChain(continuity + 1, time_step);
+}
+
+std::vector<Vector3> IntegratorChain::step(const std::vector<Vector3>& state,
+                                           const Vector3& input) const {
+  if (state.size() != static_cast<std::size_t>(order_)) {
+    throw std::invalid_argument("IntegratorChain::step: state must hold order derivatives");
+  }
+  std::vector<Vector3> next(state.size(), Vector3::Zero());
+  for (int r = 0; r < order_; ++r) {
+    Vector3 value = b_(r) * input;
+    for (int s = r; s < order_; ++s) {
+      value += a_(r, s) * state[static_cast<std::size_t>(s)];
+    }
+    next[static_cast<std::size_t>(r)] = value;
+  }
+  return next;
+}
+
+splines::Bezier IntegratorChain::stepCurve(const std::vector<Vector3>& state,
+                                           const Vector3& input) const {
+  if (state.size() != static_cast<std::size_t>(order_)) {
+    throw std::invalid_argument("IntegratorChain::stepCurve: state must hold order derivatives");
+  }
+  // Taylor coefficients of the ZOH response, scaled to s = t / dt: b_j = x^(j) dt^j / j!, with the
+  // held input as the order-th derivative; then monomial -> Bernstein basis.
+  const int n = order_;
+  Points scaled(static_cast<std::size_t>(n) + 1);
+  for (int j = 0; j <= n; ++j) {
+    const Vector3& value = j < n ? state[static_cast<std::size_t>(j)] : input;
+    scaled[static_cast<std::size_t>(j)] = value * (std::pow(time_step_, j) / factorial(j));
+  }
+  Points control(static_cast<std::size_t>(n) + 1, Vector3::Zero());
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      control[static_cast<std::size_t>(i)] +=
+          (binomial(i, j) / binomial(n, j)) * scaled[static_cast<std::size_t>(j)];
+    }
+  }
+  return splines::Bezier(std::move(control), time_step_);
+}
+
+const char* toString(MpcStatus s) {
+  switch (s) {
+    case MpcStatus::kSolved:
+      return "solved";
+    case MpcStatus::kInitialStateInfeasible:
+      return "initial_state_infeasible";
+    case MpcStatus::kQpFailed:
+      return "qp_failed";
+    case MpcStatus::kTimeLimit:
+      return "time_limit";
+  }
+  return "unknown";
+}
+
+MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
+                     const qp::Solver& solver, const core::StopCondition& stop) {
+  checkProblem(chain, problem);
+  MpcSolution out;
+  const core::Stopwatch build_watch;
+  const int n = chain.order();
+  const int m = problem.steps;
+  const double tol = problem.tolerance;
+
+  // x_0 is fixed, so its constraints (p_0 in V and W, x_0 within bounds; Sec. 4.6.3.1) make the
+  // QP infeasible exactly when x_0 violates them; checking them here names the culprit.
+  const std::string initial = violation(problem, problem.initial_state, tol);
+  if (!initial.empty()) {
+    out.status = MpcStatus::kInitialStateInfeasible;
+    out.message = "current state infeasible: " + initial;
+    return out;
+  }
+
+  const Layout layout{n, m};
+  qp::ProblemBuilder builder(layout.size());
+  for (int k = 1; k <= m; ++k) {
+    const double lambda = problem.goal_weights[static_cast<std::size_t>(k - 1)];
+    for (int axis = 0; axis < 3; ++axis) {
+      const int i = layout.state(k, axis, 0);
+      builder.addHessian(i, i, 2.0 * lambda);
+      builder.addLinear(i, -2.0 * lambda * problem.goal[axis]);
+      builder.setBounds(i, problem.position_bounds.min()[axis],
+                        problem.position_bounds.max()[axis]);
+      for (int d = 1; d < n; ++d) {
+        const double limit = problem.derivative_limits[static_cast<std::size_t>(d - 1)];
+        builder.setBounds(layout.state(k, axis, d), -limit, limit);
+      }
+    }
+  }
+  const double input_limit = problem.derivative_limits[static_cast<std::size_t>(n - 1)];
+  for (int k = 0; k < m; ++k) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const int i = layout.input(k, axis);
+      builder.addHessian(i, i, 2.0 * problem.input_weights[static_cast<std::size_t>(k)]);
+      builder.setBounds(i, -input_limit, input_limit);
+    }
+  }
+
+  const MatrixX& a = chain.a();
+  const VectorX& b = chain.b();
+  std::vector<int> index;
+  std::vector<double> coeff;
+  for (int k = 0; k < m; ++k) {
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int d = 0; d < n; ++d) {
+        index.assign({layout.state(k + 1, axis, d), layout.input(k, axis)});
+        coeff.assign({1.0, -b(d)});
+        double rhs = 0.0;
+        for (int s = d; s < n; ++s) {
+          if (k == 0) {
+            rhs += a(d, s) * problem.initial_state[static_cast<std::size_t>(s)][axis];
+          } else {
+            index.push_back(layout.state(k, axis, s));
+            coeff.push_back(-a(d, s));
+          }
+        }
+        builder.addRow(index, coeff, rhs, rhs);
+      }
+    }
+  }
+  for (int k = 1; k <= m; ++k) {
+    for (const auto& face : problem.cell) {
+      index.assign({layout.state(k, 0, 0), layout.state(k, 1, 0), layout.state(k, 2, 0)});
+      coeff.assign({face.normal().x(), face.normal().y(), face.normal().z()});
+      builder.addRow(index, coeff, -kInf, -face.offset());
+    }
+  }
+  const qp::Problem qp_problem = builder.build();
+  out.num_variables = qp_problem.numVariables();
+  out.num_constraints = qp_problem.numConstraints();
+  out.build_seconds = build_watch.elapsedS();
+
+  if (stop.stopRequested()) {
+    out.status = MpcStatus::kTimeLimit;
+    out.message = "stop requested before the QP solve";
+    return out;
+  }
+  out.qp = solver.solve(qp_problem, stop);
+  if (out.qp.status != qp::Status::kOptimal) {
+    out.status =
+        out.qp.status == qp::Status::kTimeLimit ? MpcStatus::kTimeLimit : MpcStatus::kQpFailed;
+    out.message = std::string("qp ") + qp::toString(out.qp.status) +
+                  (out.qp.message.empty() ? std::string() : ": " + out.qp.message);
+    return out;
+  }
+
+  // Roll the dynamics out from x_0 with the optimal inputs so that the returned states and curve
+  // satisfy x_{k+1} = A x_k + B u_k exactly; the solver's equality residue only moves them
+  // slightly, which the check below bounds.
+  out.inputs.resize(static_cast<std::size_t>(m));
+  out.states.reserve(static_cast<std::size_t>(m) + 1);
+  out.states.push_back(problem.initial_state);
+  std::vector<splines::Bezier> pieces;
+  pieces.reserve(static_cast<std::size_t>(m));
+  for (int k = 0; k < m; ++k) {
+    Vector3 u;
+    for (int axis = 0; axis < 3; ++axis) {
+      u[axis] = std::clamp(out.qp.solution[layout.input(k, axis)], -input_limit, input_limit);
+    }
+    out.inputs[static_cast<std::size_t>(k)] = u;
+    pieces.push_back(chain.stepCurve(out.states.back(), u));
+    out.states.push_back(chain.step(out.states.back(), u));
+    const std::string bad = violation(problem, out.states.back(), tol);
+    if (!bad.empty()) {
+      out.status = MpcStatus::kQpFailed;
+      out.message =
+          "qp solution violates a constraint at step " + std::to_string(k + 1) + ": " + bad;
+      out.inputs.clear();
+      out.states.clear();
+      return out;
+    }
+  }
+  out.trajectory = splines::PiecewiseBezier(std::move(pieces));
+  out.status = MpcStatus::kSolved;
+  return out;
+}
+
+}  // namespace mrnav::planning::bvc

@@ -1,0 +1,99 @@
+#pragma once
+/// The BVC-family model predictive controller (Sec. 4.6.3.1, Sec. 5.6.1): a discrete linear
+/// time-invariant system with position output, x_{k+1} = A x_k + B u_k, p_k = C x_k, optimised
+/// as one convex QP over M steps with the positions constrained to a convex cell.
+
+#include "core/stop_condition.hpp"
+#include "core/types.hpp"
+#include "geometry/aligned_box.hpp"
+#include "geometry/hyperplane.hpp"
+#include "qp/qp.hpp"
+#include "splines/piecewise_bezier.hpp"
+
+#include <string>
+#include <vector>
+
+namespace mrnav::planning::bvc {
+
+/// Per-axis chain of `order()` integrators discretised exactly with a zero-order-hold input
+/// (Sec. 4.6.3.3: a double integrator for velocity continuity, a triple integrator for
+/// acceleration continuity). The state holds the derivatives 0..order-1 of position, the input is
+/// the order-th derivative, C selects the position (D = 0). Throws std::invalid_argument when
+/// order < 1 or time_step is not > 0.
+class IntegratorChain {
+ public:
+  IntegratorChain(int order, double time_step);
+  /// The chain whose state is continuous up to derivative `continuity` (order continuity + 1).
+  [[nodiscard]] static IntegratorChain forContinuity(int continuity, double time_step);
+
+  [[nodiscard]] int order() const { return order_; }
+  [[nodiscard]] double timeStep() const { return time_step_; }
+  /// order x order: A(r, s) = dt^(s-r) / (s-r)! for s >= r.
+  [[nodiscard]] const MatrixX& a() const { return a_; }
+  /// order: B(r) = dt^(order-r) / (order-r)!.
+  [[nodiscard]] const VectorX& b() const { return b_; }
+
+  /// x_{k+1} of all three axes; `state` holds derivatives 0..order-1 (size checked, throws).
+  [[nodiscard]] std::vector<Vector3> step(const std::vector<Vector3>& state,
+                                          const Vector3& input) const;
+  /// The exact continuous-time response over one step from `state` under the held `input`: a
+  /// Bezier of degree order() and duration timeStep() (throws like step()).
+  [[nodiscard]] splines::Bezier stepCurve(const std::vector<Vector3>& state,
+                                          const Vector3& input) const;
+
+ private:
+  int order_;
+  double time_step_;
+  MatrixX a_;
+  VectorX b_;
+};
+
+/// One MPC query: minimise sum_{k=1..M} lambda_k |p_k - goal|^2 + sum_{k=0..M-1} theta_k |u_k|^2
+/// subject to the dynamics, p_k in `cell` and in `position_bounds` for k = 0..M, and the per-axis
+/// derivative and input bounds (the eBVC problem of Sec. 4.6.3.1).
+struct MpcProblem {
+  int steps{50};                           ///< M >= 1
+  std::vector<Vector3> initial_state;      ///< x_0: derivatives 0..order-1 of position
+  Vector3 goal{Vector3::Zero()};           ///< position the cost pulls every p_k to [m]
+  std::vector<double> goal_weights;        ///< lambda_1..lambda_M (size M, >= 0)
+  std::vector<double> input_weights;       ///< theta_0..theta_{M-1} (size M, > 0)
+  std::vector<geometry::Hyperplane> cell;  ///< faces n.p + a <= 0 on the position
+  /// Box the positions stay in (the workspace already shrunk by the robot shape) [m].
+  geometry::AlignedBox position_bounds{Vector3::Constant(-1e3), Vector3::Constant(1e3)};
+  /// Per-axis bound on |p^(d)| for d = 1..order; entry order-1 bounds the input; +infinity for
+  /// none (size order, each > 0) [m/s^d].
+  std::vector<double> derivative_limits;
+  /// Violation of a constraint by the fixed x_0 or by the rolled-out solution that is still
+  /// accepted (solver and round-off residue) [m, m/s^d].
+  double tolerance{1e-5};
+};
+
+enum class MpcStatus {
+  kSolved,                  ///< optimal; the rolled-out states meet every constraint
+  kInitialStateInfeasible,  ///< x_0 violates the cell, the bounds or the limits (QP infeasible)
+  kQpFailed,                ///< the solver reported infeasible, unbounded or a failure
+  kTimeLimit,               ///< the stop condition fired
+};
+[[nodiscard]] const char* toString(MpcStatus s);
+
+struct MpcSolution {
+  MpcStatus status{MpcStatus::kQpFailed};
+  std::string message;                       ///< detail when not solved
+  std::vector<Vector3> inputs;               ///< u_0..u_{M-1} (when solved)
+  std::vector<std::vector<Vector3>> states;  ///< x_0..x_M rolled out from x_0 with `inputs`
+  /// One Bezier of degree order() per step: the exact ZOH response, C^(order-1) at the joints.
+  splines::PiecewiseBezier trajectory;
+  qp::Result qp;  ///< solver diagnostics
+  int num_variables{0};
+  int num_constraints{0};
+  double build_seconds{0.0};  ///< QP assembly wall time
+};
+
+/// Builds and solves the MPC QP (sparse form: states and inputs are both variables, the
+/// dynamics are equality rows). Throws std::invalid_argument when the problem's sizes or values
+/// are inconsistent with `chain`; solver failures are statuses.
+[[nodiscard]] MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
+                                   const qp::Solver& solver,
+                                   const core::StopCondition& stop = core::StopCondition());
+
+}  // namespace mrnav::planning::bvc

@@ -1,0 +1,9 @@
+mrnav_library(NAME rlss
+  SOURCES
+    collision_queries.cpp
+    goal_selection.cpp
+    discrete_search.cpp
+    trajectory_optimization.cpp
+    temporal_rescaling.cpp
+    rlss_planner.cpp
+  PUBLIC_DEPS mrnav::planning mrnav::qp mrnav::collision mrnav::map)

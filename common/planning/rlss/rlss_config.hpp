@@ -1,0 +1,157 @@
+#pragma once
+/// Parameters of RLSS (Ch. 4) with the values of Sec. 4.6 as defaults; see docs/rlss.md.
+
+#include "core/config.hpp"
+#include "qp/qp.hpp"
+
+#include <string>
+#include <vector>
+
+namespace mrnav::planning::rlss {
+
+/// Pieces whose durations one temporal rescaling multiplies (Sec. 4.5.4 scales "the durations
+/// of pieces"; docs/rlss.md compares the choices).
+enum class RescalingMode {
+  kAllPieces,        ///< every piece, including the first (the text; default)
+  kAllButFirst,      ///< every piece but the first, which keeps T1 = s (all of a one-piece plan)
+  kViolatingPieces,  ///< only the pieces whose own derivatives exceed a limit
+  kFirstWhenViolating,  ///< every piece but the first, and the first only when it exceeds a limit
+};
+[[nodiscard]] const char* toString(RescalingMode m);
+[[nodiscard]] bool parseEnum(const std::string& text, RescalingMode& m);
+
+/// Every parameter of Sec. 4.6 (l. 2516-2560, 4.6.2, 4.6.3) with the dissertation's value as the
+/// default, plus the few implementation parameters the text leaves open (marked "not in the text").
+struct RlssConfig {
+  // Goal selection (Alg. 1, eq. 4.9).
+  /// Desired planning horizon tau [s], > 0 (Sec. 4.6: 5 s).
+  double planning_horizon{5.0};
+  /// Safety distance D of goal selection [m], >= 0 (Sec. 4.6: 0.2 m).
+  double safety_distance{0.2};
+  /// Time increment of the linear search of eq. 4.9 [s], > 0 (not in the text: "small increments").
+  double goal_search_time_step{0.01};
+
+  // Discrete planning (Alg. 2).
+  /// Step size sigma of the search grid [m], > 0 (Sec. 4.6.2/4.6.3: 0.77 m).
+  double search_step{0.77};
+  /// Safety duration s: duration of the first (prepended) piece [s], >= replanning_period
+  /// (Sec. 4.6: 0.11 s).
+  double safety_duration{0.11};
+  /// Replanning period delta-t shared by all robots [s], > 0 (Sec. 4.6: 0.1 s).
+  double replanning_period{0.1};
+  /// Budget of best-effort A* state expansions per call, > 0; when spent, the search returns the
+  /// path to the state heuristically closest to the goal (not in the text: A* is unbounded there).
+  int max_search_expansions{5000};
+  /// Segments longer than this are split into equal collinear parts before durations are
+  /// assigned [m], >= 0, 0 = never (not in the text; the public code splits segments to reach
+  /// a piece count). Without it a long REACHGOAL piece through a forest corridor forbids any
+  /// lateral velocity at its start (its second control point lies v * T / h away), and the
+  /// 0.11 s first piece cannot absorb it: most planning failures (docs/rlss.md).
+  double max_segment_length{3.0};
+  /// Ablation switch of Sec. 4.6.2: prepend e0 = e1 with duration s (Alg. 2 line 4).
+  bool prepend{true};
+
+  // Trajectory optimisation (Alg. 3).
+  /// Degree h of the Bezier pieces, >= 2 * continuity + 1 (Sec. 4.6.2/4.6.3: 12).
+  int bezier_degree{12};
+  /// Obstacle check distance o~ [m], > 0: obstacles farther from a piece's sweep are not
+  /// constrained against (Sec. 4.6.2/4.6.3: 1.0 m).
+  double obstacle_check_distance{1.0};
+  /// Robot check distance r~ [m], > 0: robots farther from R(p) are not constrained against
+  /// (Sec. 4.6.2/4.6.3: 2.0 m).
+  double robot_check_distance{2.0};
+  /// Integrated squared derivative weights lambda_k for derivative k = 1, 2, ... (index k - 1),
+  /// each >= 0 (Sec. 4.6: lambda_1 = 2.0 velocity, lambda_2 = 2.8 acceleration).
+  std::vector<double> energy_weights{2.0, 2.8};
+  /// Endpoint deviation weights theta_i of piece i = 1, 2, ... (index i - 1), each >= 0; the last
+  /// entry applies to all later pieces (Sec. 4.6: 0, 150, 240, 300 for i >= 4).
+  std::vector<double> endpoint_weights{0.0, 150.0, 240.0, 300.0};
+  /// Preferred distance to objects p~ [m], >= 0 (Sec. 4.6: 0.6 m).
+  double preferred_distance{0.6};
+  /// Preferred distance cost weight alpha, >= 0 (Sec. 4.6: 0.3).
+  double preferred_distance_weight{0.3};
+  /// Ablation switch of Sec. 4.6.2: add the preferred distance cost term J_pref (Alg. 3 l. 18-19).
+  bool preferred_distance_cost{true};
+  /// Each collision-avoidance and workspace constraint is tightened by min(this, a quarter of
+  /// the separation the discrete path has from it) [m], >= 0, so that solver tolerances never
+  /// turn into contact; the discrete path stays feasible (Remark 2). Not in the text.
+  double constraint_tightening{1e-4};
+  /// When the selected goal is the end of the desired trajectory (T' = T) and the discrete path
+  /// reaches it, the last piece ends at rest (derivatives 1..c zero). Not in the text: without it
+  /// the durations of Alg. 2 line 6 (total length / gamma_1 once T' < T~) make robots pass their
+  /// goals at speed and fail to turn back (docs/rlss.md).
+  bool stop_at_desired_end{true};
+  /// Merge exactly adjacent obstacle boxes whose union is a box before generating constraints
+  /// (fewer, equivalent obstacles; not in the text, see docs/rlss.md).
+  bool merge_obstacle_boxes{true};
+
+  // Temporal rescaling (Sec. 4.5.4).
+  /// Factor > 1 that multiplies every piece duration per rescaling (not in the text; the public
+  /// RLSS examples use 1.2).
+  double rescaling_factor{1.2};
+  /// Which piece durations a temporal rescaling multiplies (see RescalingMode).
+  RescalingMode rescaling_mode{RescalingMode::kAllPieces};
+  /// When rescaling fails, retry it from the first solution keeping T1 = s (all_but_first).
+  /// Not in the text: the two modes fail in different situations (docs/rlss.md).
+  bool retry_keeping_first_piece{false};
+  /// Number of rescalings before the iteration fails, >= 0 (not in the text; the public RLSS
+  /// examples use 6-10).
+  int max_rescalings{10};
+
+  /// Trajectory optimisation solver.
+  qp::SolverSettings qp;
+
+  template <class V>
+  void visitFields(V& v);
+  void validate(core::Violations& out, const std::string& path) const;
+
+  /// theta_i for piece index i (0-based), repeating the last entry; 0 when the list is empty.
+  [[nodiscard]] double endpointWeight(std::size_t piece) const;
+};
+
+namespace detail {
+/// Field list of qp::SolverSettings for RlssConfig::visitFields (the qp library owns the struct).
+struct SolverSettingsFields {
+  qp::SolverSettings& s;
+  template <class V>
+  void visitFields(V& v) {
+    v("backend", s.backend, "QP backend: alglib_sparse_ipm, alglib_dense_ipm, alglib_dense_aul, mrnav_ipm");
+    v("tolerance", s.tolerance, "stopping tolerance on scaled residuals and gap, > 0");
+    v("max_iterations", s.max_iterations, "iteration cap, 0 = backend default");
+    v("feasibility_tolerance", s.feasibility_tolerance, "accepted violation of a solution, > 0");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+}  // namespace detail
+
+template <class V>
+void RlssConfig::visitFields(V& v) {
+  v("planning_horizon", planning_horizon, "desired planning horizon tau [s], > 0 (Sec. 4.6: 5)");
+  v("safety_distance", safety_distance, "goal selection safety distance D [m], >= 0 (Sec. 4.6: 0.2)");
+  v("goal_search_time_step", goal_search_time_step, "time step of the eq. 4.9 linear search [s], > 0");
+  v("search_step", search_step, "search grid step sigma [m], > 0 (Sec. 4.6.2: 0.77)");
+  v("safety_duration", safety_duration, "safety duration s [s], >= replanning_period (Sec. 4.6: 0.11)");
+  v("replanning_period", replanning_period, "replanning period delta-t [s], > 0 (Sec. 4.6: 0.1)");
+  v("max_search_expansions", max_search_expansions, "best-effort A* expansion budget, > 0");
+  v("max_segment_length", max_segment_length, "split longer segments into equal parts [m], >= 0, 0 = off");
+  v("prepend", prepend, "prepend e0 = e1 with duration s (Alg. 2 line 4; ablation Sec. 4.6.2)");
+  v("bezier_degree", bezier_degree, "Bezier piece degree h, >= 2c + 1 (Sec. 4.6.2: 12)");
+  v("obstacle_check_distance", obstacle_check_distance, "obstacle check distance o~ [m], > 0 (1.0)");
+  v("robot_check_distance", robot_check_distance, "robot check distance r~ [m], > 0 (2.0)");
+  v("energy_weights", energy_weights, "lambda_k for derivative k = 1.. (Sec. 4.6: [2.0, 2.8])");
+  v("endpoint_weights", endpoint_weights, "theta_i per piece, last repeats (Sec. 4.6: [0, 150, 240, 300])");
+  v("preferred_distance", preferred_distance, "preferred distance to objects p~ [m], >= 0 (0.6)");
+  v("preferred_distance_weight", preferred_distance_weight, "preferred distance weight alpha, >= 0 (0.3)");
+  v("preferred_distance_cost", preferred_distance_cost, "add J_pref (Alg. 3 l. 18-19; ablation Sec. 4.6.2)");
+  v("constraint_tightening", constraint_tightening, "collision/workspace constraint tightening [m], >= 0");
+  v("stop_at_desired_end", stop_at_desired_end, "end at rest when the goal is the desired trajectory's end");
+  v("merge_obstacle_boxes", merge_obstacle_boxes, "merge adjacent obstacle boxes whose union is a box");
+  v("rescaling_factor", rescaling_factor, "duration multiplier per temporal rescaling, > 1");
+  v("rescaling_mode", rescaling_mode, "pieces a rescaling stretches: all_pieces, all_but_first, violating_pieces, first_when_violating");
+  v("retry_keeping_first_piece", retry_keeping_first_piece, "on rescaling failure retry with T1 = s kept");
+  v("max_rescalings", max_rescalings, "temporal rescalings before failing, >= 0");
+  detail::SolverSettingsFields qp_fields{qp};
+  v("qp", qp_fields, "trajectory optimisation solver");
+}
+
+}  // namespace mrnav::planning::rlss

@@ -1,0 +1,241 @@
+#include "planning/rlss/rlss_planner.hpp"
+
+#include "planning/rlss/collision_queries.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace mrnav::planning::rlss {
+
+using core::joinPath;
+
+namespace {
+
+bool finitePositive(double x) { return std::isfinite(x) && x > 0.0; }
+bool finiteNonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
+
+}  // namespace
+
+const char* toString(RescalingMode m) {
+  switch (m) {
+    case RescalingMode::kAllPieces:
+      return "all_pieces";
+    case RescalingMode::kAllButFirst:
+      return "all_but_first";
+    case RescalingMode::kViolatingPieces:
+      return "violating_pieces";
+    case RescalingMode::kFirstWhenViolating:
+      return "first_when_violating";
+  }
+  return "unknown";
+}
+
+bool parseEnum(const std::string& text, RescalingMode& m) {
+  for (RescalingMode candidate :
+       {RescalingMode::kAllPieces, RescalingMode::kAllButFirst, RescalingMode::kViolatingPieces,
+        RescalingMode::kFirstWhenViolating}) {
+    if (text == toString(candidate)) {
+      m = candidate;
+      return true;
+    }
+  }
+  return false;
+}
+
+void detail::SolverSettingsFields::validate(core::Violations& out, const std::string& path) const {
+  out.require(finitePositive(s.tolerance), joinPath(path, "tolerance"), "finite and > 0", s.tolerance);
+  out.require(s.max_iterations >= 0, joinPath(path, "max_iterations"), ">= 0", s.max_iterations);
+  out.require(finitePositive(s.feasibility_tolerance), joinPath(path, "feasibility_tolerance"), "finite and > 0",
+              s.feasibility_tolerance);
+}
+
+void RlssConfig::validate(core::Violations& out, const std::string& path) const {
+  const auto at = [&path](const char* key) { return joinPath(path, key); };
+  out.require(finitePositive(planning_horizon), at("planning_horizon"), "finite and > 0", planning_horizon);
+  out.require(finiteNonNegative(safety_distance), at("safety_distance"), "finite and >= 0", safety_distance);
+  out.require(finitePositive(goal_search_time_step), at("goal_search_time_step"), "finite and > 0",
+              goal_search_time_step);
+  out.require(finitePositive(search_step), at("search_step"), "finite and > 0", search_step);
+  out.require(finitePositive(replanning_period), at("replanning_period"), "finite and > 0", replanning_period);
+  out.require(finitePositive(safety_duration) && safety_duration >= replanning_period, at("safety_duration"),
+              ">= replanning_period (" + std::to_string(replanning_period) + ")", safety_duration);
+  out.require(max_search_expansions > 0, at("max_search_expansions"), "> 0", max_search_expansions);
+  out.require(bezier_degree >= 1 && bezier_degree <= 30, at("bezier_degree"), "in [1, 30]", bezier_degree);
+  out.require(finitePositive(obstacle_check_distance), at("obstacle_check_distance"), "finite and > 0",
+              obstacle_check_distance);
+  out.require(finitePositive(robot_check_distance), at("robot_check_distance"), "finite and > 0",
+              robot_check_distance);
+  for (std::size_t k = 0; k < energy_weights.size(); ++k) {
+    out.require(finiteNonNegative(energy_weights[k]), at("energy_weights") + "[" + std::to_string(k) + "]",
+                "finite and >= 0", energy_weights[k]);
+  }
+  for (std::size_t k = 0; k < endpoint_weights.size(); ++k) {
+    out.require(finiteNonNegative(endpoint_weights[k]), at("endpoint_weights") + "[" + std::to_string(k) + "]",
+                "finite and >= 0", endpoint_weights[k]);
+  }
+  out.require(finiteNonNegative(preferred_distance), at("preferred_distance"), "finite and >= 0", preferred_distance);
+  out.require(finiteNonNegative(preferred_distance_weight), at("preferred_distance_weight"), "finite and >= 0",
+              preferred_distance_weight);
+  out.require(finiteNonNegative(constraint_tightening) && constraint_tightening <= 0.01, at("constraint_tightening"),
+              "in [0, 0.01]", constraint_tightening);
+  out.require(std::isfinite(rescaling_factor) && rescaling_factor > 1.0, at("rescaling_factor"), "finite and > 1",
+              rescaling_factor);
+  out.require(max_rescalings >= 0, at("max_rescalings"), ">= 0", max_rescalings);
+}
+
+double RlssConfig::endpointWeight(std::size_t piece) const {
+  if (endpoint_weights.empty()) {
+    return 0.0;
+  }
+  return endpoint_weights[std::min(piece, endpoint_weights.size() - 1)];
+}
+
+struct RlssPlanner::Impl {
+  Impl(const RlssConfig& config, int continuity) : optimizer(config, continuity) {}
+  FreeSpace free_space;
+  BestEffortAStar astar;
+  TrajectoryOptimizer optimizer;
+  std::vector<map::ObstacleBox> scratch;
+  std::vector<geometry::AlignedBox> robot_boxes;
+  RlssDiagnostics diagnostics;
+};
+
+RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config) : Planner(std::move(task)), config_(std::move(config)) {
+  core::validateConfig(config_, "rlss");
+  const RobotTask& t = this->task();
+  if (t.max_derivative.empty()) {
+    throw std::invalid_argument("RlssPlanner: the task needs at least the velocity limit gamma_1");
+  }
+  if (config_.bezier_degree < 2 * t.continuity + 1) {
+    throw std::invalid_argument("RlssPlanner: rlss.bezier_degree " + std::to_string(config_.bezier_degree) +
+                                " must be >= 2 * continuity + 1 = " + std::to_string(2 * t.continuity + 1));
+  }
+  (void)geometry::shrinkWorkspace(t.workspace, t.shape);
+  impl_ = std::make_unique<Impl>(config_, t.continuity);
+}
+
+RlssPlanner::~RlssPlanner() = default;
+
+const RlssDiagnostics& RlssPlanner::lastDiagnostics() const { return impl_->diagnostics; }
+
+PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopCondition& stop) {
+  PlanResult result;
+  const RobotTask& task = this->task();
+  RlssDiagnostics& diag = impl_->diagnostics;
+  diag = RlssDiagnostics{};
+  const auto fail = [&result](PlanStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    return result;
+  };
+
+  if (!std::isfinite(snapshot.time)) {
+    return fail(PlanStatus::kInvalidInput, "snapshot.time is not finite");
+  }
+  impl_->robot_boxes.clear();
+  for (const SensedRobot& r : snapshot.robots) {
+    if (!r.shape.min().allFinite() || !r.shape.max().allFinite()) {
+      return fail(PlanStatus::kInvalidInput, "sensed robot " + std::to_string(r.id.value) + " has a non-finite shape");
+    }
+    impl_->robot_boxes.push_back(r.shape);
+  }
+  const Vector3 p = snapshot.state[0];
+  if (stop.stopRequested()) {
+    return fail(PlanStatus::kTimeLimit, "stop requested before planning");
+  }
+
+  // 1) Goal selection (Alg. 1).
+  core::Stopwatch watch;
+  GoalSelectionInput goal_input;
+  goal_input.desired = &task.desired;
+  goal_input.shape = task.shape;
+  goal_input.workspace = task.workspace;
+  goal_input.robots = &impl_->robot_boxes;
+  goal_input.obstacles = snapshot.obstacles;
+  goal_input.position = p;
+  goal_input.time = snapshot.time;
+  diag.goal = selectGoal(goal_input, config_, impl_->scratch);
+  result.stages.push_back({"goal_selection", watch.elapsedS()});
+  if (stop.stopRequested()) {
+    return fail(PlanStatus::kTimeLimit, "stop requested after goal selection");
+  }
+
+  // 2) Discrete planning (Alg. 2).
+  watch.restart();
+  impl_->free_space.reset(snapshot.obstacles, impl_->robot_boxes, task.shape,
+                          positionBounds(task.workspace, task.shape, config_.constraint_tightening, p),
+                          config_.search_step);
+  DiscretePlanningInput discrete_input;
+  discrete_input.goal = diag.goal.goal;
+  discrete_input.goal_time = diag.goal.goal_time;
+  discrete_input.position = p;
+  discrete_input.time = snapshot.time;
+  discrete_input.max_speed = task.max_derivative.front();
+  DiscretePlanningResult discrete = planDiscretePath(impl_->free_space, impl_->astar, discrete_input, config_, stop);
+  result.stages.push_back({"discrete_search", watch.elapsedS()});
+  diag.search = discrete.search;
+  diag.path = discrete.path;
+  if (discrete.stopped()) {
+    return fail(PlanStatus::kTimeLimit, "stop requested during discrete search");
+  }
+
+  // 3) Trajectory optimisation (Alg. 3).
+  watch.restart();
+  OptimizationInput opt_input;
+  opt_input.path = &diag.path;
+  opt_input.robots = &snapshot.robots;
+  opt_input.obstacles = snapshot.obstacles;
+  opt_input.state = snapshot.state;
+  opt_input.shape = task.shape;
+  opt_input.workspace = task.workspace;
+  opt_input.end_at_rest = config_.stop_at_desired_end && diag.goal.on_desired &&
+                          diag.goal.goal_time >= task.desired.duration() &&
+                          diag.search.status == SearchStatus::kReachedGoal;
+  diag.end_at_rest = opt_input.end_at_rest;
+  diag.constraints = impl_->optimizer.setConstraints(opt_input);
+  if (!diag.constraints.ok()) {
+    result.stages.push_back({"optimization", watch.elapsedS()});
+    const PlanStatus status = diag.constraints.status == ConstraintStatus::kOverlap ? PlanStatus::kSearchFailed
+                                                                                     : PlanStatus::kInvalidInput;
+    return fail(status, "constraint generation: " + diag.constraints.message);
+  }
+  OptimizationResult solved = impl_->optimizer.solve(diag.path.durations, stop);
+  result.stages.push_back({"optimization", watch.elapsedS()});
+  diag.optimization = solved.status;
+  diag.solver_status = solved.solver_status;
+  diag.qp_variables = solved.variables;
+  diag.qp_rows = solved.rows;
+  diag.qp_iterations = solved.iterations;
+  if (!solved.ok()) {
+    return fail(solved.status == OptimizationStatus::kStopped ? PlanStatus::kTimeLimit
+                                                              : PlanStatus::kOptimizationFailed,
+                std::string("trajectory optimization ") + toString(solved.status) + ": " + solved.message);
+  }
+
+  // 4) Temporal rescaling (Sec. 4.5.4).
+  watch.restart();
+  RescalingResult rescaled = rescaleUntilFeasible(impl_->optimizer, solved.trajectory, diag.path.durations,
+                                                  task.max_derivative, config_, stop);
+  result.stages.push_back({"rescaling", watch.elapsedS()});
+  diag.rescalings = rescaled.rescalings;
+  diag.durations = rescaled.durations;
+  if (rescaled.rescalings > 0) {
+    diag.solver_status = rescaled.last_solve.solver_status;
+    diag.qp_iterations += rescaled.last_solve.iterations;
+  }
+  switch (rescaled.status) {
+    case RescalingStatus::kFeasible:
+      break;
+    case RescalingStatus::kBudgetSpent:
+      return fail(PlanStatus::kDynamicsViolated, rescaled.message);
+    case RescalingStatus::kOptimizationFailed:
+      return fail(PlanStatus::kOptimizationFailed, rescaled.message);
+    case RescalingStatus::kStopped:
+      return fail(PlanStatus::kTimeLimit, rescaled.message);
+  }
+  result.status = PlanStatus::kSuccess;
+  result.trajectory = std::move(rescaled.trajectory);
+  return result;
+}
+
+}  // namespace mrnav::planning::rlss

@@ -1,0 +1,174 @@
+#include "planning/rlss/temporal_rescaling.hpp"
+
+#include <algorithm>
+#include <utility>
+
+namespace mrnav::planning::rlss {
+
+const char* toString(RescalingStatus s) {
+  switch (s) {
+    case RescalingStatus::kFeasible:
+      return "feasible";
+    case RescalingStatus::kBudgetSpent:
+      return "budget_spent";
+    case RescalingStatus::kOptimizationFailed:
+      return "optimization_failed";
+    case RescalingStatus::kStopped:
+      return "stopped";
+  }
+  return "unknown";
+}
+
+namespace {
+
+double maxControlPointNorm(const splines::Bezier& curve) {
+  double m = 0.0;
+  for (const Vector3& p : curve.controlPoints()) {
+    m = std::max(m, p.norm());
+  }
+  return m;
+}
+
+/// Branch and bound over de Casteljau halves: returns the bound ratio when |g| <= limit is proven,
+/// or a negative value -ratio when a violation is found (or left undecided).
+double boundedRatio(const splines::Bezier& g, double limit) {
+  struct Part {
+    splines::Bezier curve;
+    int depth;
+  };
+  std::vector<Part> stack{{g, 0}};
+  const double accept = limit * (1.0 + kDynamicLimitTolerance);
+  double proven = 0.0;
+  while (!stack.empty()) {
+    Part part = std::move(stack.back());
+    stack.pop_back();
+    const double upper = maxControlPointNorm(part.curve);
+    if (upper <= accept) {
+      proven = std::max(proven, upper / limit);
+      continue;
+    }
+    const Points& cp = part.curve.controlPoints();
+    const double at_ends = std::max(cp.front().norm(), cp.back().norm());
+    if (at_ends > accept) {
+      return -at_ends / limit;
+    }
+    if (part.depth >= kMaxSubdivisionDepth) {
+      return -upper / limit;
+    }
+    auto halves = part.curve.split(0.5 * part.curve.duration());
+    stack.push_back({std::move(halves.first), part.depth + 1});
+    stack.push_back({std::move(halves.second), part.depth + 1});
+  }
+  return proven;
+}
+
+}  // namespace
+
+DynamicLimitCheck checkDynamicLimits(const splines::PiecewiseBezier& trajectory,
+                                     const std::vector<double>& max_derivative) {
+  DynamicLimitCheck check;
+  check.piece_violates.assign(trajectory.size(), false);
+  check.ratio_per_derivative.assign(max_derivative.size(), 0.0);
+  for (std::size_t i = 0; i < trajectory.size(); ++i) {
+    const splines::Bezier& piece = trajectory.piece(i);
+    for (std::size_t k = 1; k <= max_derivative.size(); ++k) {
+      if (static_cast<int>(k) > piece.degree()) {
+        continue;
+      }
+      double ratio = boundedRatio(piece.derivativeCurve(static_cast<int>(k)), max_derivative[k - 1]);
+      if (ratio < 0.0) {
+        check.ok = false;
+        check.piece_violates[i] = true;
+        ratio = -ratio;
+      }
+      check.ratio_per_derivative[k - 1] = std::max(check.ratio_per_derivative[k - 1], ratio);
+      if (ratio > check.worst_ratio) {
+        check.worst_ratio = ratio;
+        check.worst_derivative = static_cast<int>(k);
+      }
+    }
+  }
+  return check;
+}
+
+namespace {
+
+RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer, const splines::PiecewiseBezier& initial,
+                            const std::vector<double>& durations, const std::vector<double>& max_derivative,
+                            const RlssConfig& config, const core::StopCondition& stop) {
+  RescalingResult result;
+  result.trajectory = initial;
+  result.durations = durations;
+  result.check = checkDynamicLimits(initial, max_derivative);
+  while (!result.check.ok) {
+    if (result.rescalings >= config.max_rescalings) {
+      result.status = RescalingStatus::kBudgetSpent;
+      result.message = "dynamic limit of derivative " + std::to_string(result.check.worst_derivative) +
+                       " exceeded by a factor " + std::to_string(result.check.worst_ratio) + " after " +
+                       std::to_string(result.rescalings) + " rescalings";
+      return result;
+    }
+    if (stop.stopRequested()) {
+      result.status = RescalingStatus::kStopped;
+      result.message = "stop requested during temporal rescaling";
+      return result;
+    }
+    for (std::size_t i = 0; i < result.durations.size(); ++i) {
+      bool stretch = true;
+      switch (mode) {
+        case RescalingMode::kAllPieces:
+          break;
+        case RescalingMode::kAllButFirst:
+          stretch = i > 0 || result.durations.size() == 1;
+          break;
+        case RescalingMode::kViolatingPieces:
+          stretch = result.check.piece_violates[i];
+          break;
+        case RescalingMode::kFirstWhenViolating:
+          stretch = i > 0 || result.durations.size() == 1 || result.check.piece_violates[0];
+          break;
+      }
+      if (stretch) {
+        result.durations[i] *= config.rescaling_factor;
+      }
+    }
+    ++result.rescalings;
+    result.last_solve = optimizer.solve(result.durations, stop);
+    if (!result.last_solve.ok()) {
+      result.status = result.last_solve.status == OptimizationStatus::kStopped ? RescalingStatus::kStopped
+                                                                               : RescalingStatus::kOptimizationFailed;
+      result.message = "re-solve after rescaling " + std::to_string(result.rescalings) + " failed: " +
+                       result.last_solve.message;
+      return result;
+    }
+    result.trajectory = result.last_solve.trajectory;
+    result.check = checkDynamicLimits(result.trajectory, max_derivative);
+  }
+  result.status = RescalingStatus::kFeasible;
+  return result;
+}
+
+}  // namespace
+
+RescalingResult rescaleUntilFeasible(TrajectoryOptimizer& optimizer, const splines::PiecewiseBezier& initial,
+                                     const std::vector<double>& durations,
+                                     const std::vector<double>& max_derivative, const RlssConfig& config,
+                                     const core::StopCondition& stop) {
+  RescalingResult result = rescaleWith(config.rescaling_mode, optimizer, initial, durations, max_derivative, config, stop);
+  const bool retry = config.retry_keeping_first_piece && config.rescaling_mode != RescalingMode::kAllButFirst &&
+                     durations.size() > 1 &&
+                     (result.status == RescalingStatus::kBudgetSpent ||
+                      result.status == RescalingStatus::kOptimizationFailed);
+  if (!retry) {
+    return result;
+  }
+  RescalingResult second =
+      rescaleWith(RescalingMode::kAllButFirst, optimizer, initial, durations, max_derivative, config, stop);
+  second.rescalings += result.rescalings;
+  if (!second.ok()) {
+    second.message = result.message + "; keeping T1 = s: " + second.message;
+  }
+  return second;
+}
+
+}  // namespace mrnav::planning::rlss

@@ -1,0 +1,448 @@
+#include "planning/rlss/trajectory_optimization.hpp"
+
+#include "collision/separating_hyperplane.hpp"
+#include "geometry/convex_polytope.hpp"
+#include "planning/rlss/collision_queries.hpp"
+#include "splines/bezier.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace mrnav::planning::rlss {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// p must equal e0 up to this relative tolerance.
+constexpr double kStartTolerance = 1e-9;
+
+double binomial(int n, int k) {
+  double r = 1.0;
+  for (int i = 1; i <= k; ++i) {
+    r = r * static_cast<double>(n - k + i) / static_cast<double>(i);
+  }
+  return r;
+}
+
+double fallingFactorial(int n, int k) {
+  double r = 1.0;
+  for (int i = 0; i < k; ++i) {
+    r *= static_cast<double>(n - i);
+  }
+  return r;
+}
+
+}  // namespace
+
+const char* toString(ConstraintStatus s) {
+  switch (s) {
+    case ConstraintStatus::kReady:
+      return "ready";
+    case ConstraintStatus::kOverlap:
+      return "overlap";
+    case ConstraintStatus::kInvalidInput:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+const char* toString(OptimizationStatus s) {
+  switch (s) {
+    case OptimizationStatus::kSolved:
+      return "solved";
+    case OptimizationStatus::kSolverFailed:
+      return "solver_failed";
+    case OptimizationStatus::kVerificationFailed:
+      return "verification_failed";
+    case OptimizationStatus::kStopped:
+      return "stopped";
+    case OptimizationStatus::kNoConstraints:
+      return "no_constraints";
+  }
+  return "unknown";
+}
+
+TrajectoryOptimizer::TrajectoryOptimizer(const RlssConfig& config, int continuity)
+    : config_(config), continuity_(continuity) {
+  if (continuity < 0 || config.bezier_degree < 2 * continuity + 1) {
+    throw std::invalid_argument("TrajectoryOptimizer: bezier_degree " + std::to_string(config.bezier_degree) +
+                                " must be >= 2 * continuity + 1 = " + std::to_string(2 * continuity + 1));
+  }
+  solver_ = qp::makeSolver(config.qp);
+}
+
+TrajectoryOptimizer::~TrajectoryOptimizer() = default;
+
+ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& input) {
+  ready_ = false;
+  ConstraintReport report;
+  if (input.path == nullptr || input.path->endpoints.size() < 2 ||
+      input.path->endpoints.size() != input.path->durations.size() + 1) {
+    report.message = "discrete path must hold L >= 1 segments and L + 1 endpoints";
+    return report;
+  }
+  if (input.state.size() != static_cast<std::size_t>(continuity_) + 1) {
+    report.message = "state must hold continuity + 1 derivatives";
+    return report;
+  }
+  const Vector3 p = input.state[0];
+  if ((p - input.path->endpoints.front()).norm() > kStartTolerance * (1.0 + p.norm())) {
+    report.message = "the discrete path must start at the current position (e0 = p)";
+    return report;
+  }
+  endpoints_ = input.path->endpoints;
+  state_ = input.state;
+  end_at_rest_ = input.end_at_rest;
+  const double eps = config_.constraint_tightening;
+
+  try {
+    bounds_ = rlss::positionBounds(input.workspace, input.shape, eps, p);
+  } catch (const std::invalid_argument& e) {
+    report.message = e.what();
+    return report;
+  }
+
+  const std::size_t pieces = endpoints_.size() - 1;
+  planes_.assign(pieces, {});
+
+  // Robot-robot BSVMs on the first piece (Alg. 3 lines 5-7).
+  const geometry::AlignedBox body = input.shape.translated(p);
+  if (input.robots != nullptr) {
+    for (const SensedRobot& robot : *input.robots) {
+      if (body.distance(robot.shape) > config_.robot_check_distance) {
+        continue;
+      }
+      const collision::Separation sep = collision::svm(body, robot.shape);
+      if (sep.status == collision::SeparationStatus::kOverlapping ||
+          sep.status == collision::SeparationStatus::kInvalidInput) {
+        report.status = sep.status == collision::SeparationStatus::kOverlapping ? ConstraintStatus::kOverlap
+                                                                                 : ConstraintStatus::kInvalidInput;
+        report.message = "robot shape at p overlaps robot " + std::to_string(robot.id.value) + " (" +
+                         collision::toString(sep.status) + ")";
+        return report;
+      }
+      const double slack = std::max(sep.margin, 0.0);
+      planes_[0].push_back({collision::shiftByShape(sep.plane, input.shape), std::min(eps, 0.25 * slack), true});
+      ++report.robot_planes;
+    }
+  }
+
+  // Robot-obstacle BSVMs per piece (Alg. 3 lines 8-13).
+  if (input.obstacles != nullptr) {
+    for (std::size_t i = 0; i < pieces; ++i) {
+      const geometry::ConvexPolytope zeta = geometry::sweep(input.shape, endpoints_[i], endpoints_[i + 1]);
+      query_.clear();
+      input.obstacles->boxesIntersecting(zeta.boundingBox().inflated(config_.obstacle_check_distance), query_);
+      report.candidate_boxes += static_cast<int>(query_.size());
+      boxes_.clear();
+      for (const map::ObstacleBox& o : query_) {
+        boxes_.push_back(o.box);
+      }
+      if (config_.merge_obstacle_boxes) {
+        mergeAdjacentBoxes(boxes_);
+      }
+      report.merged_boxes += static_cast<int>(boxes_.size());
+      for (const geometry::AlignedBox& box : boxes_) {
+        const collision::Separation sep = collision::svm(zeta, box);
+        if (sep.status == collision::SeparationStatus::kOverlapping ||
+            sep.status == collision::SeparationStatus::kInvalidInput) {
+          report.status = sep.status == collision::SeparationStatus::kOverlapping ? ConstraintStatus::kOverlap
+                                                                                   : ConstraintStatus::kInvalidInput;
+          report.message = "sweep of segment " + std::to_string(i + 1) + " overlaps an obstacle (" +
+                           collision::toString(sep.status) + ")";
+          return report;
+        }
+        if (sep.margin > config_.obstacle_check_distance) {
+          continue;
+        }
+        const double slack = std::max(sep.margin, 0.0);
+        planes_[i].push_back({collision::shiftByShape(sep.plane, input.shape), std::min(eps, 0.25 * slack), false});
+        ++report.obstacle_planes;
+      }
+    }
+  }
+  report.status = ConstraintStatus::kReady;
+  ready_ = true;
+  return report;
+}
+
+OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& durations, const core::StopCondition& stop) {
+  OptimizationResult result;
+  if (!ready_) {
+    result.message = "setConstraints() has not succeeded";
+    return result;
+  }
+  const std::size_t pieces = planes_.size();
+  if (durations.size() != pieces ||
+      std::any_of(durations.begin(), durations.end(), [](double t) { return !(t > 0.0) || !std::isfinite(t); })) {
+    result.status = OptimizationStatus::kNoConstraints;
+    result.message = "durations must hold one finite positive value per piece";
+    return result;
+  }
+  if (stop.stopRequested()) {
+    result.status = OptimizationStatus::kStopped;
+    result.message = "stop requested before the solve";
+    return result;
+  }
+  const int h = config_.bezier_degree;
+  const int ncp = h + 1;
+  const int n = static_cast<int>(pieces) * ncp * 3;
+  const auto var = [ncp](std::size_t piece, int j, int axis) {
+    return (static_cast<int>(piece) * ncp + j) * 3 + axis;
+  };
+  const Vector3 origin = state_[0];
+  qp::ProblemBuilder builder(n);
+
+  for (std::size_t i = 0; i < pieces; ++i) {
+    for (int j = 0; j < ncp; ++j) {
+      for (int a = 0; a < 3; ++a) {
+        builder.setBounds(var(i, j, a), bounds_.min()[a] - origin[a], bounds_.max()[a] - origin[a]);
+      }
+    }
+  }
+
+  // Energy (Alg. 3 line 16): sum_k lambda_k int |f^(k)|^2, i.e. 0.5 x' (2 lambda_k Q_k) x.
+  std::vector<int> index(static_cast<std::size_t>(ncp));
+  for (std::size_t i = 0; i < pieces; ++i) {
+    MatrixX q = MatrixX::Zero(ncp, ncp);
+    for (std::size_t k = 1; k <= config_.energy_weights.size(); ++k) {
+      const double lambda = config_.energy_weights[k - 1];
+      if (lambda > 0.0 && static_cast<int>(k) <= h) {
+        q += (2.0 * lambda) * splines::linear_maps::energyHessian(h, static_cast<int>(k), durations[i]);
+      }
+    }
+    if (q.cwiseAbs().maxCoeff() == 0.0) {
+      continue;
+    }
+    for (int a = 0; a < 3; ++a) {
+      for (int j = 0; j < ncp; ++j) {
+        index[static_cast<std::size_t>(j)] = var(i, j, a);
+      }
+      builder.addHessianBlock(index, q);
+    }
+  }
+
+  // Endpoint deviation (line 17): theta_i |P_{i,h} - e_i|^2.
+  for (std::size_t i = 0; i < pieces; ++i) {
+    const double theta = config_.endpointWeight(i);
+    if (theta <= 0.0) {
+      continue;
+    }
+    const Vector3 target = endpoints_[i + 1] - origin;
+    for (int a = 0; a < 3; ++a) {
+      builder.addHessian(var(i, h, a), var(i, h, a), 2.0 * theta);
+      builder.addLinear(var(i, h, a), -2.0 * theta * target[a]);
+    }
+  }
+
+  // Preferred distance (lines 18-19): alpha sum_{H in Upsilon_1} (n.f(dt) + a + p~)^2.
+  if (config_.preferred_distance_cost && config_.preferred_distance_weight > 0.0 && !planes_[0].empty()) {
+    const double alpha = config_.preferred_distance_weight;
+    const double t = std::min(config_.replanning_period, durations[0]);
+    const Eigen::RowVectorXd w = splines::linear_maps::evaluation(h, 0, t, durations[0]);
+    const int m = ncp * 3;
+    MatrixX block = MatrixX::Zero(m, m);
+    VectorX coef(m);
+    VectorX linear = VectorX::Zero(m);
+    for (const PieceConstraint& c : planes_[0]) {
+      const Vector3& nrm = c.plane.normal();
+      for (int j = 0; j < ncp; ++j) {
+        for (int a = 0; a < 3; ++a) {
+          coef[j * 3 + a] = w[j] * nrm[a];
+        }
+      }
+      const double b = nrm.dot(origin) + c.plane.offset() + config_.preferred_distance;
+      block.noalias() += (2.0 * alpha) * coef * coef.transpose();
+      linear += (2.0 * alpha * b) * coef;
+    }
+    std::vector<int> first(static_cast<std::size_t>(m));
+    for (int k = 0; k < m; ++k) {
+      first[static_cast<std::size_t>(k)] = k;
+      builder.addLinear(k, linear[k]);
+    }
+    block = 0.5 * (block + block.transpose());
+    builder.addHessianBlock(first, block);
+  }
+
+  // Collision avoidance (line 14): n.P_ij + a <= -tightening for every control point.
+  for (std::size_t i = 0; i < pieces; ++i) {
+    for (const PieceConstraint& c : planes_[i]) {
+      const Vector3& nrm = c.plane.normal();
+      const double rhs = -(c.plane.offset() + nrm.dot(origin)) - c.tightening;
+      for (int j = 0; j < ncp; ++j) {
+        row_index_.clear();
+        row_coeff_.clear();
+        for (int a = 0; a < 3; ++a) {
+          if (nrm[a] != 0.0) {
+            row_index_.push_back(var(i, j, a));
+            row_coeff_.push_back(nrm[a]);
+          }
+        }
+        builder.addRow(row_index_, row_coeff_, -kInf, rhs);
+      }
+    }
+  }
+
+  // Continuity (line 15): f^(k)(0) = p^(k), f_i^(k)(T_i) = f_{i+1}^(k)(0), rows scaled to O(1).
+  for (int k = 0; k <= continuity_; ++k) {
+    const MatrixX d = splines::linear_maps::derivativeControlPoints(h, k, 1.0);
+    const Eigen::RowVectorXd first_row = d.row(0);
+    const Eigen::RowVectorXd last_row = d.row(d.rows() - 1);
+    const double scale = 1.0 / first_row.cwiseAbs().maxCoeff();
+    const double t1k = std::pow(durations[0], k);
+    for (int a = 0; a < 3; ++a) {
+      row_index_.clear();
+      row_coeff_.clear();
+      for (int j = 0; j <= k; ++j) {
+        row_index_.push_back(var(0, j, a));
+        row_coeff_.push_back(first_row[j] * scale);
+      }
+      const double rhs = k == 0 ? 0.0 : state_[static_cast<std::size_t>(k)][a] * t1k * scale;
+      builder.addRow(row_index_, row_coeff_, rhs, rhs);
+    }
+    for (std::size_t i = 0; i + 1 < pieces; ++i) {
+      const double tm = std::min(durations[i], durations[i + 1]);
+      const double left = std::pow(tm / durations[i], k) * scale;
+      const double right = std::pow(tm / durations[i + 1], k) * scale;
+      for (int a = 0; a < 3; ++a) {
+        row_index_.clear();
+        row_coeff_.clear();
+        for (int j = h - k; j <= h; ++j) {
+          row_index_.push_back(var(i, j, a));
+          row_coeff_.push_back(last_row[j] * left);
+        }
+        for (int j = 0; j <= k; ++j) {
+          row_index_.push_back(var(i + 1, j, a));
+          row_coeff_.push_back(-first_row[j] * right);
+        }
+        builder.addRow(row_index_, row_coeff_, 0.0, 0.0);
+      }
+    }
+  }
+
+  // Optional rest at the end of the last piece: derivatives 1..c of its end are zero.
+  if (end_at_rest_) {
+    for (int k = 1; k <= continuity_; ++k) {
+      const MatrixX d = splines::linear_maps::derivativeControlPoints(h, k, 1.0);
+      const Eigen::RowVectorXd last_row = d.row(d.rows() - 1);
+      const double scale = 1.0 / last_row.cwiseAbs().maxCoeff();
+      for (int a = 0; a < 3; ++a) {
+        row_index_.clear();
+        row_coeff_.clear();
+        for (int j = h - k; j <= h; ++j) {
+          row_index_.push_back(var(pieces - 1, j, a));
+          row_coeff_.push_back(last_row[j] * scale);
+        }
+        builder.addRow(row_index_, row_coeff_, 0.0, 0.0);
+      }
+    }
+  }
+
+  const qp::Problem problem = builder.build();
+  result.variables = problem.numVariables();
+  result.rows = problem.numConstraints();
+  const qp::Result solved = solver_->solve(problem, stop);
+  result.solver_status = solved.status;
+  result.iterations = solved.iterations;
+  result.solve_seconds = solved.solve_time_s;
+  if (solved.status != qp::Status::kOptimal) {
+    result.status = solved.status == qp::Status::kTimeLimit ? OptimizationStatus::kStopped
+                                                            : OptimizationStatus::kSolverFailed;
+    result.message = std::string("QP ") + qp::toString(solved.status) + ": " + solved.message;
+    return result;
+  }
+
+  std::vector<Points> control(pieces, Points(static_cast<std::size_t>(ncp)));
+  for (std::size_t i = 0; i < pieces; ++i) {
+    for (int j = 0; j < ncp; ++j) {
+      control[i][static_cast<std::size_t>(j)] =
+          origin + Vector3(solved.solution[var(i, j, 0)], solved.solution[var(i, j, 1)], solved.solution[var(i, j, 2)]);
+    }
+  }
+  restoreContinuity(durations, control);
+
+  double worst = 0.0;
+  const Vector3 tol_box = Vector3::Constant(config_.constraint_tightening);
+  for (std::size_t i = 0; i < pieces; ++i) {
+    for (const Vector3& point : control[i]) {
+      for (const PieceConstraint& c : planes_[i]) {
+        worst = std::max(worst, c.plane.signedDistance(point));
+      }
+      worst = std::max({worst, (bounds_.min() - tol_box - point).maxCoeff(), (point - bounds_.max() - tol_box).maxCoeff()});
+    }
+  }
+  result.max_violation = worst;
+  if (!(worst <= config_.qp.feasibility_tolerance)) {
+    result.status = OptimizationStatus::kVerificationFailed;
+    result.message = "solution violates a buffered constraint by " + std::to_string(worst) + " m";
+    return result;
+  }
+  std::vector<splines::Bezier> beziers;
+  beziers.reserve(pieces);
+  for (std::size_t i = 0; i < pieces; ++i) {
+    beziers.emplace_back(std::move(control[i]), durations[i]);
+  }
+  result.trajectory = splines::PiecewiseBezier(std::move(beziers));
+  result.status = OptimizationStatus::kSolved;
+  return result;
+}
+
+void TrajectoryOptimizer::restoreContinuity(const std::vector<double>& durations, std::vector<Points>& pieces) const {
+  const int h = config_.bezier_degree;
+  const int c = continuity_;
+  // Start group of piece 1 from the current state: Delta^k P_0 = p^(k) T^k / (h!/(h-k)!).
+  Points& first = pieces.front();
+  first[0] = state_[0];
+  for (int k = 1; k <= c; ++k) {
+    Vector3 diff = state_[static_cast<std::size_t>(k)] * std::pow(durations[0], k) / fallingFactorial(h, k);
+    for (int m = 0; m < k; ++m) {
+      diff -= (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * first[static_cast<std::size_t>(m)];
+    }
+    first[static_cast<std::size_t>(k)] = diff;
+  }
+  // Each boundary: the shorter piece takes the other's derivatives (the smaller correction).
+  for (std::size_t i = 0; i + 1 < pieces.size(); ++i) {
+    Points& left = pieces[i];
+    Points& right = pieces[i + 1];
+    const double ratio = durations[i] / durations[i + 1];
+    const auto hs = static_cast<std::size_t>(h);
+    if (durations[i] <= durations[i + 1]) {
+      left[hs] = right[0];
+      for (int k = 1; k <= c; ++k) {
+        // Forward difference of the right piece's start, scaled to the left piece's duration.
+        Vector3 forward = Vector3::Zero();
+        for (int m = 0; m <= k; ++m) {
+          forward += (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * right[static_cast<std::size_t>(m)];
+        }
+        Vector3 backward = forward * std::pow(ratio, k);
+        for (int m = 0; m < k; ++m) {
+          backward -= ((m % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
+        }
+        left[hs - static_cast<std::size_t>(k)] = ((k % 2 == 0) ? 1.0 : -1.0) * backward;
+      }
+    } else {
+      right[0] = left[hs];
+      for (int k = 1; k <= c; ++k) {
+        Vector3 backward = Vector3::Zero();
+        for (int m = 0; m <= k; ++m) {
+          backward += ((m % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
+        }
+        Vector3 forward = backward / std::pow(ratio, k);
+        for (int m = 0; m < k; ++m) {
+          forward -= (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * right[static_cast<std::size_t>(m)];
+        }
+        right[static_cast<std::size_t>(k)] = forward;
+      }
+    }
+  }
+  if (end_at_rest_) {
+    Points& last = pieces.back();
+    for (int k = 1; k <= c; ++k) {
+      last[static_cast<std::size_t>(h - k)] = last[static_cast<std::size_t>(h)];
+    }
+  }
+}
+
+}  // namespace mrnav::planning::rlss

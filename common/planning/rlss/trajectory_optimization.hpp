@@ -1,0 +1,133 @@
+#pragma once
+/// Trajectory optimisation of RLSS (Sec. 4.5.3, Alg. 3): a QP over the control points of an
+/// L-piece Bezier spline with workspace, buffered-SVM robot-robot (first piece) and
+/// robot-obstacle (per piece) constraints, continuity constraints, and energy, endpoint deviation
+/// and preferred distance costs.
+
+#include "core/stop_condition.hpp"
+#include "core/types.hpp"
+#include "geometry/aligned_box.hpp"
+#include "geometry/hyperplane.hpp"
+#include "map/obstacle_map.hpp"
+#include "planning/planner.hpp"
+#include "planning/rlss/discrete_search.hpp"
+#include "planning/rlss/rlss_config.hpp"
+#include "qp/qp.hpp"
+#include "splines/piecewise_bezier.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mrnav::planning::rlss {
+
+/// Inputs of Alg. 3 that do not depend on the piece durations. References must outlive the
+/// optimiser's use of them (until the next setConstraints()).
+struct OptimizationInput {
+  const DiscretePath* path{nullptr};                  ///< e0..eL and T1..TL (Alg. 2)
+  const std::vector<SensedRobot>* robots{nullptr};    ///< S (may be null)
+  const map::ObstacleMap* obstacles{nullptr};         ///< O (may be null)
+  /// Current state: state[k] is the k-th derivative, k = 0..c (state[0] = p = e0).
+  std::vector<Vector3> state;
+  geometry::AlignedBox shape;      ///< R0
+  geometry::AlignedBox workspace;  ///< W
+  /// Constrain derivatives 1..c at the end of the last piece to zero (stop_at_desired_end).
+  bool end_at_rest{false};
+};
+
+/// One buffered constraint n.x + a <= -tightening on every control point of a piece.
+struct PieceConstraint {
+  geometry::Hyperplane plane;  ///< buffered SVM (BSVM), positions on the negative side are safe
+  double tightening{0.0};      ///< [m], >= 0
+  bool robot{false};           ///< robot-robot (true) or robot-obstacle (false)
+};
+
+enum class ConstraintStatus {
+  kReady,         ///< constraints generated
+  kOverlap,       ///< R(p) overlaps a robot, or a sweep overlaps an obstacle (see message)
+  kInvalidInput,  ///< path or state inconsistent with the task
+};
+[[nodiscard]] const char* toString(ConstraintStatus s);
+
+/// Outcome of constraint generation (Alg. 3 lines 2-13).
+struct ConstraintReport {
+  ConstraintStatus status{ConstraintStatus::kInvalidInput};
+  int robot_planes{0};     ///< robots within r~ (piece 1)
+  int obstacle_planes{0};  ///< obstacle planes over all pieces
+  int candidate_boxes{0};  ///< map boxes returned by the broadphase
+  int merged_boxes{0};     ///< boxes after merging, i.e. SVMs computed
+  std::string message;
+  [[nodiscard]] bool ok() const { return status == ConstraintStatus::kReady; }
+};
+
+enum class OptimizationStatus {
+  kSolved,              ///< solver optimal and every constraint verified on the control points
+  kSolverFailed,        ///< the QP solver returned a non-optimal status
+  kVerificationFailed,  ///< the solution violates a constraint beyond the feasibility tolerance
+  kStopped,             ///< the stop condition fired before or during the solve
+  kNoConstraints,       ///< solve() called without a successful setConstraints()
+};
+[[nodiscard]] const char* toString(OptimizationStatus s);
+
+/// Outcome of one QP solve (Alg. 3 lines 14-21).
+struct OptimizationResult {
+  OptimizationStatus status{OptimizationStatus::kNoConstraints};
+  qp::Status solver_status{qp::Status::kNumericalFailure};
+  splines::PiecewiseBezier trajectory;  ///< world frame, local time from 0
+  int variables{0};
+  int rows{0};
+  int iterations{0};
+  double solve_seconds{0.0};
+  /// Largest violation of a buffered plane or workspace bound over all control points [m].
+  double max_violation{0.0};
+  std::string message;
+  [[nodiscard]] bool ok() const { return status == OptimizationStatus::kSolved; }
+};
+
+/// Alg. 3 as a reusable object: setConstraints() computes the separating hyperplanes once, and
+/// solve() builds and solves the QP for given durations, so that temporal rescaling re-solves
+/// with cached hyperplanes (they do not depend on durations). Identity type.
+class TrajectoryOptimizer {
+ public:
+  /// Uses bezier_degree, o~, r~, lambda, theta, p~, alpha, delta-t, tightening and the QP
+  /// settings of `config`; `continuity` is the task's c. Throws std::invalid_argument when
+  /// bezier_degree < 2 * continuity + 1.
+  TrajectoryOptimizer(const RlssConfig& config, int continuity);
+  ~TrajectoryOptimizer();
+  TrajectoryOptimizer(const TrajectoryOptimizer&) = delete;
+  TrajectoryOptimizer& operator=(const TrajectoryOptimizer&) = delete;
+
+  /// Alg. 3 lines 2-13: buffered workspace, BSVMs against robots within r~ of R(p) for piece 1,
+  /// BSVMs between each sweep zeta_i and each obstacle within o~ for piece i.
+  [[nodiscard]] ConstraintReport setConstraints(const OptimizationInput& input);
+  /// Alg. 3 lines 14-21 for `durations` (one per piece, > 0): continuity, energy, deviation and
+  /// preferred distance costs, solve, and exact continuity restoration (docs/rlss.md).
+  [[nodiscard]] OptimizationResult solve(const std::vector<double>& durations,
+                                         const core::StopCondition& stop = core::StopCondition());
+
+  /// Buffered constraints per piece of the last setConstraints().
+  [[nodiscard]] const std::vector<std::vector<PieceConstraint>>& constraints() const { return planes_; }
+  /// Control-point position bounds from the buffered workspace (world frame).
+  [[nodiscard]] const geometry::AlignedBox& positionBounds() const { return bounds_; }
+  [[nodiscard]] std::size_t pieces() const { return planes_.size(); }
+
+ private:
+  void restoreContinuity(const std::vector<double>& durations, std::vector<Points>& pieces) const;
+
+  RlssConfig config_;
+  int continuity_;
+  std::unique_ptr<qp::Solver> solver_;
+  bool ready_{false};
+  bool end_at_rest_{false};
+  Points endpoints_;
+  std::vector<Vector3> state_;
+  geometry::AlignedBox bounds_;
+  std::vector<std::vector<PieceConstraint>> planes_;
+  // Scratch reused between calls.
+  std::vector<geometry::AlignedBox> boxes_;
+  std::vector<map::ObstacleBox> query_;
+  std::vector<int> row_index_;
+  std::vector<double> row_coeff_;
+};
+
+}  // namespace mrnav::planning::rlss

@@ -1,0 +1,340 @@
+#pragma once
+/// Scenario files: one YAML document describing a multi-robot navigation experiment (maps,
+/// robots, desired trajectories, planner, metrics, simulation), loaded strictly through
+/// core/config.hpp. Every key is documented in docs/scenarios.md.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "core/types.hpp"
+#include "map/generators.hpp"
+
+namespace mrnav::scenario {
+
+/// Where a map's obstacles come from.
+enum class MapKind {
+  kEmpty,    ///< no obstacles
+  kForest,   ///< map::generateForest with `forest` and the run's seed
+  kMaze,     ///< map::generateMaze with `maze` and the run's seed
+  kOctomap,  ///< an OctoMap file (.bt or .ot)
+  kBoxes,    ///< the explicit list `boxes`
+  kSame,     ///< prior map only: the real obstacle map
+};
+[[nodiscard]] const char* toString(MapKind kind);
+[[nodiscard]] bool parseEnum(const std::string& text, MapKind& kind);
+
+/// How robot start and goal positions are given.
+enum class FormationKind {
+  kCircle,  ///< `robots.circle`: evenly spaced on a horizontal circle, goals antipodal
+  kList,    ///< `robots.list`: explicit start and goal per robot
+};
+[[nodiscard]] const char* toString(FormationKind kind);
+[[nodiscard]] bool parseEnum(const std::string& text, FormationKind& kind);
+
+/// How the desired trajectory d(t) of each robot is computed (Sec. 4.6.3.3).
+enum class DesiredKind {
+  kStraight,      ///< the segment start -> goal
+  kShortestPath,  ///< single-agent shortest path on the prior map (26-connected grid A*)
+};
+[[nodiscard]] const char* toString(DesiredKind kind);
+[[nodiscard]] bool parseEnum(const std::string& text, DesiredKind& kind);
+
+/// The medium-horizon planner every robot runs.
+enum class PlannerKind {
+  kRlss,  ///< RLSS (Ch. 4), parameters `planner.rlss`
+  kEbvc,  ///< extended buffered Voronoi cell MPC (Sec. 4.6.3.1), parameters `planner.ebvc`
+};
+[[nodiscard]] const char* toString(PlannerKind kind);
+[[nodiscard]] bool parseEnum(const std::string& text, PlannerKind& kind);
+/// Every planner kind, in declaration order.
+[[nodiscard]] std::vector<PlannerKind> allPlannerKinds();
+
+/// Axis-aligned box given by its corners [m, world frame].
+struct BoxSpec {
+  Vector3 min{Vector3::Zero()};  ///< minimum corner [m]
+  Vector3 max{Vector3::Zero()};  ///< maximum corner [m], >= min per axis
+
+  template <class V>
+  void visitFields(V& v) {
+    v("min", min, "minimum corner [m]");
+    v("max", max, "maximum corner [m], >= min per axis");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// One obstacle map: the real one (`obstacles`) or the prior one (`prior_map`).
+struct MapSource {
+  MapKind kind{MapKind::kEmpty};  ///< empty | forest | maze | octomap | boxes | same (prior only)
+  /// Octree leaf size [m] > 0 for `empty` and `boxes` maps (generators carry their own).
+  double resolution{0.5};
+  /// Generated maps use the run seed plus this offset, so a prior map can differ from the real one.
+  int seed_offset{0};
+  /// Generator parameters for kind `forest`; workspace_min/max default to the scenario's
+  /// `workspace` unless given explicitly.
+  map::ForestConfig forest;
+  /// Generator parameters for kind `maze`; workspace_min/max as for `forest`.
+  map::MazeConfig maze;
+  std::string file;            ///< kind `octomap`: .bt/.ot path, relative to the scenario file
+  std::vector<BoxSpec> boxes;  ///< kind `boxes`: every obstacle box
+  /// Occupancy probability written for explicit boxes, in (0.5, 1].
+  double box_probability{1.0};
+  /// Generated maps keep balls of this radius [m] >= 0 around every robot start and goal free
+  /// (added to the generator's own keep_out list); 0 = none.
+  double robot_clearance{0.0};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("kind", kind, "empty | forest | maze | octomap | boxes | same (prior_map only)");
+    v("resolution", resolution, "octree leaf size for empty/boxes maps [m], > 0");
+    v("seed_offset", seed_offset, "added to the run seed for generated maps");
+    v("forest", forest, "forest generator parameters (kind forest)");
+    v("maze", maze, "maze generator parameters (kind maze)");
+    v("file", file, "OctoMap .bt/.ot file relative to the scenario file (kind octomap)");
+    v("boxes", boxes, "obstacle boxes (kind boxes)");
+    v("box_probability", box_probability, "occupancy probability of explicit boxes, (0.5, 1]");
+    v("robot_clearance", robot_clearance,
+      "keep-out radius around robot starts and goals [m], >= 0");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// Horizontal circle formation: robot i at angle phase + 2 pi i / count, goal antipodal.
+struct CircleFormation {
+  int count{32};                            ///< number of robots, >= 1
+  double radius{20.0};                      ///< circle radius [m], > 0
+  double height{2.5};                       ///< z of the circle [m]
+  std::vector<double> center_xy{0.0, 0.0};  ///< circle centre (x, y) [m]
+  double phase_deg{0.0};                    ///< angle of robot 0 from the +x axis [deg]
+
+  template <class V>
+  void visitFields(V& v) {
+    v("count", count, "number of robots, >= 1");
+    v("radius", radius, "circle radius [m], > 0");
+    v("height", height, "z of the circle [m]");
+    v("center_xy", center_xy, "circle centre [x, y] [m]");
+    v("phase_deg", phase_deg, "angle of robot 0 from +x [deg]");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// Explicit start and goal of one robot.
+struct RobotEndpoints {
+  Vector3 start{Vector3::Zero()};  ///< start position [m]
+  Vector3 goal{Vector3::Zero()};   ///< goal position [m]
+
+  template <class V>
+  void visitFields(V& v) {
+    v("start", start, "start position [m]");
+    v("goal", goal, "goal position [m]");
+  }
+};
+
+/// Axis-aligned box collision shape R0, centred at the robot position plus `offset`.
+struct ShapeSpec {
+  Vector3 size{Vector3::Constant(0.2)};  ///< edge lengths [m], > 0 (Sec. 4.6: 0.2 m cube)
+  Vector3 offset{Vector3::Zero()};       ///< centre relative to the robot position [m]
+
+  template <class V>
+  void visitFields(V& v) {
+    v("size", size, "box edge lengths [m], > 0");
+    v("offset", offset, "box centre relative to the robot position [m]");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// The team: placement, shapes, dynamic limits and continuity (shared by every robot).
+struct RobotsConfig {
+  FormationKind formation{FormationKind::kCircle};  ///< circle | list
+  CircleFormation circle;                           ///< formation `circle`
+  std::vector<RobotEndpoints> list;                 ///< formation `list`
+  ShapeSpec shape;                                  ///< true collision shape of every robot
+  /// gamma_k for k = 1..K [m/s^k]: max speed, max acceleration, ... (Sec. 4.6: 3.67, 4.88).
+  std::vector<double> max_derivative{3.67, 4.88};
+  /// Continuity degree c >= 0 of planned trajectories (1 = velocity, 2 = acceleration).
+  int continuity{1};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("formation", formation, "circle | list");
+    v("circle", circle, "circle formation (formation circle)");
+    v("list", list, "explicit starts and goals (formation list)");
+    v("shape", shape, "collision shape of every robot");
+    v("max_derivative", max_derivative, "dynamic limits gamma_1..gamma_K [m/s^k], each > 0");
+    v("continuity", continuity, "continuity degree c >= 0 (1 velocity, 2 acceleration)");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// Desired trajectories (the long-horizon input of every planner, Sec. 4.6.3.3).
+struct DesiredConfig {
+  DesiredKind kind{DesiredKind::kStraight};  ///< straight | shortest_path
+  /// Nominal speed [m/s] >= 0: every piece lasts its length / speed; 0 = robots.max_derivative[0].
+  double speed{0.0};
+  /// Grid step of the shortest-path search [m] > 0 (RLSS discrete search step sigma, Sec. 4.6.3).
+  double grid_step{0.77};
+  /// Margin added to the robot shape during the shortest-path search [m] >= 0.
+  double clearance{0.0};
+  /// Greedily replace grid-path detours by collision-free straight shortcuts.
+  bool shortcut{false};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("kind", kind, "straight | shortest_path");
+    v("speed", speed, "nominal speed [m/s] >= 0, duration = length / speed; 0 = max speed");
+    v("grid_step", grid_step, "shortest-path grid step [m], > 0");
+    v("clearance", clearance, "shape margin during the shortest-path search [m], >= 0");
+    v("shortcut", shortcut, "shortcut grid paths with collision-free straight segments");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// Raw YAML of one planner's parameter section; loaded strictly into the planner's own config
+/// struct by the lab's planner factory (lab/planner_factory.hpp), so this library does not
+/// depend on planner implementations. Its field list is empty on purpose.
+struct PlannerParams {
+  YAML::Node node;  ///< the section as written (null when absent)
+
+  template <class V>
+  void visitFields(V& /*v*/) {}
+};
+
+/// Planner choice and the per-planner parameter sections.
+struct PlannerChoice {
+  PlannerKind name{PlannerKind::kRlss};  ///< rlss | ebvc
+  PlannerParams rlss;                    ///< RlssConfig fields (planning/rlss/rlss_planner.hpp)
+  PlannerParams ebvc;                    ///< EbvcConfig fields (planning/bvc/ebvc_planner.hpp)
+
+  template <class V>
+  void visitFields(V& v) {
+    v("name", name, "rlss | ebvc");
+    v("rlss", rlss, "RLSS parameters (RlssConfig)");
+    v("ebvc", ebvc, "eBVC parameters (EbvcConfig)");
+  }
+  /// The section of `kind`.
+  [[nodiscard]] const YAML::Node& params(PlannerKind kind) const;
+  [[nodiscard]] YAML::Node& params(PlannerKind kind);
+};
+
+/// Metric thresholds (Sec. 4.6 and Sec. 6.4.1.3).
+struct MetricsConfig {
+  /// A robot closer than this to its goal has reached it [m] > 0 (Sec. 4.6: 0.25 m).
+  double goal_reach_distance{0.25};
+  /// Stall window [s] > 0: a robot not at its goal that moved at most `deadlock_distance` during
+  /// the last `deadlock_window` is deadlocked in the sense of Sec. 4.6 (1 s).
+  double deadlock_window{1.0};
+  /// Stall distance [m] >= 0 (Sec. 4.6: 1 cm).
+  double deadlock_distance{0.01};
+  /// End a run as soon as every robot is at its goal or stalled (Sec. 4.6); otherwise only when
+  /// every robot is at its goal or the duration elapses.
+  bool stop_when_settled{true};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("goal_reach_distance", goal_reach_distance, "goal reached within this distance [m], > 0");
+    v("deadlock_window", deadlock_window, "stall window [s], > 0");
+    v("deadlock_distance", deadlock_distance, "max motion in the stall window [m], >= 0");
+    v("stop_when_settled", stop_when_settled, "end the run when every robot is at goal or stalled");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// Numerical settings of the synchronized simulation.
+struct SimulationConfig {
+  /// Collision checks sample every robot at least this densely along its path [m] > 0.
+  double collision_sample_distance{0.02};
+  /// Upper bound on collision samples per replanning period, >= 1 (guards against runaway speeds).
+  int max_samples_per_period{2000};
+  /// Period of the recorded executed trajectories [s] >= 0; 0 = the replanning period.
+  double output_period{0.0};
+  /// Wall-time budget of one plan() call [s] >= 0; 0 = unlimited (keeps runs deterministic).
+  double planning_time_limit{0.0};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("collision_sample_distance", collision_sample_distance,
+      "max motion of any robot between collision samples [m], > 0");
+    v("max_samples_per_period", max_samples_per_period,
+      "cap on collision samples per period, >= 1");
+    v("output_period", output_period,
+      "executed-trajectory output period [s], >= 0 (0 = replanning period)");
+    v("planning_time_limit", planning_time_limit,
+      "wall-time budget per plan() [s], >= 0 (0 = none)");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// A complete scenario. `base_dir` (not a YAML key) is the directory relative file names resolve
+/// against.
+struct Scenario {
+  std::string name{"scenario"};   ///< label printed in tables and written to summary.json
+  std::string description;        ///< free text
+  std::uint64_t seed{0};          ///< base seed: run r uses seed + r for everything random
+  double duration{60.0};          ///< simulated time limit of a run [s], > 0
+  double replanning_period{0.1};  ///< delta t [s], > 0 (Sec. 4.6: 0.1 s)
+  BoxSpec workspace{Vector3(-25, -25, 0), Vector3(25, 25, 5)};  ///< W (Sec. 4.6)
+  MapSource obstacles;                                          ///< the real static obstacles
+  MapSource prior_map;          ///< map the desired trajectories are planned on
+  RobotsConfig robots;          ///< team
+  DesiredConfig desired;        ///< desired trajectories
+  PlannerChoice planner;        ///< planner and its parameters
+  MetricsConfig metrics;        ///< metric thresholds
+  SimulationConfig simulation;  ///< simulator numerics
+
+  std::string base_dir{"."};
+  /// Top-level sections owned by other tools (see loadScenario), kept verbatim by key.
+  std::map<std::string, YAML::Node> extensions;
+
+  Scenario() { prior_map.kind = MapKind::kSame; }
+
+  template <class V>
+  void visitFields(V& v) {
+    v("name", name, "label for tables and summary.json");
+    v("description", description, "free text");
+    v("seed", seed, "base seed; run r uses seed + r");
+    v("duration", duration, "simulated time limit of a run [s], > 0");
+    v("replanning_period", replanning_period, "replanning period delta t [s], > 0");
+    v("workspace", workspace, "workspace box W [m]");
+    v("obstacles", obstacles, "real static obstacles");
+    v("prior_map", prior_map, "map for the desired trajectories");
+    v("robots", robots, "team");
+    v("desired", desired, "desired trajectories");
+    v("planner", planner, "planner choice and parameters");
+    v("metrics", metrics, "metric thresholds");
+    v("simulation", simulation, "simulation numerics");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+
+  /// The start and goal of every robot, in robot id order.
+  [[nodiscard]] std::vector<RobotEndpoints> endpoints() const;
+  /// Robot shape R0 at the origin.
+  [[nodiscard]] geometry::AlignedBox shapeAtOrigin() const;
+  /// Number of robots.
+  [[nodiscard]] std::size_t robotCount() const;
+  /// Nominal speed of the desired trajectories [m/s].
+  [[nodiscard]] double desiredSpeed() const;
+};
+
+/// Loads a scenario from YAML strictly; relative files resolve against `base_dir`. Throws
+/// core::ConfigError listing every violation (unknown keys, wrong types, invalid values) with
+/// its dotted key. Planner sections are checked to be maps here and loaded by the lab. The
+/// top-level keys in `extension_sections` belong to the caller (e.g. a deployment tool): they
+/// are not checked and are kept verbatim in Scenario::extensions.
+[[nodiscard]] Scenario loadScenario(const YAML::Node& node, const std::string& base_dir = ".",
+                                    const std::vector<std::string>& extension_sections = {});
+/// Loads a scenario file; relative files resolve against the file's directory. Violations are
+/// prefixed with the file name.
+[[nodiscard]] Scenario loadScenarioFile(const std::string& file,
+                                        const std::vector<std::string>& extension_sections = {});
+/// The effective scenario as YAML (planner sections as written).
+[[nodiscard]] YAML::Node scenarioToYaml(const Scenario& scenario);
+/// scenarioToYaml() as text.
+[[nodiscard]] std::string describeScenario(const Scenario& scenario);
+/// `file` resolved against `base_dir` unless it is absolute.
+[[nodiscard]] std::string resolvePath(const std::string& base_dir, const std::string& file);
+
+}  // namespace mrnav::scenario

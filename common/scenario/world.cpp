@@ -1,0 +1,96 @@
+#include "scenario/world.hpp"
+
+#include <stdexcept>
+
+#include "map/generators.hpp"
+#include "scenario/desired.hpp"
+
+namespace mrnav::scenario {
+
+namespace {
+
+template <class GeneratorConfig>
+GeneratorConfig withKeepOut(GeneratorConfig config, const Points& keep_free, double radius) {
+  if (radius > 0.0) {
+    for (const Vector3& p : keep_free) {
+      config.keep_out.push_back(map::KeepOutRegion{p, radius});
+    }
+  }
+  return config;
+}
+
+}  // namespace
+
+map::ObstacleMap buildMap(const MapSource& source, std::uint64_t seed, const std::string& base_dir,
+                          const Points& keep_free) {
+  const std::uint64_t map_seed =
+      seed + static_cast<std::uint64_t>(static_cast<std::int64_t>(source.seed_offset));
+  switch (source.kind) {
+    case MapKind::kEmpty:
+      return map::ObstacleMap(source.resolution);
+    case MapKind::kForest:
+      return map::generateForest(withKeepOut(source.forest, keep_free, source.robot_clearance),
+                                 map_seed);
+    case MapKind::kMaze:
+      return map::generateMaze(withKeepOut(source.maze, keep_free, source.robot_clearance),
+                               map_seed);
+    case MapKind::kOctomap:
+      return map::ObstacleMap::load(resolvePath(base_dir, source.file));
+    case MapKind::kBoxes: {
+      map::ObstacleMap result(source.resolution);
+      std::vector<map::ObstacleBox> boxes;
+      boxes.reserve(source.boxes.size());
+      for (const BoxSpec& b : source.boxes) {
+        boxes.push_back(
+            map::ObstacleBox{geometry::AlignedBox(b.min, b.max), source.box_probability});
+      }
+      result.addBoxes(boxes);
+      return result;
+    }
+    case MapKind::kSame:
+      break;
+  }
+  throw std::invalid_argument("buildMap: map kind 'same' has no obstacles of its own");
+}
+
+World buildWorld(const Scenario& scenario, std::uint64_t seed) {
+  const std::vector<RobotEndpoints> ends = scenario.endpoints();
+  Points keep_free;
+  for (const RobotEndpoints& e : ends) {
+    keep_free.push_back(e.start);
+    keep_free.push_back(e.goal);
+  }
+  World world;
+  world.seed = seed;
+  world.obstacles = std::make_shared<const map::ObstacleMap>(
+      buildMap(scenario.obstacles, seed, scenario.base_dir, keep_free));
+  world.prior_is_obstacles = scenario.prior_map.kind == MapKind::kSame;
+  world.prior = world.prior_is_obstacles
+                    ? world.obstacles
+                    : std::make_shared<const map::ObstacleMap>(
+                          buildMap(scenario.prior_map, seed, scenario.base_dir, keep_free));
+
+  const geometry::AlignedBox workspace(scenario.workspace.min, scenario.workspace.max);
+  const geometry::AlignedBox shape = scenario.shapeAtOrigin();
+  const double speed = scenario.desiredSpeed();
+  world.robots.reserve(ends.size());
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    const DesiredPath desired = desiredPath(*world.prior, ends[i].start, ends[i].goal, shape,
+                                            workspace, scenario.desired, speed);
+    RobotSetup robot;
+    robot.task.id = RobotId{static_cast<std::uint32_t>(i)};
+    robot.task.shape = shape;
+    robot.task.workspace = workspace;
+    robot.task.desired = desired.trajectory;
+    robot.task.continuity = scenario.robots.continuity;
+    robot.task.max_derivative = scenario.robots.max_derivative;
+    robot.start = ends[i].start;
+    robot.goal = ends[i].goal;
+    robot.desired_waypoints = desired.waypoints;
+    robot.desired_fallback = desired.fallback;
+    world.robots.push_back(std::move(robot));
+  }
+  return world;
+}
+
+}  // namespace mrnav::scenario

@@ -1,0 +1,44 @@
+#pragma once
+/// One run's instance of a scenario: the maps, robots and desired trajectories drawn from the
+/// scenario with the run's seed.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "map/obstacle_map.hpp"
+#include "planning/planner.hpp"
+#include "scenario/scenario.hpp"
+
+namespace mrnav::scenario {
+
+/// One robot of a run: its planner task (shape, workspace, desired trajectory, continuity,
+/// limits) and its start and goal.
+struct RobotSetup {
+  planning::RobotTask task;        ///< what the robot's planner is built with
+  Vector3 start{Vector3::Zero()};  ///< start position [m]
+  Vector3 goal{Vector3::Zero()};   ///< goal position [m]
+  Points desired_waypoints;        ///< the path the desired trajectory was timed from
+  bool desired_fallback{false};    ///< see DesiredPath::fallback
+};
+
+/// Everything a run needs; maps are shared and immutable.
+struct World {
+  std::uint64_t seed{0};
+  std::shared_ptr<const map::ObstacleMap> obstacles;  ///< real static obstacles
+  std::shared_ptr<const map::ObstacleMap> prior;      ///< map the desired trajectories used
+  bool prior_is_obstacles{true};                      ///< prior_map.kind was `same`
+  std::vector<RobotSetup> robots;                     ///< in robot id order
+};
+
+/// Builds one map from its source: generated maps use `seed + source.seed_offset` and keep
+/// balls of `source.robot_clearance` around every point of `keep_free` clear; files resolve
+/// against `base_dir`. Throws std::invalid_argument for kind `same`, std::runtime_error when a
+/// file cannot be read, and what the generators throw.
+[[nodiscard]] map::ObstacleMap buildMap(const MapSource& source, std::uint64_t seed,
+                                        const std::string& base_dir, const Points& keep_free = {});
+
+/// Draws the run with seed `seed`: real map, prior map, robots and desired trajectories.
+[[nodiscard]] World buildWorld(const Scenario& scenario, std::uint64_t seed);
+
+}  // namespace mrnav::scenario

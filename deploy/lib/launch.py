@@ -1,0 +1,485 @@
+#!/usr/bin/env python3
+"""MRNAV stack launcher behind deploy/launch.sh (docs/deploy.md).
+
+Starts the recorder, the world (deploy/world.sh) and one process set per robot
+(deploy/robot.sh), each in its own process group, supervises them, stops everything on the
+world's end, a died process, the --duration limit or SIGINT/SIGTERM, cleans Fast DDS shared
+memory, and writes into --out: logs/, pids/, status/, qos/ (profiles used), recording.jsonl,
+processes.json (exit code, CPU, RSS per process), summary.json (tools/report) and launch.json
+(the outcome). Exit code: 0 clean run, 1 a process failed or the run could not complete,
+2 bad arguments, 130 interrupted.
+"""
+
+import argparse
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+DEPLOY = REPO / "deploy"
+QOS_DIR = DEPLOY / "qos"
+NS = "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"
+LINKS = {
+    ("clean", "shm"): "mrnav_link_clean",
+    ("clean", "udp"): "mrnav_link_clean_udp",
+    ("lossy", "udp"): "mrnav_link_lossy",
+    ("lossy_fast", "udp"): "mrnav_link_lossy_fast",
+}
+STOP_TIMEOUT_S = 10.0
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+PAGE_KB = os.sysconf("SC_PAGE_SIZE") // 1024
+
+
+def log(msg):
+    print(f"launch: {msg}", file=sys.stderr, flush=True)
+
+
+class UsageError(Exception):
+    pass
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(prog="deploy/launch.sh", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("scenario", help="scenario YAML (with an optional stack: section)")
+    p.add_argument("--link", default="clean",
+                   help="clean | lossy | lossy_fast, or a participant profile name in deploy/qos")
+    p.add_argument("--transport", choices=["shm", "udp"], default="shm",
+                   help="shm: shared memory + UDP (clean link only); udp: UDPv4 only")
+    p.add_argument("--duration", type=float, default=0.0,
+                   help="wall-time limit of the run [s]; 0 = until the world ends it")
+    p.add_argument("--out", default="", help="output directory (default out/stack/<scenario>)")
+    p.add_argument("--domain", type=int, default=-1, help="DDS domain id (default: a free one)")
+    p.add_argument("--seed", type=int, default=None, help="run seed (default: the scenario's)")
+    p.add_argument("--bin", default=os.environ.get("MRNAV_BIN", str(REPO / "build" / "bin")),
+                   help="directory of the MRNAV executables")
+    p.add_argument("--log-level", default="info")
+    p.add_argument("--trace", action="store_true",
+                   help="write publication traces (latency figures in summary.json)")
+    p.add_argument("--no-record", action="store_true", help="run without the recorder")
+    p.add_argument("--world-netns", default="", help="network namespace of the world and recorder")
+    p.add_argument("--robot-netns", default="",
+                   help="comma-separated namespaces; robot i runs in entry i mod count")
+    p.add_argument("--peers", default="",
+                   help="comma-separated initial peer addresses replacing 127.0.0.1 in the profiles")
+    a = p.parse_args(argv)
+    if (a.link, a.transport) in LINKS:
+        a.profile = LINKS[(a.link, a.transport)]
+    elif a.link in ("lossy", "lossy_fast"):
+        raise UsageError(f"--link {a.link} impairs UDP only: use --transport udp")
+    else:
+        a.profile = a.link
+    if a.duration < 0:
+        raise UsageError("--duration must be >= 0")
+    return a
+
+
+def profile_file(profile):
+    for f in sorted(QOS_DIR.glob("*.xml")):
+        root = ET.parse(f).getroot()
+        for part in root.iter(f"{{{NS}}}participant"):
+            if part.get("profile_name") == profile:
+                return f
+    raise UsageError(f"no participant profile '{profile}' in deploy/qos")
+
+
+def write_profiles(profile, peers, qos_out):
+    """Copies the QoS classes and the participant profile's file into qos_out, replacing every
+    initial peer list by `peers` when given (multi-host runs)."""
+    qos_out.mkdir(parents=True, exist_ok=True)
+    files = [QOS_DIR / "qos_classes.xml", profile_file(profile)]
+    out = []
+    ET.register_namespace("", NS)
+    for f in files:
+        target = qos_out / f.name
+        if peers:
+            tree = ET.parse(f)
+            for lst in tree.getroot().iter(f"{{{NS}}}initialPeersList"):
+                for child in list(lst):
+                    lst.remove(child)
+                for addr in peers:
+                    loc = ET.SubElement(lst, f"{{{NS}}}locator")
+                    udp = ET.SubElement(loc, f"{{{NS}}}udpv4")
+                    ET.SubElement(udp, f"{{{NS}}}address").text = addr
+            tree.write(target, encoding="UTF-8", xml_declaration=True)
+        else:
+            target.write_bytes(f.read_bytes())
+        out.append(target)
+    return out
+
+
+def udp_ports_in_use():
+    ports = set()
+    for table in ("/proc/net/udp", "/proc/net/udp6"):
+        try:
+            with open(table) as fh:
+                next(fh)
+                for line in fh:
+                    ports.add(int(line.split()[1].split(":")[1], 16))
+        except OSError:
+            pass
+    return ports
+
+
+def free_domain():
+    used = udp_ports_in_use()
+    rng = random.Random(os.getpid() ^ int(time.time() * 1000))
+    for _ in range(200):
+        d = rng.randint(1, 200)
+        base = 7400 + 250 * d
+        if not any(base <= port < base + 250 for port in used):
+            return d
+    raise RuntimeError("no free DDS domain id found")
+
+
+def shm_files():
+    try:
+        return {n for n in os.listdir("/dev/shm") if "fastrtps" in n or "fastdds" in n}
+    except OSError:
+        return set()
+
+
+def open_files():
+    names = set()
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        fd_dir = f"/proc/{pid}/fd"
+        try:
+            for fd in os.listdir(fd_dir):
+                try:
+                    target = os.readlink(f"{fd_dir}/{fd}")
+                except OSError:
+                    continue
+                if target.startswith("/dev/shm/"):
+                    names.add(target[len("/dev/shm/"):])
+        except OSError:
+            continue
+        try:
+            with open(f"/proc/{pid}/maps") as fh:
+                for line in fh:
+                    i = line.find("/dev/shm/")
+                    if i >= 0:
+                        names.add(line[i + len("/dev/shm/"):].strip().replace(" (deleted)", ""))
+        except OSError:
+            continue
+    return names
+
+
+def sample_proc(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            fields = fh.read().rsplit(")", 1)[1].split()
+        cpu = (int(fields[11]) + int(fields[12])) / CLK_TCK
+        rss = hwm = 0
+        with open(f"/proc/{pid}/status") as fh:
+            for line in fh:
+                if line.startswith("VmRSS:"):
+                    rss = int(line.split()[1])
+                elif line.startswith("VmHWM:"):
+                    hwm = int(line.split()[1])
+        if hwm == 0:
+            return None  # a zombie: its memory figures are gone, keep the previous sample
+        return {"cpu_s": cpu, "rss_kb": rss, "rss_peak_kb": hwm}
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+class Unit:
+    """One process group started by the launcher (recorder, world, or a robot's process set)."""
+
+    def __init__(self, name, cmd, log_path, env, netns):
+        self.name = name
+        prefix = ["ip", "netns", "exec", netns] if netns else []
+        self.log = open(log_path, "wb")
+        self.proc = subprocess.Popen(prefix + cmd, stdout=self.log, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.DEVNULL, env=env, start_new_session=True)
+        self.started = time.monotonic()
+        self.rc = None
+        self.terminated = False
+
+    def poll(self):
+        if self.rc is None:
+            self.rc = self.proc.poll()
+        return self.rc
+
+    def signal(self, sig):
+        if sig == signal.SIGTERM:
+            if self.terminated:
+                return
+            self.terminated = True
+        if self.poll() is None:
+            try:
+                os.killpg(self.proc.pid, sig)
+            except ProcessLookupError:
+                pass
+
+    def stop(self, timeout):
+        """SIGTERM to the group, SIGKILL after `timeout`; True when it ended on SIGTERM."""
+        if self.poll() is not None:
+            return True
+        self.signal(signal.SIGTERM)
+        try:
+            self.rc = self.proc.wait(timeout=timeout)
+            clean = True
+        except subprocess.TimeoutExpired:
+            log(f"{self.name} ignored SIGTERM for {timeout} s: SIGKILL")
+            self.signal(signal.SIGKILL)
+            self.rc = self.proc.wait()
+            clean = False
+        # Anything left in the group (a child that outlived its parent script) goes too.
+        self.signal_group_leftovers()
+        return clean
+
+    def signal_group_leftovers(self):
+        try:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
+
+
+def main(argv):
+    try:
+        a = parse_args(argv)
+    except UsageError as e:
+        log(str(e))
+        return 2
+    scenario = Path(a.scenario).resolve()
+    if not scenario.is_file():
+        log(f"{a.scenario}: no such scenario")
+        return 2
+    bindir = Path(a.bin).resolve()
+    for exe in ("mrnav-world", "mrnav-medium-horizon-planner", "mrnav-record", "mrnav-report"):
+        if not (bindir / exe).is_file():
+            log(f"{bindir / exe} missing: build the stack targets first (docs/deploy.md)")
+            return 2
+    out = Path(a.out or REPO / "out" / "stack" / scenario.stem).resolve()
+    for sub in ("logs", "pids", "status", "traces"):
+        (out / sub).mkdir(parents=True, exist_ok=True)
+    for stale in list((out / "pids").iterdir()) + list((out / "status").iterdir()):
+        stale.unlink()
+    peers = [p for p in a.peers.split(",") if p]
+    try:
+        profiles = write_profiles(a.profile, peers, out / "qos")
+    except UsageError as e:
+        log(str(e))
+        return 2
+    domain = a.domain if a.domain >= 0 else free_domain()
+    robot_ns = [n for n in a.robot_netns.split(",") if n]
+
+    count = robot_count(bindir, scenario, profiles)
+    if count is None:
+        return 2
+
+    shm_before = shm_files()
+    interrupted = {"signal": 0}
+
+    def on_signal(signum, _frame):
+        interrupted["signal"] = signum
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+
+    env = dict(os.environ, MRNAV_BIN=str(bindir), MRNAV_RUN_DIR=str(out))
+    common = ["--profile", a.profile, "--domain", str(domain), "--log-level", a.log_level]
+    for f in profiles:
+        common += ["--profile-file", str(f)]
+    if a.seed is not None:
+        common += ["--seed", str(a.seed)]
+    log(f"scenario {scenario.name}: {count} robots, profile {a.profile}, domain {domain}, out {out}")
+
+    units = {}
+    samples = {}
+    failures = []
+    t0 = time.monotonic()
+    try:
+        if not a.no_record:
+            units["recorder"] = Unit("recorder", [str(bindir / "mrnav-record"), "--scenario", str(scenario),
+                                                  "--out", str(out / "recording.jsonl")] + common,
+                                     out / "logs" / "recorder.log", env, a.world_netns)
+            (out / "pids" / "recorder.recorder.pid").write_text(str(units["recorder"].proc.pid))
+        trace = (lambda name: ["--trace", str(out / "traces" / f"{name}.jsonl")]) if a.trace else (lambda name: [])
+        units["world"] = Unit("world", [str(DEPLOY / "world.sh"), str(scenario), "--expect-readers",
+                                        "0" if a.no_record else "1"] + common + trace("world"),
+                              out / "logs" / "world.log", env, a.world_netns)
+        for i in range(count):
+            ns = robot_ns[i % len(robot_ns)] if robot_ns else ""
+            units[f"robot_{i}"] = Unit(f"robot_{i}", [str(DEPLOY / "robot.sh"), str(scenario), str(i)] + common
+                                       + (["--trace-dir", str(out / "traces")] if a.trace else []),
+                                       out / "logs" / f"robot_{i}.log", env, ns)
+        end_reason = supervise(a, units, samples, failures, out, interrupted, t0)
+    finally:
+        clean = stop_all(units, samples, out)
+    for name, u in units.items():
+        if u.rc not in (0, None) and not any(f["unit"] == name for f in failures):
+            failures.append({"unit": name, "exit_code": u.rc, "reason": "non-zero exit code after stop"})
+    for name, ok in clean.items():
+        if not ok:
+            failures.append({"unit": name, "exit_code": units[name].rc, "reason": "did not stop on SIGTERM"})
+
+    shm = clean_shm(shm_before)
+    processes = process_table(units, samples, out)
+    (out / "processes.json").write_text(json.dumps(processes, indent=2) + "\n")
+    report_rc = None
+    if not a.no_record and (out / "recording.jsonl").is_file():
+        cmd = [str(bindir / "mrnav-report"), "--recording", str(out / "recording.jsonl"), "--scenario",
+               str(scenario), "--processes", str(out / "processes.json"), "--out", str(out / "summary.json")]
+        if a.seed is not None:
+            cmd += ["--seed", str(a.seed)]
+        for t in sorted((out / "traces").glob("*.jsonl")):
+            cmd += ["--trace", str(t)]
+        with open(out / "logs" / "report.log", "wb") as fh:
+            report_rc = subprocess.call(cmd, stdout=fh, stderr=subprocess.STDOUT)
+        if report_rc != 0:
+            failures.append({"unit": "report", "exit_code": report_rc, "reason": "mrnav-report failed"})
+
+    status = "ok"
+    code = 0
+    if interrupted["signal"]:
+        status, code = "interrupted", 130
+    elif failures or end_reason not in ("world_finished", "duration_limit"):
+        status, code = "failed", 1
+    outcome = {"status": status, "exit_code": code, "end_reason": end_reason, "failures": failures,
+               "scenario": str(scenario), "robots": count, "profile": a.profile, "link": a.link,
+               "transport": a.transport, "domain": domain, "peers": peers, "world_netns": a.world_netns,
+               "robot_netns": robot_ns, "wall_time_s": time.monotonic() - t0,
+               "exit_codes": {n: u.rc for n, u in units.items()}, "shm": shm, "report_exit_code": report_rc}
+    (out / "launch.json").write_text(json.dumps(outcome, indent=2) + "\n")
+    for f in failures:
+        log(f"FAILED: {f['unit']}: {f['reason']} (exit code {f['exit_code']})")
+    log(f"{status}: {end_reason}; results in {out}")
+    return code
+
+
+def robot_count(bindir, scenario, profiles):
+    """Validates the scenario with the world's own loader and returns its robot count."""
+    cmd = [str(bindir / "mrnav-world"), "--scenario", str(scenario), "--describe-config", "--log-level", "warn"]
+    for f in profiles:
+        cmd += ["--profile-file", str(f)]
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, check=False)
+    if proc.returncode != 0:
+        log(f"{scenario}: invalid configuration:\n{proc.stderr.strip()}")
+        return None
+    return int(json.loads(proc.stdout.strip().splitlines()[-1])["robots"])
+
+
+def supervise(a, units, samples, failures, out, interrupted, t0):
+    last_sample = 0.0
+    while True:
+        now = time.monotonic()
+        if now - last_sample >= 0.5:
+            sample_all(units, samples, out)
+            last_sample = now
+        if interrupted["signal"]:
+            log(f"signal {interrupted['signal']}: stopping")
+            return "interrupted"
+        world = units["world"].poll()
+        if world is not None:
+            if world == 0:
+                return "world_finished"
+            failures.append({"unit": "world", "exit_code": world, "reason": "world exited with an error"})
+            return "world_failed"
+        for name, u in units.items():
+            if name == "world" or u.poll() is None:
+                continue
+            died = died_processes(out, name)
+            failures.append({"unit": name, "exit_code": u.rc, "reason": "exited during the run",
+                             "processes": died})
+            log(f"{name} exited during the run (exit code {u.rc}; {died})")
+            return "process_died"
+        if a.duration > 0 and now - t0 >= a.duration:
+            log(f"--duration {a.duration} s reached")
+            return "duration_limit"
+        time.sleep(0.1)
+
+
+def died_processes(out, unit):
+    result = {}
+    for f in (out / "status").glob(f"{unit}.*.exit"):
+        result[f.name[len(unit) + 1:-len(".exit")]] = int(f.read_text().strip() or -1)
+    return result
+
+
+def sample_all(units, samples, out):
+    for f in (out / "pids").glob("*.pid"):
+        key = f.name[:-len(".pid")]
+        try:
+            pid = int(f.read_text().strip())
+        except ValueError:
+            continue
+        s = sample_proc(pid)
+        if s is not None:
+            s["pid"] = pid
+            samples[key] = s
+
+
+def stop_all(units, samples, out):
+    sample_all(units, samples, out)
+    clean = {}
+    # Robots and world first, all at once; the recorder last, so that it records their final
+    # lifecycle events.
+    order = [n for n in units if n.startswith("robot_")] + ["world"]
+    for name in order:
+        if name in units and units[name].poll() is None:
+            units[name].signal(signal.SIGTERM)
+    for name in order + ["recorder"]:
+        if name in units:
+            if name == "recorder":
+                time.sleep(0.5)
+            clean[name] = units[name].stop(STOP_TIMEOUT_S)
+    for u in units.values():
+        u.log.close()
+    return clean
+
+
+def clean_shm(before):
+    """Removes Fast DDS shared-memory files this run left behind: `fastdds shm clean` for zombie
+    segments, then any file created during the run that no live process maps or holds open."""
+    left = shm_files() - before
+    tool = subprocess.run(["fastdds", "shm", "clean"], stdout=subprocess.DEVNULL,
+                          stderr=subprocess.DEVNULL, check=False).returncode \
+        if left and shutil_which("fastdds") else None
+    in_use = open_files()
+    removed = []
+    for name in sorted(shm_files() - before):
+        if name in in_use:
+            continue
+        try:
+            os.unlink(f"/dev/shm/{name}")
+            removed.append(name)
+        except OSError:
+            pass
+    remaining = sorted(n for n in shm_files() - before if n not in in_use)
+    return {"left_after_stop": len(left), "fastdds_shm_clean_rc": tool, "removed_after_clean": removed,
+            "stale_remaining": remaining}
+
+
+def shutil_which(cmd):
+    for d in os.environ.get("PATH", "").split(":"):
+        if d and os.access(os.path.join(d, cmd), os.X_OK):
+            return True
+    return False
+
+
+def process_table(units, samples, out):
+    table = []
+    for key, s in sorted(samples.items()):
+        unit, _, process = key.partition(".")
+        exit_file = out / "status" / f"{key}.exit"
+        if exit_file.is_file():
+            rc = int(exit_file.read_text().strip() or -1)
+        else:
+            rc = units[unit].rc if unit in units else None
+        table.append({"unit": unit, "process": process, "pid": s["pid"], "exit_code": rc,
+                      "cpu_s": round(s["cpu_s"], 3), "rss_kb": s["rss_kb"], "rss_peak_kb": s["rss_peak_kb"]})
+    return table
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

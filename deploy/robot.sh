@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Starts the process set of one robot and supervises it: when a module exits on its own (or dies),
+# the others are stopped and the script exits non-zero; SIGINT/SIGTERM stop every module cleanly.
+#
+#   deploy/robot.sh SCENARIO.yaml ROBOT_ID [common service options...] [--trace-dir DIR]
+#
+# Modules (App. C): medium_horizon_planner. The world stands in for state_broadcaster and
+# object_tracker and follows the reference trajectory until the commander exists.
+# MRNAV_BIN: executables (default build/bin); MRNAV_RUN_DIR: launcher run directory, where
+# pids/robot_<id>.<module>.pid and status/robot_<id>.<module>.exit are written.
+set -uo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="${MRNAV_BIN:-$repo/build/bin}"
+scenario="$1"
+robot="$2"
+shift 2
+trace_dir=""
+args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --trace-dir) trace_dir="$2"; shift 2 ;;
+    *) args+=("$1"); shift ;;
+  esac
+done
+run_dir="${MRNAV_RUN_DIR:-}"
+modules=(medium_horizon_planner)
+
+declare -A name_of
+stopping=0
+status=0
+stop_modules() {
+  stopping=1
+  for pid in "${!name_of[@]}"; do
+    kill -TERM "$pid" 2>/dev/null || true
+  done
+}
+trap stop_modules TERM INT
+
+for module in "${modules[@]}"; do
+  extra=()
+  if [ -n "$trace_dir" ]; then
+    extra=(--trace "$trace_dir/robot_${robot}.${module}.jsonl")
+  fi
+  "$bin/mrnav-${module//_/-}" --scenario "$scenario" --robot "$robot" "${args[@]}" "${extra[@]}" &
+  pid=$!
+  name_of[$pid]="$module"
+  if [ -n "$run_dir" ]; then
+    echo "$pid" > "$run_dir/pids/robot_${robot}.${module}.pid"
+  fi
+done
+
+remaining=${#name_of[@]}
+while [ "$remaining" -gt 0 ]; do
+  finished=""
+  wait -n -p finished
+  rc=$?
+  if [ -z "${finished:-}" ]; then
+    continue  # a trapped signal interrupted wait
+  fi
+  module="${name_of[$finished]}"
+  unset "name_of[$finished]"
+  remaining=$((remaining - 1))
+  if [ -n "$run_dir" ]; then
+    echo "$rc" > "$run_dir/status/robot_${robot}.${module}.exit"
+  fi
+  if [ "$stopping" -eq 0 ]; then
+    echo "robot.sh: robot $robot: $module (pid $finished) exited on its own with code $rc: stopping the robot" >&2
+    status=1
+    stop_modules
+  elif [ "$rc" -ne 0 ]; then
+    echo "robot.sh: robot $robot: $module exited with code $rc while stopping" >&2
+    status=1
+  fi
+done
+exit "$status"

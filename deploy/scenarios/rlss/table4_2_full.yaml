@@ -1,0 +1,43 @@
+# Table 4.2 ablation: RLSS (Sec. 4.6.2). Ten random mazes: run with --runs 10
+# (run r uses seed 0 + r). Straight desired trajectories timed by length / maximum speed,
+# continuity up to velocity, sigma = 0.77 m, o~ = 1.0 m, r~ = 2.0 m, h = 12.
+name: table4_2_full
+description: "Table 4.2: RLSS"
+seed: 0
+duration: 120.0
+replanning_period: 0.1
+workspace: {min: [-25, -25, 0], max: [25, 25, 5]}
+obstacles:
+  kind: maze
+  maze:
+    cell_count: 10
+    cell_size: 3.0
+    wall_thickness: 0.5
+    door_width: 1.0
+    resolution: 0.5
+prior_map:
+  kind: empty
+robots:
+  formation: circle
+  circle: {count: 32, radius: 20.0, height: 2.5}
+  shape: {size: [0.2, 0.2, 0.2]}
+  max_derivative: [3.67, 4.88]
+  continuity: 1
+desired:
+  kind: straight
+  speed: 0.0
+planner:
+  name: rlss
+  rlss:
+    planning_horizon: 5.0
+    search_step: 0.77
+    obstacle_check_distance: 1.0
+    robot_check_distance: 2.0
+    bezier_degree: 12
+    prepend: true
+    preferred_distance_cost: true
+metrics:
+  goal_reach_distance: 0.25
+  deadlock_window: 1.0
+  deadlock_distance: 0.01
+  stop_when_settled: true

@@ -1,0 +1,83 @@
+#pragma once
+/// The medium_horizon_planner process (App. C.5) running the scenario's planner (RLSS, or eBVC)
+/// on what it receives over DDS: its own odometry, teammates' shapes and states, and the static
+/// obstacles of the scenario's real map, loaded in-process until the map_server exists. It plans
+/// at its own period on the clock, starts each plan at the projected state one planning lag
+/// ahead (App. C.5.1) and publishes it on the reference trajectory topic with that activation
+/// time; plans that finish after their activation time are dropped (App. C.5.2).
+
+#include "dds/clock.hpp"
+#include "dds/participant.hpp"
+#include "dds/reader.hpp"
+#include "medium_horizon_planner/plan_history.hpp"
+#include "planning/planner.hpp"
+#include "scenario/world.hpp"
+#include "service_kit/lifecycle.hpp"
+#include "service_kit/logging.hpp"
+#include "service_kit/monitor.hpp"
+#include "service_kit/service_main.hpp"
+#include "service_kit/trace.hpp"
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mrnav::mhp {
+
+/// Planning counters of one process, published in its final lifecycle event.
+struct PlanningStatistics {
+  std::uint64_t iterations{0};  ///< plan() calls
+  std::uint64_t failures{0};    ///< calls without a usable plan (status != success, or late)
+  std::uint64_t late{0};        ///< successful plans that finished after their activation time
+  double planning_s{0.0};       ///< summed wall time of plan() [s]
+  std::vector<double> call_ms;  ///< wall time of every plan() call [ms]
+  std::map<std::string, std::uint64_t> statuses;                  ///< by toString(PlanStatus)
+  std::map<std::string, std::pair<std::uint64_t, double>> stages;  ///< calls, seconds per stage
+  std::map<std::string, std::uint64_t> projections;               ///< by toString(Projection)
+};
+
+/// The planner service. Identity type; the constructor creates every DDS entity and the planner
+/// (throws core::ConfigError for bad planner parameters, dds::ProfileError / dds::DdsError).
+class PlannerService {
+ public:
+  explicit PlannerService(service_kit::ServiceContext& context);
+  ~PlannerService();
+  PlannerService(const PlannerService&) = delete;
+  PlannerService& operator=(const PlannerService&) = delete;
+
+  /// Plans every replanning period until SIGINT/SIGTERM; returns the exit code.
+  [[nodiscard]] int run();
+
+ private:
+  void receive();
+  void planOnce(double start_s);
+  /// Teammates as RLSS sees them at `at_s`, inflated for asynchrony; `ego` is the own position.
+  [[nodiscard]] std::vector<planning::SensedRobot> sensedTeammates(double at_s, const Vector3& ego) const;
+  [[nodiscard]] std::string statisticsDetail() const;
+
+  service_kit::ServiceContext& context_;
+  const scenario::Scenario& scenario_;
+  const service_kit::PlannerStackConfig& config_;
+  RobotId robot_;
+  scenario::World world_;
+  const scenario::RobotSetup& setup_;
+  dds::Participant participant_;
+  service_kit::Lifecycle lifecycle_;
+  std::unique_ptr<dds::Clock> clock_;
+  dds::Reader<msgs::Odometry> odometry_reader_;
+  dds::Reader<msgs::TeammateShapeState> teammate_reader_;
+  service_kit::TracedWriter<msgs::Trajectory> trajectory_writer_;
+  dds::Writer<msgs::PlanningSignal> signal_writer_;
+  service_kit::EndpointMonitor monitor_;
+  service_kit::RateLimiter failure_log_;
+  std::unique_ptr<planning::Planner> planner_;
+  std::optional<dds::OdometrySample> odometry_;
+  std::map<std::uint32_t, dds::TeammateShapeStateSample> teammates_;
+  PlanHistory history_;
+  PlanningStatistics stats_;
+};
+
+}  // namespace mrnav::mhp

@@ -1,0 +1,51 @@
+#include "service_kit/stack_config.hpp"
+
+#include <vector>
+
+namespace mrnav::service_kit {
+
+void WorldStackConfig::validate(core::Violations& out, const std::string& path) const {
+  out.require(step_s > 0.0, core::joinPath(path, "step_s"), "> 0", step_s);
+  out.require(real_time_factor > 0.0, core::joinPath(path, "real_time_factor"), "> 0", real_time_factor);
+  out.require(odometry_period_s >= step_s, core::joinPath(path, "odometry_period_s"), ">= step_s",
+              odometry_period_s);
+  out.require(start_timeout_s > 0.0, core::joinPath(path, "start_timeout_s"), "> 0", start_timeout_s);
+  out.require(trajectory_topic == "reference" || trajectory_topic == "active",
+              core::joinPath(path, "trajectory_topic"), "reference or active", trajectory_topic);
+  out.require(end_linger_s >= 0.0, core::joinPath(path, "end_linger_s"), ">= 0", end_linger_s);
+}
+
+void PlannerStackConfig::validate(core::Violations& out, const std::string& path) const {
+  out.require(planning_lag_s >= 0.0, core::joinPath(path, "planning_lag_s"), ">= 0", planning_lag_s);
+  out.require(projection_tolerance_m > 0.0, core::joinPath(path, "projection_tolerance_m"), "> 0",
+              projection_tolerance_m);
+  out.require(teammate_timeout_s > 0.0, core::joinPath(path, "teammate_timeout_s"), "> 0",
+              teammate_timeout_s);
+}
+
+StackScenario loadStackScenario(const std::string& file) {
+  StackScenario result;
+  result.file = file;
+  std::vector<std::string> violations;
+  try {
+    result.scenario = scenario::loadScenarioFile(file, {"stack"});
+  } catch (const core::ConfigError& e) {
+    violations.insert(violations.end(), e.violations().begin(), e.violations().end());
+  }
+  const auto section = result.scenario.extensions.find("stack");
+  if (section != result.scenario.extensions.end()) {
+    try {
+      result.stack = core::loadConfig<StackConfig>(section->second, "stack");
+    } catch (const core::ConfigError& e) {
+      for (const std::string& v : e.violations()) {
+        violations.push_back(file + ": " + v);
+      }
+    }
+  }
+  if (!violations.empty()) {
+    throw core::ConfigError(violations);
+  }
+  return result;
+}
+
+}  // namespace mrnav::service_kit

@@ -1,0 +1,82 @@
+#pragma once
+/// The stack's own section of a scenario file (`stack:`): what only the multi-process stack needs
+/// (world pacing, planner asynchrony margins). The rest of the file is an ordinary scenario
+/// (common/scenario) shared with the batch lab. Keys are documented in docs/deploy.md.
+
+#include "core/config.hpp"
+#include "scenario/scenario.hpp"
+
+#include <string>
+
+namespace mrnav::service_kit {
+
+/// Kinematic world process (services/world).
+struct WorldStackConfig {
+  double step_s{0.01};               ///< simulation step [s], > 0
+  double real_time_factor{1.0};      ///< requested sim-time rate / wall-time rate, > 0
+  double odometry_period_s{0.02};    ///< odometry and teammate publication period [s], >= step
+  double start_timeout_s{60.0};      ///< wall time to wait for every planner to match [s], > 0
+  /// Topic whose trajectories the robots follow: `reference` (medium_horizon_planner output,
+  /// until the commander exists) or `active` (commander output).
+  std::string trajectory_topic{"reference"};
+  double end_linger_s{1.0};          ///< wall time the world keeps running after the end [s], >= 0
+
+  template <class V>
+  void visitFields(V& v) {
+    v("step_s", step_s, "simulation step [s], > 0");
+    v("real_time_factor", real_time_factor, "sim-time rate / wall-time rate, > 0");
+    v("odometry_period_s", odometry_period_s, "odometry publication period [s], >= step_s");
+    v("start_timeout_s", start_timeout_s, "wall time to wait for every planner [s], > 0");
+    v("trajectory_topic", trajectory_topic, "reference | active");
+    v("end_linger_s", end_linger_s, "wall time to keep publishing after the end [s], >= 0");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// Medium-horizon planner process (services/medium_horizon_planner).
+struct PlannerStackConfig {
+  /// Planning lag L [s], >= 0: a plan started at t is activated at t + L (environment projection,
+  /// App. C.5.1), and teammate shapes are inflated by the distance a teammate can travel in
+  /// max(L, age of its state) so that RLSS, which assumes synchronous planning (Sec. 4.4), stays
+  /// safe under asynchrony.
+  double planning_lag_s{0.1};
+  /// Odometry within this distance of the own published plan means the world follows it
+  /// (open-loop projection, App. C.5.1) [m], > 0.
+  double projection_tolerance_m{0.05};
+  /// Teammate states older than this are dropped [s], > 0.
+  double teammate_timeout_s{2.0};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("planning_lag_s", planning_lag_s, "activation delay and inflation horizon [s], >= 0");
+    v("projection_tolerance_m", projection_tolerance_m, "open-loop projection tolerance [m], > 0");
+    v("teammate_timeout_s", teammate_timeout_s, "teammate states older than this are dropped [s], > 0");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// The `stack:` section.
+struct StackConfig {
+  WorldStackConfig world;
+  PlannerStackConfig planner;
+
+  template <class V>
+  void visitFields(V& v) {
+    v("world", world, "kinematic world process");
+    v("planner", planner, "medium-horizon planner processes");
+  }
+};
+
+/// A scenario file as the stack reads it.
+struct StackScenario {
+  std::string file;              ///< as given
+  scenario::Scenario scenario;   ///< everything but `stack:`
+  StackConfig stack;             ///< `stack:` (defaults when absent)
+};
+
+/// Loads `file` strictly: everything but `stack:` through scenario::loadScenarioFile (which keeps
+/// `stack:` as an extension section; relative paths resolve against the file's directory), then
+/// `stack:` into StackConfig. Throws one core::ConfigError listing every violation of both parts.
+[[nodiscard]] StackScenario loadStackScenario(const std::string& file);
+
+}  // namespace mrnav::service_kit

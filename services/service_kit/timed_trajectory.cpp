@@ -1,0 +1,15 @@
+#include "service_kit/timed_trajectory.hpp"
+
+#include <algorithm>
+
+namespace mrnav::service_kit {
+
+Vector3 playback(const TimedTrajectory& timed, double t, int k) {
+  const double local = t - timed.activation_s;
+  if (k > 0 && (local < 0.0 || local >= timed.trajectory.duration())) {
+    return Vector3::Zero();
+  }
+  return timed.trajectory.derivative(std::clamp(local, 0.0, timed.trajectory.duration()), k);
+}
+
+}  // namespace mrnav::service_kit

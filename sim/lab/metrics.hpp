@@ -1,0 +1,162 @@
+#pragma once
+/// Per-robot and per-run metrics of the batch lab, with the definitions of Sec. 4.6 /
+/// Sec. 4.6.3.3 (Table 4.3) and Sec. 6.4.1.3 (see docs/lab.md for the exact rules).
+
+#include <cstddef>
+#include <deque>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "core/types.hpp"
+#include "geometry/aligned_box.hpp"
+#include "scenario/scenario.hpp"
+#include "splines/piecewise_bezier.hpp"
+
+namespace mrnav::map {
+class ObstacleMap;
+}
+
+namespace mrnav::lab {
+
+inline constexpr double kNotAvailable = std::numeric_limits<double>::quiet_NaN();
+
+/// What a robot touches at one sample (true shapes, open sets: touching is not a collision).
+struct CollisionState {
+  bool static_obstacle{false};   ///< overlaps an obstacle box of the real map
+  bool dynamic_obstacle{false};  ///< overlaps a dynamic obstacle (none are simulated yet)
+  bool teammate{false};          ///< overlaps another robot
+  [[nodiscard]] bool any() const { return static_obstacle || dynamic_obstacle || teammate; }
+};
+
+/// A robot as the metrics see it: its true shape at the origin and its goal.
+struct RobotBody {
+  geometry::AlignedBox shape;     ///< true shape R0 at the origin
+  Vector3 goal{Vector3::Zero()};  ///< goal position [m]
+};
+
+/// Outcome of one robot in one run.
+struct RobotOutcome {
+  RobotId id{};                             ///< robot id (= index in the run)
+  Vector3 start{Vector3::Zero()};           ///< position at t = 0 [m]
+  Vector3 goal{Vector3::Zero()};            ///< goal position [m]
+  Vector3 final_position{Vector3::Zero()};  ///< position at the end of the run [m]
+  /// Within goal_reach_distance of the goal at the end of the run.
+  bool reached_goal{false};
+  /// Time of the last entry into the goal region [s] (reached robots; NaN otherwise).
+  double navigation_duration_s{kNotAvailable};
+  /// Did not reach its goal by the end of the run (Sec. 6.4.1.3).
+  bool deadlocked{false};
+  /// Deadlocked and stationary at the end: moved at most deadlock_distance during the last
+  /// deadlock_window (Sec. 4.6); the other deadlocked robots were still moving (livelock).
+  bool stalled{false};
+  bool collided{false};                       ///< collided with anything at least once
+  bool static_collision{false};               ///< with a static obstacle at least once
+  bool dynamic_collision{false};              ///< with a dynamic obstacle at least once
+  bool teammate_collision{false};             ///< with a teammate at least once
+  double collision_duration_s{0.0};           ///< time spent colliding with anything [s]
+  double static_collision_duration_s{0.0};    ///< time spent overlapping static obstacles [s]
+  double dynamic_collision_duration_s{0.0};   ///< time spent overlapping dynamic obstacles [s]
+  double teammate_collision_duration_s{0.0};  ///< time spent overlapping teammates [s]
+  /// Reached its goal and never collided (Sec. 6.4.1.3).
+  bool success{false};
+  double path_length_m{0.0};           ///< length of the sampled executed path [m]
+  std::size_t planning_iterations{0};  ///< plan() calls of this robot
+  std::size_t planning_failures{0};    ///< calls that did not return kSuccess
+  double planning_seconds{0.0};        ///< summed wall time of this robot's plan() calls [s]
+  bool desired_fallback{false};        ///< see scenario::DesiredPath::fallback
+};
+
+/// Accumulates samples of every robot's position (all robots at the same instants) and derives
+/// collisions, goal arrival and stalls. Collision durations: a sample at t_j that is in collision
+/// adds t_j - t_{j-1}, so durations are exact to the sample spacing.
+class MetricsRecorder {
+ public:
+  /// `obstacles` may be null (no static obstacles); it must outlive the recorder.
+  MetricsRecorder(std::vector<RobotBody> robots, const map::ObstacleMap* obstacles,
+                  scenario::MetricsConfig config);
+
+  /// Adds the sample at time `t` (strictly increasing; the first call is the initial state).
+  /// Throws std::invalid_argument when `positions` has the wrong size or t does not increase.
+  void record(double t, const Points& positions);
+
+  [[nodiscard]] std::size_t size() const { return robots_.size(); }
+  [[nodiscard]] double time() const { return time_; }
+  /// Whether robot i is within goal_reach_distance of its goal at the last sample.
+  [[nodiscard]] bool atGoal(std::size_t i) const;
+  /// Whether robot i is away from its goal and moved at most deadlock_distance during the last
+  /// deadlock_window (and the run has lasted that long), Sec. 4.6.
+  [[nodiscard]] bool stalled(std::size_t i) const;
+  [[nodiscard]] bool allAtGoal() const;
+  /// Every robot is at its goal or stalled (the end-of-run rule of Sec. 4.6).
+  [[nodiscard]] bool settled() const;
+  /// Collisions of robot i at the last sample.
+  [[nodiscard]] const CollisionState& collisions(std::size_t i) const;
+  /// The outcomes at the last sample (planning counters left zero).
+  [[nodiscard]] std::vector<RobotOutcome> outcomes() const;
+
+ private:
+  struct Track {
+    Vector3 position{Vector3::Zero()};
+    Vector3 start{Vector3::Zero()};
+    bool at_goal{false};
+    double entry_time{kNotAvailable};
+    CollisionState now;
+    CollisionState ever;
+    double collision_s{0.0};
+    double static_s{0.0};
+    double dynamic_s{0.0};
+    double teammate_s{0.0};
+    double path_length{0.0};
+    std::deque<std::pair<double, Vector3>> window;
+  };
+  void detectCollisions(const Points& positions);
+
+  std::vector<RobotBody> robots_;
+  const map::ObstacleMap* obstacles_;
+  scenario::MetricsConfig config_;
+  std::vector<Track> tracks_;
+  double time_{0.0};
+  bool started_{false};
+};
+
+/// Evaluates hand-made executed trajectories: robot i follows `executed[i]` (absolute time from
+/// 0, holding its end point afterwards); every robot is sampled at t = 0, sample_period, ...,
+/// end_time (the last sample exactly at end_time). Throws std::invalid_argument on size mismatch
+/// or non-positive sample_period / end_time.
+[[nodiscard]] std::vector<RobotOutcome> evaluateTrajectories(
+    const std::vector<splines::PiecewiseBezier>& executed, const std::vector<RobotBody>& robots,
+    const map::ObstacleMap* obstacles, const scenario::MetricsConfig& config, double sample_period,
+    double end_time);
+
+/// Per-run aggregates of the outcomes (counts over robots, averages over the robots they are
+/// defined on; NaN where no robot qualifies).
+struct RunMetrics {
+  std::size_t robots{0};
+  std::size_t reached{0};                   ///< reached their goal (= not deadlocked)
+  std::size_t successes{0};                 ///< reached and never collided
+  std::size_t deadlocked{0};                ///< did not reach the goal (Sec. 6.4.1.3)
+  std::size_t stalled{0};                   ///< deadlocked and stationary (Sec. 4.6)
+  std::size_t colliding{0};                 ///< collided at least once
+  std::size_t colliding_not_deadlocked{0};  ///< Table 4.3 "# Coll. Robots": among non-deadlocked
+  std::size_t static_colliding{0};          ///< collided with a static obstacle
+  std::size_t dynamic_colliding{0};         ///< collided with a dynamic obstacle
+  std::size_t teammate_colliding{0};        ///< collided with a teammate
+  /// Mean collision duration over colliding robots [s].
+  double avg_collision_duration_s{kNotAvailable};
+  /// Mean collision duration over colliding non-deadlocked robots [s] (Table 4.3).
+  double avg_collision_duration_not_deadlocked_s{kNotAvailable};
+  /// Mean navigation duration over successful robots [s] (Sec. 6.4.1.3).
+  double avg_navigation_duration_s{kNotAvailable};
+  /// Mean navigation duration over non-deadlocked robots [s] (Table 4.3).
+  double avg_navigation_duration_reached_s{kNotAvailable};
+  /// Largest navigation duration among robots that reached their goal [s].
+  double makespan_s{kNotAvailable};
+  std::size_t planning_iterations{0};  ///< plan() calls of all robots
+  std::size_t planning_failures{0};    ///< calls that did not succeed
+  double planning_seconds{0.0};        ///< summed wall time of the calls [s]
+};
+
+[[nodiscard]] RunMetrics computeRunMetrics(const std::vector<RobotOutcome>& outcomes);
+
+}  // namespace mrnav::lab

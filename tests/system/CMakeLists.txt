@@ -1,0 +1,18 @@
+# Process-level system tests (conventions, "Tests"): deploy/launch.sh runs the stack, the test
+# asserts on launch.json, processes.json, summary.json and the recording. The runs share the
+# machine's CPU, so they hold one resource lock and never overlap each other.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(MRNAV_STACK_TARGETS mrnav-world mrnav-medium-horizon-planner mrnav-record mrnav-report)
+foreach(target IN LISTS MRNAV_STACK_TARGETS)
+  if(NOT TARGET ${target})
+    message(STATUS "tests/system: ${target} not built in this tree; stack system tests skipped")
+    return()
+  endif()
+endforeach()
+foreach(case IN ITEMS exit_codes clean_udp lossy_udp planner_killed multihost)
+  add_test(NAME system.stack_${case}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stack_test.py ${case}
+            --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/stack_${case})
+  set_tests_properties(system.stack_${case} PROPERTIES
+    TIMEOUT 400 SKIP_RETURN_CODE 77 RESOURCE_LOCK mrnav_stack LABELS "system")
+endforeach()

@@ -1,0 +1,29 @@
+mrnav_unit_test(NAME lab
+  SOURCES metrics_test.cpp simulation_test.cpp planner_factory_test.cpp
+  DEPS mrnav::lab mrnav::scenario nlohmann_json::nlohmann_json)
+
+# The command line, end to end: a finished experiment exits 0 and writes summary.json; invalid
+# input exits 2 with a one-line message.
+if(MRNAV_BUILD_TESTS AND TARGET mrnav-experiment)
+  add_test(NAME lab.cli_run_smoke
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE=$<TARGET_FILE:mrnav-experiment>
+      -DSCENARIO=${PROJECT_SOURCE_DIR}/tests/data/scenarios/lab_smoke.yaml
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_run_smoke
+      -DPLANNER=rlss
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_run_smoke.cmake)
+  add_test(NAME lab.cli_run_smoke_ebvc
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE=$<TARGET_FILE:mrnav-experiment>
+      -DSCENARIO=${PROJECT_SOURCE_DIR}/tests/data/scenarios/lab_smoke.yaml
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_run_smoke_ebvc
+      -DPLANNER=ebvc
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_run_smoke.cmake)
+  add_test(NAME lab.cli_invalid_input_exits_2
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE=$<TARGET_FILE:mrnav-experiment>
+      -DDATA=${PROJECT_SOURCE_DIR}/tests/data/scenarios
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_invalid_input
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_invalid_input.cmake)
+  set_tests_properties(lab.cli_run_smoke lab.cli_run_smoke_ebvc PROPERTIES TIMEOUT 600)
+endif()

@@ -1,0 +1,107 @@
+#include "lab/planner_factory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "scenario/desired.hpp"
+
+namespace mrnav::lab {
+namespace {
+
+std::string violations(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+planning::RobotTask taskFor(const scenario::Scenario& s) {
+  const auto ends = s.endpoints();
+  planning::RobotTask task;
+  task.shape = s.shapeAtOrigin();
+  task.workspace = geometry::AlignedBox(s.workspace.min, s.workspace.max);
+  task.desired =
+      scenario::polylineTrajectory(Points{ends.at(0).start, ends.at(0).goal}, s.desiredSpeed());
+  task.continuity = s.robots.continuity;
+  task.max_derivative = s.robots.max_derivative;
+  return task;
+}
+
+TEST(PlannerFactory, BuildsEveryPlannerByName) {
+  const scenario::Scenario s = scenario::loadScenario(YAML::Load("name: x"));
+  for (const char* name : {"rlss", "ebvc"}) {
+    const auto planner = makePlanner(name, taskFor(s), YAML::Node());
+    ASSERT_TRUE(planner);
+    EXPECT_STREQ(planner->name(), name);
+  }
+}
+
+TEST(PlannerFactory, RejectsUnknownPlannerNames) {
+  const scenario::Scenario s = scenario::loadScenario(YAML::Load("name: x"));
+  const std::string what = violations([&] { (void)makePlanner("rrt", taskFor(s), YAML::Node()); });
+  EXPECT_NE(what.find("planner.name: unknown planner 'rrt' (expected one of: rlss, ebvc)"),
+            std::string::npos)
+      << what;
+}
+
+TEST(PlannerFactory, SectionErrorsNameTheDottedKey) {
+  const scenario::Scenario s = scenario::loadScenario(
+      YAML::Load("planner: {name: rlss, rlss: {serch_step: 1}, ebvc: {horizon_steps: 0}}"));
+  const std::string what = violations([&] { validatePlannerSections(s); });
+  EXPECT_NE(what.find("planner.rlss.serch_step: unknown key"), std::string::npos) << what;
+  EXPECT_NE(what.find("planner.ebvc.horizon_steps"), std::string::npos) << what;
+}
+
+TEST(PlannerFactory, ReplanningPeriodIsOwnedByTheScenario) {
+  const scenario::Scenario s = scenario::loadScenario(
+      YAML::Load("replanning_period: 0.2\nplanner: {rlss: {safety_duration: 0.25}}"));
+  EXPECT_DOUBLE_EQ(
+      effectivePlannerParams(s, scenario::PlannerKind::kRlss)["replanning_period"].as<double>(),
+      0.2);
+  const scenario::Scenario bad = scenario::loadScenario(
+      YAML::Load("replanning_period: 0.2\nplanner: {rlss: {replanning_period: 0.1}}"));
+  const std::string what = violations([&] { validatePlannerSections(bad); });
+  EXPECT_NE(what.find("planner.rlss.replanning_period: must equal replanning_period"),
+            std::string::npos)
+      << what;
+}
+
+TEST(PlannerFactory, DescribesTheEffectiveConfig) {
+  const scenario::Scenario s =
+      scenario::loadScenario(YAML::Load("planner: {rlss: {search_step: 0.5}}"));
+  const YAML::Node rlss = describePlannerConfig(s, scenario::PlannerKind::kRlss);
+  EXPECT_DOUBLE_EQ(rlss["search_step"].as<double>(), 0.5);
+  EXPECT_TRUE(rlss["bezier_degree"].IsDefined());
+  EXPECT_TRUE(describePlannerConfig(s, scenario::PlannerKind::kEbvc)["horizon_steps"].IsDefined());
+}
+
+TEST(PlannerFactory, EveryShippedScenarioBuildsItsPlanners) {
+  std::vector<std::filesystem::path> files;
+  const std::filesystem::path data(MRNAV_TEST_DATA_DIR);
+  for (const auto& dir : {data / "scenarios", data / ".." / ".." / "deploy" / "scenarios"}) {
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+      if (entry.path().extension() == ".yaml" &&
+          entry.path().stem().string().find("bad") == std::string::npos) {
+        files.push_back(entry.path());
+      }
+    }
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 15U);
+  for (const auto& file : files) {
+    SCOPED_TRACE(file.string());
+    scenario::Scenario s = scenario::loadScenarioFile(file.string(), {"stack"});
+    EXPECT_NO_THROW(validatePlannerSections(s));
+    for (scenario::PlannerKind kind : scenario::allPlannerKinds()) {
+      s.planner.name = kind;
+      EXPECT_NO_THROW((void)plannerFactory(s)(taskFor(s))) << scenario::toString(kind);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mrnav::lab

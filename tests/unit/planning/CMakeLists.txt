@@ -1,0 +1,11 @@
+mrnav_unit_test(NAME planning
+  SOURCES
+    rlss_test.cpp
+    rlss_goal_selection_test.cpp
+    rlss_discrete_search_test.cpp
+    rlss_trajectory_optimization_test.cpp
+    rlss_temporal_rescaling_test.cpp
+    ebvc_test.cpp
+  DEPS
+    mrnav::rlss
+    mrnav::bvc)

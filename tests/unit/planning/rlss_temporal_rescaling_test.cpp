@@ -1,0 +1,140 @@
+#include "planning/rlss/temporal_rescaling.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace mrnav::planning::rlss {
+namespace {
+
+using geometry::AlignedBox;
+
+const AlignedBox kShape = AlignedBox::fromCenterSize(Vector3::Zero(), Vector3::Constant(0.2));
+const AlignedBox kWorkspace(Vector3(-25, -25, 0), Vector3(25, 25, 5));
+const std::vector<double> kLimits{3.67, 4.88};
+
+TEST(RlssDynamicLimits, AreDecidedExactlyBySubdivision) {
+  // Velocity 2 m/s along x for 1 s.
+  const splines::PiecewiseBezier line({splines::Bezier(Points{Vector3::Zero(), Vector3(2, 0, 0)}, 1.0)});
+  DynamicLimitCheck check = checkDynamicLimits(line, {1.0});
+  EXPECT_FALSE(check.ok);
+  EXPECT_EQ(check.worst_derivative, 1);
+  EXPECT_NEAR(check.worst_ratio, 2.0, 1e-12);
+  EXPECT_TRUE(checkDynamicLimits(line, {2.0, 1.0}).ok);
+  EXPECT_FALSE(checkDynamicLimits(line.timeScaled(0.5), {3.0, 1.0}).ok);
+  // A wiggly control polygon whose hull bound is far above the true maximum: the check follows
+  // the curve, not the polygon.
+  Points wiggly;
+  for (int j = 0; j <= 12; ++j) {
+    const bool interior = j >= 2 && j <= 10;
+    wiggly.emplace_back(j / 12.0, interior && j % 2 == 1 ? -0.05 : 0.05, 0.0);
+  }
+  const splines::PiecewiseBezier curve({splines::Bezier(wiggly, 1.0)});
+  double sampled = 0.0;
+  for (int i = 0; i <= 20000; ++i) {
+    sampled = std::max(sampled, curve.derivative(i / 20000.0, 1).norm());
+  }
+  ASSERT_GT(curve.maxDerivativeNormBound(1), 1.3 * sampled);
+  EXPECT_TRUE(checkDynamicLimits(curve, {sampled * 1.001}).ok);
+  EXPECT_FALSE(checkDynamicLimits(curve, {sampled * 0.999}).ok);
+  const DynamicLimitCheck tight = checkDynamicLimits(curve, {sampled * 1.001});
+  EXPECT_LE(tight.worst_ratio, 1.0);
+  EXPECT_GE(tight.worst_ratio, 0.99);
+}
+
+/// A 6 m straight path whose assigned durations are far too short for the limits.
+struct FastPath {
+  DiscretePath path;
+  OptimizationInput input;
+  explicit FastPath(double duration) {
+    path.endpoints = {Vector3(0, 0, 2), Vector3(0, 0, 2), Vector3(6, 0, 2)};
+    path.durations = {0.11, duration};
+    input.path = &path;
+    input.state = {Vector3(0, 0, 2), Vector3(1, 0, 0), Vector3::Zero()};
+    input.shape = kShape;
+    input.workspace = kWorkspace;
+  }
+};
+
+TEST(RlssTemporalRescaling, StretchesDurationsUntilTheLimitsHold) {
+  FastPath f(0.8);
+  const RlssConfig config;
+  TrajectoryOptimizer opt(config, 2);
+  ASSERT_TRUE(opt.setConstraints(f.input).ok());
+  const OptimizationResult first = opt.solve(f.path.durations);
+  ASSERT_TRUE(first.ok()) << first.message;
+  ASSERT_FALSE(checkDynamicLimits(first.trajectory, kLimits).ok);
+  const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits, config,
+                                                 core::StopCondition());
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GT(r.rescalings, 0);
+  EXPECT_TRUE(r.check.ok);
+  // Sec. 4.5.4: every piece is stretched by the same factor per rescaling.
+  for (std::size_t i = 0; i < r.durations.size(); ++i) {
+    EXPECT_NEAR(r.durations[i], f.path.durations[i] * std::pow(config.rescaling_factor, r.rescalings), 1e-12);
+  }
+  for (double t = 0.0; t <= r.trajectory.duration(); t += 0.001) {
+    EXPECT_LE(r.trajectory.derivative(t, 1).norm(), kLimits[0] * (1 + 1e-9));
+    EXPECT_LE(r.trajectory.derivative(t, 2).norm(), kLimits[1] * (1 + 1e-9));
+  }
+}
+
+TEST(RlssTemporalRescaling, AlternativeModesChooseThePiecesToStretch) {
+  for (RescalingMode mode : {RescalingMode::kAllButFirst, RescalingMode::kViolatingPieces}) {
+    FastPath f(0.8);
+    RlssConfig config;
+    config.rescaling_mode = mode;
+    TrajectoryOptimizer opt(config, 2);
+    ASSERT_TRUE(opt.setConstraints(f.input).ok());
+    const OptimizationResult first = opt.solve(f.path.durations);
+    ASSERT_TRUE(first.ok()) << first.message;
+    const DynamicLimitCheck check = checkDynamicLimits(first.trajectory, kLimits);
+    ASSERT_EQ(check.piece_violates.size(), 2U);
+    const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits, config,
+                                                   core::StopCondition());
+    ASSERT_GT(r.rescalings, 0) << toString(mode);
+    if (mode == RescalingMode::kAllButFirst) {
+      EXPECT_DOUBLE_EQ(r.durations[0], f.path.durations[0]);
+      EXPECT_NEAR(r.durations[1], f.path.durations[1] * std::pow(config.rescaling_factor, r.rescalings), 1e-12);
+    } else {
+      EXPECT_GT(r.durations[1], f.path.durations[1]);
+    }
+  }
+  RlssConfig parsed;
+  EXPECT_TRUE(parseEnum("violating_pieces", parsed.rescaling_mode));
+  EXPECT_EQ(parsed.rescaling_mode, RescalingMode::kViolatingPieces);
+  EXPECT_STREQ(toString(RescalingMode::kAllPieces), "all_pieces");
+}
+
+TEST(RlssTemporalRescaling, FailsWhenTheBudgetIsSpent) {
+  FastPath f(0.5);
+  RlssConfig config;
+  config.max_rescalings = 2;
+  TrajectoryOptimizer opt(config, 2);
+  ASSERT_TRUE(opt.setConstraints(f.input).ok());
+  const OptimizationResult first = opt.solve(f.path.durations);
+  ASSERT_TRUE(first.ok()) << first.message;
+  const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits, config,
+                                                 core::StopCondition());
+  EXPECT_EQ(r.status, RescalingStatus::kBudgetSpent);
+  EXPECT_EQ(r.rescalings, 2);
+  EXPECT_FALSE(r.check.ok);
+}
+
+TEST(RlssTemporalRescaling, FeasibleInputIsReturnedUnchanged) {
+  FastPath f(4.0);
+  const RlssConfig config;
+  TrajectoryOptimizer opt(config, 2);
+  ASSERT_TRUE(opt.setConstraints(f.input).ok());
+  const OptimizationResult first = opt.solve(f.path.durations);
+  ASSERT_TRUE(first.ok()) << first.message;
+  const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits, config,
+                                                 core::StopCondition());
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.rescalings, 0);
+  EXPECT_EQ(r.durations, f.path.durations);
+}
+
+}  // namespace
+}  // namespace mrnav::planning::rlss

@@ -1,0 +1,265 @@
+#include "planning/rlss/rlss_planner.hpp"
+
+#include "planner_conformance.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+#include <random>
+
+namespace mrnav::planning::rlss {
+namespace {
+
+using planning::testing::atRest;
+using planning::testing::makeTask;
+using planning::testing::stateAt;
+
+struct RlssFactory {
+  static std::unique_ptr<Planner> make(RobotTask task) {
+    return std::make_unique<RlssPlanner>(std::move(task), RlssConfig{});
+  }
+};
+
+}  // namespace
+}  // namespace mrnav::planning::rlss
+
+namespace mrnav::planning::testing {
+INSTANTIATE_TYPED_TEST_SUITE_P(Rlss, PlannerConformance, ::testing::Types<rlss::RlssFactory>);
+}  // namespace mrnav::planning::testing
+
+namespace mrnav::planning::rlss {
+namespace {
+
+TEST(RlssConfig, DefaultsAreTheDissertationValues) {
+  const RlssConfig c;
+  EXPECT_DOUBLE_EQ(c.planning_horizon, 5.0);
+  EXPECT_DOUBLE_EQ(c.safety_distance, 0.2);
+  EXPECT_DOUBLE_EQ(c.safety_duration, 0.11);
+  EXPECT_DOUBLE_EQ(c.replanning_period, 0.1);
+  EXPECT_DOUBLE_EQ(c.search_step, 0.77);
+  EXPECT_EQ(c.bezier_degree, 12);
+  EXPECT_DOUBLE_EQ(c.obstacle_check_distance, 1.0);
+  EXPECT_DOUBLE_EQ(c.robot_check_distance, 2.0);
+  EXPECT_EQ(c.energy_weights, (std::vector<double>{2.0, 2.8}));
+  EXPECT_EQ(c.endpoint_weights, (std::vector<double>{0.0, 150.0, 240.0, 300.0}));
+  EXPECT_DOUBLE_EQ(c.endpointWeight(0), 0.0);
+  EXPECT_DOUBLE_EQ(c.endpointWeight(3), 300.0);
+  EXPECT_DOUBLE_EQ(c.endpointWeight(9), 300.0);
+  EXPECT_DOUBLE_EQ(c.preferred_distance, 0.6);
+  EXPECT_DOUBLE_EQ(c.preferred_distance_weight, 0.3);
+  EXPECT_TRUE(c.prepend);
+  EXPECT_TRUE(c.preferred_distance_cost);
+  EXPECT_NO_THROW(core::validateConfig(c, "rlss"));
+}
+
+TEST(RlssConfig, LoadsYamlStrictlyAndReportsEveryViolation) {
+  const auto c = core::loadConfig<RlssConfig>(
+      YAML::Load("{search_step: 0.5, prepend: false, endpoint_weights: [0, 1], qp: {backend: alglib_dense_ipm}}"),
+      "planner.rlss");
+  EXPECT_DOUBLE_EQ(c.search_step, 0.5);
+  EXPECT_FALSE(c.prepend);
+  EXPECT_EQ(c.qp.backend, qp::Backend::kAlglibDenseIpm);
+  try {
+    (void)core::loadConfig<RlssConfig>(
+        YAML::Load("{search_step: -1, safety_duration: 0.05, rescaling_factor: 1.0, energy_weights: [1, -2]}"),
+        "planner.rlss");
+    FAIL() << "expected ConfigError";
+  } catch (const core::ConfigError& e) {
+    const std::string text = e.what();
+    EXPECT_EQ(e.violations().size(), 4U) << text;
+    EXPECT_NE(text.find("planner.rlss.search_step"), std::string::npos);
+    EXPECT_NE(text.find("planner.rlss.safety_duration"), std::string::npos);
+    EXPECT_NE(text.find("planner.rlss.rescaling_factor"), std::string::npos);
+    EXPECT_NE(text.find("planner.rlss.energy_weights[1]"), std::string::npos);
+  }
+  EXPECT_THROW((void)core::loadConfig<RlssConfig>(YAML::Load("{serach_step: 1}")), core::ConfigError);
+  EXPECT_NE(core::describeConfig(RlssConfig{}).find("obstacle_check_distance"), std::string::npos);
+}
+
+TEST(RlssPlanner, RejectsTasksTheConfigCannotServe) {
+  RlssConfig low_degree;
+  low_degree.bezier_degree = 4;
+  EXPECT_THROW(RlssPlanner(makeTask(Vector3(0, 0, 1), Vector3(1, 0, 1), 2), low_degree), std::invalid_argument);
+  RlssConfig bad;
+  bad.search_step = 0.0;
+  EXPECT_THROW(RlssPlanner(makeTask(Vector3(0, 0, 1), Vector3(1, 0, 1)), bad), core::ConfigError);
+  RobotTask no_limits = makeTask(Vector3(0, 0, 1), Vector3(1, 0, 1));
+  no_limits.max_derivative.clear();
+  EXPECT_THROW(RlssPlanner(no_limits, RlssConfig{}), std::invalid_argument);
+}
+
+TEST(RlssPlanner, ReportsTheFourStagesAndDiagnostics) {
+  const Vector3 start(0, 0, 2);
+  RlssPlanner planner(makeTask(start, Vector3(6, 0, 2)), RlssConfig{});
+  const PlanResult r = planner.plan(atRest(start, 2));
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.stages.size(), 4U);
+  EXPECT_EQ(r.stages[0].stage, "goal_selection");
+  EXPECT_EQ(r.stages[1].stage, "discrete_search");
+  EXPECT_EQ(r.stages[2].stage, "optimization");
+  EXPECT_EQ(r.stages[3].stage, "rescaling");
+  const RlssDiagnostics& d = planner.lastDiagnostics();
+  EXPECT_TRUE(d.goal.on_desired);
+  EXPECT_EQ(d.search.status, SearchStatus::kReachedGoal);
+  // Prepended zero-length first piece of duration s (Alg. 2 lines 4 and 7), possibly rescaled.
+  ASSERT_GE(d.path.endpoints.size(), 3U);
+  EXPECT_EQ(d.path.endpoints[0], d.path.endpoints[1]);
+  EXPECT_DOUBLE_EQ(d.path.durations[0], 0.11);
+  EXPECT_EQ(r.trajectory.size(), d.path.durations.size());
+  EXPECT_GT(d.qp_variables, 0);
+  EXPECT_EQ(d.durations.size(), r.trajectory.size());
+}
+
+TEST(RlssPlanner, AblationSwitchesStillPlanInFreeSpace) {
+  const Vector3 start(0, 0, 2);
+  for (bool prepend : {true, false}) {
+    for (bool preferred : {true, false}) {
+      RlssConfig config;
+      config.prepend = prepend;
+      config.preferred_distance_cost = preferred;
+      RlssPlanner planner(makeTask(start, Vector3(6, 1, 2)), config);
+      Snapshot s = atRest(start, 2);
+      SensedRobot other;
+      other.id = RobotId{3};
+      other.position = Vector3(-0.6, 0.0, 2.0);
+      other.shape = geometry::AlignedBox::fromCenterSize(other.position, Vector3::Constant(0.2));
+      s.robots.push_back(other);
+      const PlanResult r = planner.plan(s);
+      EXPECT_NE(r.status, PlanStatus::kInvalidInput) << r.message;
+      if (prepend) {
+        EXPECT_TRUE(r.ok()) << "preferred=" << preferred << ": " << r.message;
+      } else {
+        EXPECT_NE(planner.lastDiagnostics().path.endpoints[0], planner.lastDiagnostics().path.endpoints[1]);
+      }
+    }
+  }
+}
+
+TEST(RlssPlanner, RejectsNonFiniteRobotShapesAndFailsWhenStartOverlapsARobot) {
+  const Vector3 start(0, 0, 2);
+  RlssPlanner planner(makeTask(start, Vector3(6, 0, 2)), RlssConfig{});
+  Snapshot s = atRest(start, 2);
+  SensedRobot overlapping;
+  overlapping.id = RobotId{1};
+  overlapping.position = start + Vector3(0.1, 0, 0);
+  overlapping.shape = geometry::AlignedBox::fromCenterSize(overlapping.position, Vector3::Constant(0.2));
+  s.robots.push_back(overlapping);
+  const PlanResult r = planner.plan(s);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.status, PlanStatus::kInvalidInput) << r.message;
+  s.time = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(planner.plan(s).status, PlanStatus::kInvalidInput);
+}
+
+/// A small synchronous simulation (Sec. 4.6): every robot plans from the same snapshot, then all
+/// execute delta-t of their plans (a failed plan keeps the previous trajectory).
+struct SwarmRun {
+  int iterations{0};
+  int failures{0};
+  bool collision{false};
+  std::vector<double> final_distance;
+  std::vector<double> plan_seconds;
+};
+
+SwarmRun runSwarm(const std::vector<Vector3>& starts, const std::vector<Vector3>& goals, const map::ObstacleMap* map,
+                  int max_iterations, const RlssConfig& config) {
+  constexpr int kContinuity = 2;
+  const std::size_t n = starts.size();
+  std::vector<std::unique_ptr<RlssPlanner>> planners;
+  std::vector<splines::PiecewiseBezier> plans(n);
+  std::vector<std::vector<Vector3>> states(n);
+  std::vector<double> plan_start(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    planners.push_back(std::make_unique<RlssPlanner>(
+        makeTask(starts[i], goals[i], kContinuity, static_cast<std::uint32_t>(i)), config));
+    states[i] = atRest(starts[i], kContinuity).state;
+  }
+  const geometry::AlignedBox shape = planners[0]->task().shape;
+  SwarmRun run;
+  double time = 0.0;
+  for (int it = 0; it < max_iterations; ++it) {
+    bool all_there = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      all_there = all_there && (states[i][0] - goals[i]).norm() < 0.25;
+    }
+    if (all_there) {
+      break;
+    }
+    ++run.iterations;
+    std::vector<PlanResult> results;
+    for (std::size_t i = 0; i < n; ++i) {
+      Snapshot s;
+      s.time = time;
+      s.state = states[i];
+      s.obstacles = map;
+      for (std::size_t j = 0; j < n; ++j) {
+        if (j != i) {
+          s.robots.push_back({RobotId{static_cast<std::uint32_t>(j)}, shape.translated(states[j][0]), states[j][0]});
+        }
+      }
+      results.push_back(planners[i]->plan(s));
+      run.plan_seconds.push_back(results.back().total_seconds);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (results[i].ok()) {
+        plans[i] = results[i].trajectory;
+        plan_start[i] = time;
+      } else {
+        ++run.failures;
+      }
+    }
+    // Execute delta-t, checking collisions on a fine time grid.
+    for (int k = 1; k <= 20; ++k) {
+      const double t = time + 0.1 * k / 20.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vector3 pi = plans[i].empty() ? states[i][0] : plans[i].eval(t - plan_start[i]);
+        const geometry::AlignedBox bi = shape.translated(pi);
+        if (map != nullptr && map->anyIntersecting(bi)) {
+          run.collision = true;
+        }
+        for (std::size_t j = i + 1; j < n; ++j) {
+          const Vector3 pj = plans[j].empty() ? states[j][0] : plans[j].eval(t - plan_start[j]);
+          if (bi.intersects(shape.translated(pj))) {
+            run.collision = true;
+          }
+        }
+      }
+    }
+    time += 0.1;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!plans[i].empty()) {
+        states[i] = stateAt(plans[i], time - plan_start[i], kContinuity);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    run.final_distance.push_back((states[i][0] - goals[i]).norm());
+  }
+  return run;
+}
+
+TEST(RlssSmoke, TwoRobotsSwapThroughAForestWithoutCollisions) {
+  map::ObstacleMap forest(0.5);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coordinate(-3.0, 3.0);
+  for (int tree = 0; tree < 10; ++tree) {
+    const Vector3 c(coordinate(rng), coordinate(rng), 0.0);
+    forest.addBox(geometry::AlignedBox(c + Vector3(-0.25, -0.25, 0.0), c + Vector3(0.25, 0.25, 5.0)));
+  }
+  const std::vector<Vector3> starts{Vector3(-5, 0.1, 1.5), Vector3(5, -0.1, 1.5)};
+  const std::vector<Vector3> goals{starts[1], starts[0]};
+  const SwarmRun run = runSwarm(starts, goals, &forest, 120, RlssConfig{});
+  EXPECT_FALSE(run.collision);
+  for (double d : run.final_distance) {
+    EXPECT_LT(d, 0.25);
+  }
+  EXPECT_LE(run.failures, run.iterations / 10);
+  std::vector<double> times = run.plan_seconds;
+  std::sort(times.begin(), times.end());
+  ::testing::Test::RecordProperty("median_plan_ms", std::to_string(1e3 * times[times.size() / 2]));
+  ::testing::Test::RecordProperty("max_plan_ms", std::to_string(1e3 * times.back()));
+}
+
+}  // namespace
+}  // namespace mrnav::planning::rlss

@@ -1,0 +1,211 @@
+#include "planning/rlss/trajectory_optimization.hpp"
+
+#include "collision/separating_hyperplane.hpp"
+#include "geometry/convex_polytope.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <numeric>
+
+namespace mrnav::planning::rlss {
+namespace {
+
+using geometry::AlignedBox;
+
+const AlignedBox kShape = AlignedBox::fromCenterSize(Vector3::Zero(), Vector3::Constant(0.2));
+const AlignedBox kWorkspace(Vector3(-25, -25, 0), Vector3(25, 25, 5));
+
+/// A discrete path through a few columns with two robots near the start.
+struct OptimizationWorld {
+  map::ObstacleMap map{0.5};
+  std::vector<SensedRobot> robots;
+  FreeSpace free;
+  BestEffortAStar astar;
+  DiscretePath path;
+  std::vector<Vector3> state;
+
+  explicit OptimizationWorld(int continuity, const Vector3& velocity = Vector3(1.0, 0.2, 0.0)) {
+    for (const Vector3& c : {Vector3(1.5, 0.0, 0), Vector3(3.0, 1.0, 0), Vector3(3.0, -1.5, 0), Vector3(4.5, 0.5, 0)}) {
+      map.addBox(AlignedBox(c + Vector3(-0.25, -0.25, 0), c + Vector3(0.25, 0.25, 5)));
+    }
+    const Vector3 p(0, 0, 2);
+    robots.push_back({RobotId{1}, AlignedBox::fromCenterSize(Vector3(0.2, 0.5, 2), Vector3::Constant(0.2)), Vector3(0.2, 0.5, 2)});
+    robots.push_back({RobotId{2}, AlignedBox::fromCenterSize(Vector3(-0.6, -0.1, 2.1), Vector3::Constant(0.2)),
+                      Vector3(-0.6, -0.1, 2.1)});
+    robots.push_back({RobotId{3}, AlignedBox::fromCenterSize(Vector3(-4, 0, 2), Vector3::Constant(0.2)), Vector3(-4, 0, 2)});
+    std::vector<AlignedBox> boxes;
+    for (const SensedRobot& r : robots) {
+      boxes.push_back(r.shape);
+    }
+    free.reset(&map, boxes, kShape, positionBounds(kWorkspace, kShape, 1e-4, p), 0.77);
+    DiscretePlanningInput in;
+    in.position = p;
+    in.goal = Vector3(6, 0, 2);
+    in.goal_time = 3.0;
+    in.max_speed = 3.67;
+    path = planDiscretePath(free, astar, in, RlssConfig{}, core::StopCondition()).path;
+    state.assign(static_cast<std::size_t>(continuity) + 1, Vector3::Zero());
+    state[0] = p;
+    if (continuity >= 1) {
+      state[1] = velocity;
+    }
+  }
+  OptimizationInput input() const {
+    OptimizationInput in;
+    in.path = &path;
+    in.robots = &robots;
+    in.obstacles = &map;
+    in.state = state;
+    in.shape = kShape;
+    in.workspace = kWorkspace;
+    return in;
+  }
+};
+
+TEST(RlssTrajectoryOptimization, GeneratesRobotPlanesOnTheFirstPieceOnly) {
+  OptimizationWorld w(1);
+  TrajectoryOptimizer opt(RlssConfig{}, 1);
+  const ConstraintReport report = opt.setConstraints(w.input());
+  ASSERT_TRUE(report.ok()) << report.message;
+  EXPECT_EQ(report.robot_planes, 2);  // robot 3 is farther than r~ = 2 m
+  ASSERT_EQ(opt.pieces(), w.path.durations.size());
+  for (std::size_t i = 0; i < opt.pieces(); ++i) {
+    for (const PieceConstraint& c : opt.constraints()[i]) {
+      EXPECT_TRUE(i == 0 || !c.robot) << "robot plane on piece " << i;
+      EXPECT_NEAR(c.plane.normal().norm(), 1.0, 1e-12);
+      EXPECT_GE(c.tightening, 0.0);
+    }
+  }
+  EXPECT_GT(report.obstacle_planes, 0);
+  EXPECT_LE(report.merged_boxes, report.candidate_boxes);
+}
+
+TEST(RlssTrajectoryOptimization, ObstaclePlanesCoverExactlyTheObstaclesWithinCheckDistance) {
+  OptimizationWorld w(1);
+  RlssConfig config;
+  config.merge_obstacle_boxes = false;
+  TrajectoryOptimizer opt(config, 1);
+  ASSERT_TRUE(opt.setConstraints(w.input()).ok());
+  for (std::size_t i = 0; i < opt.pieces(); ++i) {
+    const geometry::ConvexPolytope zeta = geometry::sweep(kShape, w.path.endpoints[i], w.path.endpoints[i + 1]);
+    int expected = 0;
+    for (const map::ObstacleBox& o : w.map.boxes()) {
+      expected += collision::svm(zeta, o.box).margin <= config.obstacle_check_distance ? 1 : 0;
+    }
+    int planes = 0;
+    for (const PieceConstraint& c : opt.constraints()[i]) {
+      planes += c.robot ? 0 : 1;
+    }
+    EXPECT_EQ(planes, expected) << "piece " << i;
+  }
+}
+
+TEST(RlssTrajectoryOptimization, TheDiscretePathSatisfiesEveryConstraint) {
+  // Remark 2: the segments themselves are feasible for the kinematic constraints.
+  OptimizationWorld w(2);
+  TrajectoryOptimizer opt(RlssConfig{}, 2);
+  ASSERT_TRUE(opt.setConstraints(w.input()).ok());
+  for (std::size_t i = 0; i < opt.pieces(); ++i) {
+    for (int k = 0; k <= 20; ++k) {
+      const Vector3 x = w.path.endpoints[i] + (w.path.endpoints[i + 1] - w.path.endpoints[i]) * (k / 20.0);
+      for (const PieceConstraint& c : opt.constraints()[i]) {
+        EXPECT_LE(c.plane.signedDistance(x), -c.tightening + 1e-12) << "piece " << i;
+      }
+      EXPECT_TRUE(opt.positionBounds().contains(x));
+    }
+  }
+}
+
+TEST(RlssTrajectoryOptimization, QpObeysEveryHyperplaneAtEveryControlPoint) {
+  for (int c : {1, 2}) {
+    OptimizationWorld w(c);
+    if (c == 2) {
+      w.state[2] = Vector3(-0.5, 0.3, 0.2);
+    }
+    TrajectoryOptimizer opt(RlssConfig{}, c);
+    ASSERT_TRUE(opt.setConstraints(w.input()).ok());
+    const OptimizationResult r = opt.solve(w.path.durations);
+    ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+    ASSERT_EQ(r.trajectory.size(), opt.pieces());
+    EXPECT_EQ(r.variables, static_cast<int>(opt.pieces()) * 13 * 3);
+    for (std::size_t i = 0; i < opt.pieces(); ++i) {
+      EXPECT_DOUBLE_EQ(r.trajectory.piece(i).duration(), w.path.durations[i]);
+      for (const Vector3& point : r.trajectory.piece(i).controlPoints()) {
+        for (const PieceConstraint& pc : opt.constraints()[i]) {
+          EXPECT_LE(pc.plane.signedDistance(point), 1e-6) << "piece " << i;
+        }
+        EXPECT_TRUE(AlignedBox(opt.positionBounds()).inflated(1e-6).contains(point));
+      }
+    }
+    for (int k = 0; k <= c; ++k) {
+      EXPECT_LT((r.trajectory.derivative(0.0, k) - w.state[static_cast<std::size_t>(k)]).norm(), 1e-9) << k;
+    }
+    EXPECT_LT(r.trajectory.continuityError(c), 1e-9);
+  }
+}
+
+TEST(RlssTrajectoryOptimization, ReusesItsPlanesForLongerDurations) {
+  OptimizationWorld w(2);
+  TrajectoryOptimizer opt(RlssConfig{}, 2);
+  ASSERT_TRUE(opt.setConstraints(w.input()).ok());
+  const auto planes = opt.constraints();
+  std::vector<double> durations = w.path.durations;
+  for (int i = 0; i < 4; ++i) {
+    for (double& t : durations) {
+      t *= 1.2;
+    }
+    const OptimizationResult r = opt.solve(durations);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_NEAR(r.trajectory.duration(), std::accumulate(durations.begin(), durations.end(), 0.0), 1e-9);
+  }
+  ASSERT_EQ(opt.constraints().size(), planes.size());
+  for (std::size_t i = 0; i < planes.size(); ++i) {
+    ASSERT_EQ(opt.constraints()[i].size(), planes[i].size());
+  }
+}
+
+TEST(RlssTrajectoryOptimization, PreferredDistanceTermPushesAwayFromCloseRobots) {
+  OptimizationWorld w(1, Vector3::Zero());
+  w.robots.resize(1);
+  w.robots[0].position = Vector3(0.35, 0, 2);
+  w.robots[0].shape = AlignedBox::fromCenterSize(w.robots[0].position, Vector3::Constant(0.2));
+  DiscretePath hold;
+  hold.endpoints = {w.state[0], w.state[0]};
+  hold.durations = {0.11};
+  w.path = hold;
+  RlssConfig with;
+  RlssConfig without;
+  without.preferred_distance_cost = false;
+  TrajectoryOptimizer a(with, 1);
+  TrajectoryOptimizer b(without, 1);
+  ASSERT_TRUE(a.setConstraints(w.input()).ok());
+  ASSERT_TRUE(b.setConstraints(w.input()).ok());
+  const OptimizationResult ra = a.solve(hold.durations);
+  const OptimizationResult rb = b.solve(hold.durations);
+  ASSERT_TRUE(ra.ok() && rb.ok()) << ra.message << rb.message;
+  EXPECT_LT(ra.trajectory.eval(0.1).x(), rb.trajectory.eval(0.1).x() - 1e-6);
+}
+
+TEST(RlssTrajectoryOptimization, ReportsOverlapsAndMisuse) {
+  OptimizationWorld w(1);
+  TrajectoryOptimizer opt(RlssConfig{}, 1);
+  EXPECT_EQ(opt.solve(w.path.durations).status, OptimizationStatus::kNoConstraints);
+  w.robots[0].shape = AlignedBox::fromCenterSize(w.state[0] + Vector3(0.05, 0, 0), Vector3::Constant(0.2));
+  EXPECT_EQ(opt.setConstraints(w.input()).status, ConstraintStatus::kOverlap);
+  OptimizationInput bad = w.input();
+  bad.state.pop_back();
+  EXPECT_EQ(opt.setConstraints(bad).status, ConstraintStatus::kInvalidInput);
+  EXPECT_THROW(TrajectoryOptimizer(RlssConfig{}, 6), std::invalid_argument);
+}
+
+TEST(RlssTrajectoryOptimization, HonoursAnExpiredStopCondition) {
+  OptimizationWorld w(1);
+  TrajectoryOptimizer opt(RlssConfig{}, 1);
+  ASSERT_TRUE(opt.setConstraints(w.input()).ok());
+  EXPECT_EQ(opt.solve(w.path.durations, core::StopCondition::after(std::chrono::nanoseconds(0))).status,
+            OptimizationStatus::kStopped);
+}
+
+}  // namespace
+}  // namespace mrnav::planning::rlss

@@ -1,0 +1,62 @@
+#pragma once
+/// The recorder process (architecture.md, "Observability"): subscribes to every topic of the
+/// stack and writes one JSON line per received sample,
+///   {"topic": ..., "recv_wall_s": ..., "recv_sim_s": ..., "sample": {...}}
+/// (recv_sim_s = newest clock stamp received so far), and a final
+///   {"topic": "mrnav/recorder", "statistics": {<topic>: {"accepted", "rejected", ...}}}
+/// line. tools/report turns a recording into summary.json.
+
+#include "dds/participant.hpp"
+#include "service_kit/lifecycle.hpp"
+#include "service_kit/monitor.hpp"
+#include "service_kit/service_main.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mrnav::record {
+
+/// One subscribed topic, type-erased. Identity type.
+class TopicTap {
+ public:
+  virtual ~TopicTap() = default;
+  /// Appends a line per queued sample to `out`; returns how many.
+  virtual std::size_t drain(std::ostream& out, double recv_wall_s, double& latest_sim_s) = 0;
+  /// Counters of the tap's reader as JSON.
+  [[nodiscard]] virtual nlohmann::json statistics() const = 0;
+  /// Checks the reader's counters (first match, rejections).
+  virtual void observe(service_kit::EndpointMonitor& monitor) const = 0;
+  [[nodiscard]] virtual const std::string& topic() const = 0;
+};
+
+/// The recorder service. Identity type; the constructor creates the participant and one reader
+/// per topic and opens `out_file` (throws std::runtime_error when it cannot).
+class Recorder {
+ public:
+  Recorder(service_kit::ServiceContext& context, const std::string& out_file);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  /// Records until SIGINT/SIGTERM; returns the exit code.
+  [[nodiscard]] int run();
+
+ private:
+  std::size_t drainAll();
+
+  service_kit::ServiceContext& context_;
+  std::string out_file_;
+  std::ofstream out_;
+  dds::Participant participant_;
+  std::shared_ptr<dds::Notifier> notifier_;
+  std::vector<std::unique_ptr<TopicTap>> taps_;
+  service_kit::EndpointMonitor monitor_;
+  double latest_sim_s_{0.0};
+  std::uint64_t lines_{0};
+};
+
+}  // namespace mrnav::record

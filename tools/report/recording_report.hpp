@@ -1,0 +1,60 @@
+#pragma once
+/// Turns a recording of the stack (tools/record) into the batch lab's summary.json: positions
+/// from the recorded odometry feed lab::MetricsRecorder (the lab's definitions, docs/lab.md),
+/// the world's collision and goal events and the planners' final lifecycle statistics fill in
+/// what odometry sampling cannot see; `stack` adds events, link delivery, end-to-end latency
+/// (from publication traces) and per-process exit codes, CPU and memory.
+
+#include "service_kit/stack_config.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+namespace mrnav::report {
+
+/// One lifecycle event as recorded.
+struct RecordedLifecycle {
+  std::string process;
+  std::uint32_t robot{0};
+  std::string state;
+  nlohmann::json detail;  ///< parsed when the detail is JSON, the text otherwise
+};
+
+/// What the report needs from a recording.
+struct Recording {
+  /// Per robot id: (stamp, position) of every odometry sample, in file order.
+  std::map<std::uint32_t, std::vector<std::pair<double, Vector3>>> odometry;
+  /// (robot, kind, stamp) of every collision event.
+  std::vector<std::tuple<std::uint32_t, std::string, double>> collisions;
+  /// (robot, stamp) of every goal event.
+  std::vector<std::pair<std::uint32_t, double>> goals;
+  std::vector<RecordedLifecycle> lifecycle;
+  nlohmann::json recorder_statistics;  ///< the recorder's final statistics line (null if absent)
+  /// Receive wall time of every (topic, robot, seq) of the odometry and reference trajectory
+  /// topics, for latency.
+  std::map<std::tuple<std::string, std::uint32_t, std::uint64_t>, double> receive_wall_s;
+  std::map<std::string, std::uint64_t> samples_per_topic;
+  double first_wall_s{0.0};
+  double last_wall_s{0.0};
+  std::uint64_t malformed_lines{0};
+};
+
+/// Reads a JSON-lines recording; throws std::runtime_error when the file cannot be read.
+[[nodiscard]] Recording readRecording(const std::string& file);
+
+/// Latency statistics of one topic from publication traces (service_kit/trace.hpp).
+[[nodiscard]] nlohmann::json latency(const Recording& recording, const std::vector<std::string>& trace_files);
+
+/// summary.json content: the lab's keys for a one-run experiment plus `stack`. `processes` is
+/// the launcher's processes.json (null when absent).
+[[nodiscard]] nlohmann::json summarize(const service_kit::StackScenario& scenario, std::uint64_t seed,
+                                       const std::string& scenario_file, const Recording& recording,
+                                       const nlohmann::json& processes, const nlohmann::json& latency);
+
+}  // namespace mrnav::report
