@@ -16,10 +16,17 @@ COPY deploy/install-deps.sh deploy/install-deps.sh
 RUN ./deploy/install-deps.sh && apt-get install -y --no-install-recommends python3-yaml iputils-ping \
     && apt-get clean && rm -rf /var/lib/apt/lists/*
 
-COPY . .
+# Sources next; deploy/ last, so that editing a script does not rebuild the executables.
+COPY CMakeLists.txt ./
+COPY idl idl
+COPY common common
+COPY sim sim
+COPY services services
+COPY tools tools
 RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMRNAV_BUILD_TESTS=OFF -DMRNAV_BUILD_BENCHMARKS=OFF \
     && cmake --build build -j"${JOBS}" --target mrnav-world mrnav-medium-horizon-planner mrnav-record mrnav-report \
     && find build -name '*.o' -delete
+COPY deploy deploy
 
 ENV MRNAV_BIN=/mrnav/build/bin
 CMD ["deploy/launch.sh", "--help"]

@@ -13,7 +13,8 @@ role="$1"
 out="${MRNAV_RUN_DIR:-/out}"
 mkdir -p "$out/logs" "$out/pids" "$out/status"
 qos="$(mktemp -d)"
-mapfile -t files < <(python3 "$repo/deploy/lib/write_profiles.py" "$MRNAV_LINK_PROFILE" "$qos" "${MRNAV_PEERS:-}")
+listing="$(python3 "$repo/deploy/lib/write_profiles.py" "$MRNAV_LINK_PROFILE" "$qos" "${MRNAV_PEERS:-}")"
+mapfile -t files <<< "$listing"
 args=(--profile "$MRNAV_LINK_PROFILE" --domain "${MRNAV_DOMAIN:-7}")
 for f in "${files[@]}"; do
   args+=(--profile-file "$f")

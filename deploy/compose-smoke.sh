@@ -39,9 +39,13 @@ if [ "$rebuild" = 1 ] || ! "${podman[@]}" image exists localhost/mrnav:latest; t
     -t localhost/mrnav:latest -f "$repo/deploy/Dockerfile" "$repo"
 fi
 cd "$repo/deploy"
+# podman-compose 1.0.3 returns as soon as one container (the world, at the end of the run) exits
+# and leaves the others running; `down` then stops them with SIGTERM (the recorder writes its
+# final line) and removes them.
 MRNAV_OUT="$out" timeout 600 podman-compose --podman-args="--cgroup-manager=cgroupfs" \
-  --podman-run-args="--cgroups=disabled" -f docker-compose.yml up --abort-on-container-exit
-MRNAV_OUT="$out" podman-compose --podman-args="--cgroup-manager=cgroupfs" -f docker-compose.yml down || true
+  --podman-run-args="--cgroups=disabled" -f docker-compose.yml up --abort-on-container-exit || true
+MRNAV_OUT="$out" podman-compose --podman-args="--cgroup-manager=cgroupfs" -f docker-compose.yml \
+  down --timeout 10 || true
 "${podman[@]}" run --rm --cgroups=disabled -v "$out:/out" localhost/mrnav:latest \
   build/bin/mrnav-report --recording /out/recording.jsonl \
   --scenario deploy/scenarios/stack/kinematic_2.yaml --out /out/summary.json

@@ -1,5 +1,7 @@
 #include "qp/qp.hpp"
 
+#include "core/config.hpp"
+
 #include "qp/backends.hpp"
 
 #include <algorithm>
@@ -324,6 +326,15 @@ std::unique_ptr<Solver> makeSolver(const SolverSettings& settings) {
       return detail::makeMrnavIpmSolver(settings);
   }
   throw std::invalid_argument("qp::makeSolver: unknown backend");
+}
+
+void SolverSettings::validate(core::Violations& out, const std::string& path) const {
+  using core::joinPath;
+  out.require(std::isfinite(tolerance) && tolerance > 0.0, joinPath(path, "tolerance"), "finite and > 0",
+              tolerance);
+  out.require(max_iterations >= 0, joinPath(path, "max_iterations"), ">= 0", max_iterations);
+  out.require(std::isfinite(feasibility_tolerance) && feasibility_tolerance > 0.0,
+              joinPath(path, "feasibility_tolerance"), "finite and > 0", feasibility_tolerance);
 }
 
 }  // namespace mrnav::qp

@@ -12,6 +12,10 @@
 #include <string>
 #include <vector>
 
+namespace mrnav::core {
+class Violations;
+}
+
 namespace mrnav::qp {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
@@ -97,7 +101,7 @@ struct Result {
 enum class Backend {
   kAlglibSparseIpm,  ///< ALGLIB minqp sparse interior point
   kAlglibDenseIpm,   ///< ALGLIB minqp dense interior point
-  kAlglibDenseAul,   ///< ALGLIB minqp dense augmented Lagrangian (strictly convex problems only)
+  kAlglibDenseAul,   ///< ALGLIB minqp dense augmented Lagrangian (bounded problems only)
   kMrnavIpm,         ///< project-owned sparse Mehrotra predictor-corrector interior point (default)
 };
 [[nodiscard]] const char* toString(Backend b);
@@ -114,6 +118,17 @@ struct SolverSettings {
   int max_iterations{0};
   /// Accepted residual violation of a returned kOptimal solution [constraint units], > 0.
   double feasibility_tolerance{1e-6};
+
+  /// Field list for strict YAML loading (common/core/config.hpp).
+  template <class V>
+  void visitFields(V& v) {
+    v("backend", backend, "QP backend: mrnav_ipm, alglib_sparse_ipm, alglib_dense_ipm, alglib_dense_aul");
+    v("tolerance", tolerance, "stopping tolerance on scaled residuals and gap, > 0");
+    v("max_iterations", max_iterations, "iteration cap, >= 0, 0 = backend default");
+    v("feasibility_tolerance", feasibility_tolerance, "accepted violation of a solution, > 0");
+  }
+  /// Reports non-finite or non-positive tolerances and a negative iteration cap.
+  void validate(core::Violations& out, const std::string& path) const;
 };
 
 /// A QP solver (non-virtual public interface, Drake NVI): `solve` validates the problem, times

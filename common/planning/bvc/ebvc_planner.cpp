@@ -19,14 +19,6 @@ EbvcConfig validated(EbvcConfig config) {
 
 }  // namespace
 
-void detail::SolverSettingsFields::validate(core::Violations& out, const std::string& path) const {
-  using core::joinPath;
-  out.require(s.tolerance > 0.0, joinPath(path, "tolerance"), "> 0", s.tolerance);
-  out.require(s.max_iterations >= 0, joinPath(path, "max_iterations"), ">= 0", s.max_iterations);
-  out.require(s.feasibility_tolerance > 0.0, joinPath(path, "feasibility_tolerance"), "> 0",
-              s.feasibility_tolerance);
-}
-
 void EbvcConfig::validate(core::Violations& out, const std::string& path) const {
   using core::joinPath;
   out.require(horizon_steps >= 1 && horizon_steps <= 10000, joinPath(path, "horizon_steps"),

@@ -50,22 +50,6 @@ struct EbvcConfig {
   void validate(core::Violations& out, const std::string& path) const;
 };
 
-namespace detail {
-/// Field list of qp::SolverSettings for EbvcConfig::visitFields (the qp library owns the struct).
-struct SolverSettingsFields {
-  qp::SolverSettings& s;
-  template <class V>
-  void visitFields(V& v) {
-    v("backend", s.backend,
-      "QP backend: alglib_sparse_ipm, alglib_dense_ipm, alglib_dense_aul, mrnav_ipm");
-    v("tolerance", s.tolerance, "stopping tolerance on scaled residuals and gap, > 0");
-    v("max_iterations", s.max_iterations, "iteration cap, >= 0, 0 = backend default");
-    v("feasibility_tolerance", s.feasibility_tolerance, "accepted violation of a solution, > 0");
-  }
-  void validate(core::Violations& out, const std::string& path) const;
-};
-}  // namespace detail
-
 template <class V>
 void EbvcConfig::visitFields(V& v) {
   v("horizon_steps", horizon_steps, "MPC steps M, >= 1 (Sec. 4.6.3.3: 50)");
@@ -81,8 +65,7 @@ void EbvcConfig::visitFields(V& v) {
     "per-axis bound = fraction * gamma_k, in (0, 1] (1/sqrt 3)");
   v("constraint_tolerance", constraint_tolerance,
     "accepted constraint residue [m, m/s^k], in [0, 1e-2]");
-  detail::SolverSettingsFields qp_fields{qp};
-  v("qp", qp_fields, "MPC solver");
+  v("qp", qp, "MPC solver");
 }
 
 /// eBVC behind the common Planner interface: every nearby robot and octree leaf box is modelled

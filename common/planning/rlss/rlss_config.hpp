@@ -93,7 +93,7 @@ struct RlssConfig {
   RescalingMode rescaling_mode{RescalingMode::kAllPieces};
   /// When rescaling fails, retry it from the first solution keeping T1 = s (all_but_first).
   /// Not in the text: the two modes fail in different situations (docs/rlss.md).
-  bool retry_keeping_first_piece{false};
+  bool retry_keeping_first_piece{true};
   /// Number of rescalings before the iteration fails, >= 0 (not in the text; the public RLSS
   /// examples use 6-10).
   int max_rescalings{10};
@@ -108,21 +108,6 @@ struct RlssConfig {
   /// theta_i for piece index i (0-based), repeating the last entry; 0 when the list is empty.
   [[nodiscard]] double endpointWeight(std::size_t piece) const;
 };
-
-namespace detail {
-/// Field list of qp::SolverSettings for RlssConfig::visitFields (the qp library owns the struct).
-struct SolverSettingsFields {
-  qp::SolverSettings& s;
-  template <class V>
-  void visitFields(V& v) {
-    v("backend", s.backend, "QP backend: alglib_sparse_ipm, alglib_dense_ipm, alglib_dense_aul, mrnav_ipm");
-    v("tolerance", s.tolerance, "stopping tolerance on scaled residuals and gap, > 0");
-    v("max_iterations", s.max_iterations, "iteration cap, 0 = backend default");
-    v("feasibility_tolerance", s.feasibility_tolerance, "accepted violation of a solution, > 0");
-  }
-  void validate(core::Violations& out, const std::string& path) const;
-};
-}  // namespace detail
 
 template <class V>
 void RlssConfig::visitFields(V& v) {
@@ -150,8 +135,7 @@ void RlssConfig::visitFields(V& v) {
   v("rescaling_mode", rescaling_mode, "pieces a rescaling stretches: all_pieces, all_but_first, violating_pieces, first_when_violating");
   v("retry_keeping_first_piece", retry_keeping_first_piece, "on rescaling failure retry with T1 = s kept");
   v("max_rescalings", max_rescalings, "temporal rescalings before failing, >= 0");
-  detail::SolverSettingsFields qp_fields{qp};
-  v("qp", qp_fields, "trajectory optimisation solver");
+  v("qp", qp, "trajectory optimisation solver");
 }
 
 }  // namespace mrnav::planning::rlss

@@ -42,13 +42,6 @@ bool parseEnum(const std::string& text, RescalingMode& m) {
   return false;
 }
 
-void detail::SolverSettingsFields::validate(core::Violations& out, const std::string& path) const {
-  out.require(finitePositive(s.tolerance), joinPath(path, "tolerance"), "finite and > 0", s.tolerance);
-  out.require(s.max_iterations >= 0, joinPath(path, "max_iterations"), ">= 0", s.max_iterations);
-  out.require(finitePositive(s.feasibility_tolerance), joinPath(path, "feasibility_tolerance"), "finite and > 0",
-              s.feasibility_tolerance);
-}
-
 void RlssConfig::validate(core::Violations& out, const std::string& path) const {
   const auto at = [&path](const char* key) { return joinPath(path, key); };
   out.require(finitePositive(planning_horizon), at("planning_horizon"), "finite and > 0", planning_horizon);

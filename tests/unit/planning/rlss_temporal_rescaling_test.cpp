@@ -107,10 +107,45 @@ TEST(RlssTemporalRescaling, AlternativeModesChooseThePiecesToStretch) {
   EXPECT_STREQ(toString(RescalingMode::kAllPieces), "all_pieces");
 }
 
+TEST(RlssTemporalRescaling, RetriesKeepingTheFirstPieceWhenStretchingItCannotWork) {
+  // Moving at 2.3 m/s toward a teammate whose cell boundary is 0.45 m ahead, turning onto a path
+  // along +y: a stretched first piece would have to stop inside the cell, a short one does not.
+  DiscretePath path;
+  const Vector3 p(0, 0, 2);
+  path.endpoints = {p, p, p + Vector3(0, 3, 0)};
+  path.durations = {0.11, 3.0 / 3.67};
+  std::vector<SensedRobot> robots{
+      {RobotId{1}, AlignedBox::fromCenterSize(Vector3(1.1, 0, 2), Vector3::Constant(0.2)), Vector3(1.1, 0, 2)}};
+  OptimizationInput in;
+  in.path = &path;
+  in.robots = &robots;
+  in.state = {p, Vector3(2.3, 0, 0)};
+  in.shape = kShape;
+  in.workspace = kWorkspace;
+  for (bool retry : {false, true}) {
+    RlssConfig config;
+    config.retry_keeping_first_piece = retry;
+    TrajectoryOptimizer opt(config, 1);
+    ASSERT_TRUE(opt.setConstraints(in).ok());
+    const OptimizationResult first = opt.solve(path.durations);
+    ASSERT_TRUE(first.ok()) << first.message;
+    const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, path.durations, kLimits, config,
+                                                   core::StopCondition());
+    if (!retry) {
+      EXPECT_FALSE(r.ok());
+      continue;
+    }
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_DOUBLE_EQ(r.durations[0], 0.11);
+    EXPECT_GT(r.durations[1], path.durations[1]);
+  }
+}
+
 TEST(RlssTemporalRescaling, FailsWhenTheBudgetIsSpent) {
   FastPath f(0.5);
   RlssConfig config;
   config.max_rescalings = 2;
+  config.retry_keeping_first_piece = false;
   TrajectoryOptimizer opt(config, 2);
   ASSERT_TRUE(opt.setConstraints(f.input).ok());
   const OptimizationResult first = opt.solve(f.path.durations);

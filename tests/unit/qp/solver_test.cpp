@@ -322,11 +322,6 @@ TEST_P(QpSolverTest, PureLpWithoutHessian) {
   b.setBounds(0, 0.0, 10.0);
   b.setBounds(1, 0.0, 10.0);
   const Result r = solveChecked(b.build());
-  if (GetParam() == Backend::kAlglibDenseAul) {
-    // DENSE-AUL needs a positive definite preconditioner; it must fail cleanly, not throw.
-    EXPECT_NE(r.status, Status::kInvalidProblem);
-    return;
-  }
   ASSERT_EQ(r.status, Status::kOptimal) << r.message;
   EXPECT_NEAR(r.solution[0], 1.6, 1e-5);
   EXPECT_NEAR(r.solution[1], 1.2, 1e-5);
@@ -399,7 +394,7 @@ TEST_P(QpSolverTest, UnboundedLpIsNotOptimal) {
   const Result r = solveChecked(b.build());
   if (GetParam() == Backend::kAlglibDenseAul) {
     // Known limitation (docs/qp.md): DENSE-AUL stops with a success code along an unbounded
-    // direction; it is meant for strictly convex problems only.
+    // direction; it is meant for problems known to be bounded.
     return;
   }
   EXPECT_NE(r.status, Status::kOptimal) << r.message;
