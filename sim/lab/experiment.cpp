@@ -122,6 +122,8 @@ ExperimentResult runExperiment(const scenario::Scenario& scenario, const Experim
       lock.lock();
     }
   }
+  // The last run may finish between the loop's final report and its exit check.
+  report();
   for (std::thread& t : threads) {
     t.join();
   }

@@ -11,7 +11,8 @@ namespace mrnav::planning::rlss {
 
 using geometry::AlignedBox;
 
-bool segmentIntersectsBox(const Vector3& a, const Vector3& b, const Vector3& lo, const Vector3& hi) {
+bool segmentIntersectsBox(const Vector3& a, const Vector3& b, const Vector3& lo,
+                          const Vector3& hi) {
   double t0 = 0.0;
   double t1 = 1.0;
   for (int k = 0; k < 3; ++k) {
@@ -37,7 +38,8 @@ bool segmentIntersectsBox(const Vector3& a, const Vector3& b, const Vector3& lo,
   return true;
 }
 
-bool sweptBoxIntersects(const AlignedBox& shape, const Vector3& a, const Vector3& b, const AlignedBox& box) {
+bool sweptBoxIntersects(const AlignedBox& shape, const Vector3& a, const Vector3& b,
+                        const AlignedBox& box) {
   return segmentIntersectsBox(a, b, box.min() - shape.max(), box.max() - shape.min());
 }
 
@@ -51,7 +53,8 @@ void mergeAdjacentBoxes(std::vector<AlignedBox>& boxes, double tolerance) {
     const int u = (axis + 1) % 3;
     const int w = (axis + 2) % 3;
     const auto key = [axis, u, w](const AlignedBox& b) {
-      return std::make_tuple(b.min()[u], b.max()[u], b.min()[w], b.max()[w], b.min()[axis], b.max()[axis]);
+      return std::make_tuple(b.min()[u], b.max()[u], b.min()[w], b.max()[w], b.min()[axis],
+                             b.max()[axis]);
     };
     std::sort(boxes.begin(), boxes.end(),
               [&key](const AlignedBox& x, const AlignedBox& y) { return key(x) < key(y); });
@@ -96,8 +99,8 @@ AlignedBox positionBounds(const AlignedBox& workspace, const AlignedBox& shape, 
   return AlignedBox(lo, hi);
 }
 
-void FreeSpace::reset(const map::ObstacleMap* map, const std::vector<AlignedBox>& robots, const AlignedBox& shape,
-                      const AlignedBox& positions, double chunk_length) {
+void FreeSpace::reset(const map::ObstacleMap* map, const std::vector<AlignedBox>& robots,
+                      const AlignedBox& shape, const AlignedBox& positions, double chunk_length) {
   if (!(chunk_length > 0.0)) {
     throw std::invalid_argument("FreeSpace::reset: chunk length must be > 0");
   }

@@ -34,8 +34,6 @@ void mergeAdjacentBoxes(std::vector<geometry::AlignedBox>& boxes, double toleran
                                                   const geometry::AlignedBox& shape, double margin,
                                                   const Vector3& anchor);
 
-/// Number of unit grid moves: directions with components in {-1, 0, 1}, zero excluded.
-inline constexpr int kNumMoves = 26;
 /// Index (0..26) of a direction vector with components in {-1, 0, 1}; 13 is the zero direction.
 [[nodiscard]] constexpr int directionIndex(int dx, int dy, int dz) {
   return (dx + 1) * 9 + (dy + 1) * 3 + (dz + 1);
@@ -52,7 +50,8 @@ class FreeSpace {
   /// `map` may be null (no obstacles); `robots` are copied; `positions` is the box of valid robot
   /// positions (positionBounds()); `chunk_length` > 0 bounds the broadphase box of long segments.
   void reset(const map::ObstacleMap* map, const std::vector<geometry::AlignedBox>& robots,
-             const geometry::AlignedBox& shape, const geometry::AlignedBox& positions, double chunk_length);
+             const geometry::AlignedBox& shape, const geometry::AlignedBox& positions,
+             double chunk_length);
 
   /// Positions p whose shape R0 + p lies in the workspace (shrunk by the margin).
   [[nodiscard]] const geometry::AlignedBox& positions() const { return positions_; }

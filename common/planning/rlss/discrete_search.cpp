@@ -16,7 +16,9 @@ constexpr std::size_t kInitialCapacity = 1024;
 constexpr int kStopPollPeriod = 64;
 
 std::uint64_t packKey(const Eigen::Vector3i& c) {
-  const auto part = [](int v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(v) + kKeyOffset) & 0x1FFFFFULL; };
+  const auto part = [](int v) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(v) + kKeyOffset) & 0x1FFFFFULL;
+  };
   return (part(c.x()) << 42) | (part(c.y()) << 21) | part(c.z());
 }
 
@@ -60,7 +62,8 @@ struct EntryLess {
 
 Eigen::Vector3i SearchGrid::cellOf(const Vector3& x) const {
   const Vector3 u = (x - origin) / step;
-  return Eigen::Vector3i(static_cast<int>(std::floor(u.x() + 0.5)), static_cast<int>(std::floor(u.y() + 0.5)),
+  return Eigen::Vector3i(static_cast<int>(std::floor(u.x() + 0.5)),
+                         static_cast<int>(std::floor(u.y() + 0.5)),
                          static_cast<int>(std::floor(u.z() + 0.5)));
 }
 
@@ -147,9 +150,11 @@ void BestEffortAStar::reconstruct(std::int32_t state, bool reach_goal, SearchRes
   }
 }
 
-SearchResult BestEffortAStar::search(FreeSpace& free_space, const Vector3& start, const Vector3& goal,
-                                     double step, int max_expansions, const core::StopCondition& stop) {
-  MRNAV_DEMAND(step > 0.0 && max_expansions > 0, "BestEffortAStar::search: step and budget must be > 0");
+SearchResult BestEffortAStar::search(FreeSpace& free_space, const Vector3& start,
+                                     const Vector3& goal, double step, int max_expansions,
+                                     const core::StopCondition& stop) {
+  MRNAV_DEMAND(step > 0.0 && max_expansions > 0,
+               "BestEffortAStar::search: step and budget must be > 0");
   SearchResult result;
   result.end = start;
   cells_.clear();
@@ -168,7 +173,9 @@ SearchResult BestEffortAStar::search(FreeSpace& free_space, const Vector3& start
 
   const SearchGrid grid{start, step};
   const auto& norms = directionNorms();
-  const auto heuristic = [&](const Eigen::Vector3i& cell) { return (grid.center(cell) - goal).norm() / step; };
+  const auto heuristic = [&](const Eigen::Vector3i& cell) {
+    return (grid.center(cell) - goal).norm() / step;
+  };
 
   const std::int32_t start_cell = cellIndex(Eigen::Vector3i::Zero());
   State s0;
@@ -363,18 +370,19 @@ DiscretePath assignDurations(const Points& endpoints, double desired_duration, d
 }
 
 DiscretePlanningResult planDiscretePath(FreeSpace& free_space, BestEffortAStar& astar,
-                                        const DiscretePlanningInput& input, const RlssConfig& config,
-                                        const core::StopCondition& stop) {
+                                        const DiscretePlanningInput& input,
+                                        const RlssConfig& config, const core::StopCondition& stop) {
   DiscretePlanningResult out;
   out.search = astar.search(free_space, input.position, input.goal, config.search_step,
                             config.max_search_expansions, stop);
   if (out.stopped()) {
     return out;
   }
-  Points endpoints = extractSegments(input.position, input.goal, config.search_step, out.search.actions);
+  Points endpoints =
+      extractSegments(input.position, input.goal, config.search_step, out.search.actions);
   splitLongSegments(endpoints, config.max_segment_length);
-  out.path = assignDurations(endpoints, input.goal_time - input.time, input.max_speed, config.safety_duration,
-                             config.prepend);
+  out.path = assignDurations(endpoints, input.goal_time - input.time, input.max_speed,
+                             config.safety_duration, config.prepend);
   return out;
 }
 

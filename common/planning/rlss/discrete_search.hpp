@@ -19,7 +19,9 @@ namespace mrnav::planning::rlss {
 struct SearchGrid {
   Vector3 origin{Vector3::Zero()};
   double step{1.0};
-  [[nodiscard]] Vector3 center(const Eigen::Vector3i& cell) const { return origin + step * cell.cast<double>(); }
+  [[nodiscard]] Vector3 center(const Eigen::Vector3i& cell) const {
+    return origin + step * cell.cast<double>();
+  }
   /// Cell whose centre is nearest to x, floor((x - origin) / step + 1/2) per axis (floor, not
   /// round, so that indexing is consistent at negative coordinates).
   [[nodiscard]] Eigen::Vector3i cellOf(const Vector3& x) const;
@@ -70,8 +72,9 @@ class BestEffortAStar {
 
   /// Searches from `start` (direction 0) toward `goal` on the grid of step `step` aligned to
   /// `start`, with movement validity from `free_space`. Precondition: step > 0, max_expansions > 0.
-  [[nodiscard]] SearchResult search(FreeSpace& free_space, const Vector3& start, const Vector3& goal,
-                                    double step, int max_expansions, const core::StopCondition& stop);
+  [[nodiscard]] SearchResult search(FreeSpace& free_space, const Vector3& start,
+                                    const Vector3& goal, double step, int max_expansions,
+                                    const core::StopCondition& stop);
 
  private:
   struct Cell {
@@ -130,16 +133,16 @@ struct DiscretePath {
 /// max(desired_duration, total length / max_speed) over the other segments in proportion to
 /// their lengths. Without prepend the first real segment gets s; a path of a single point always
 /// becomes one zero-length segment of duration s. Precondition: endpoints non-empty, speeds > 0.
-[[nodiscard]] DiscretePath assignDurations(const Points& endpoints, double desired_duration, double max_speed,
-                                           double safety_duration, bool prepend);
+[[nodiscard]] DiscretePath assignDurations(const Points& endpoints, double desired_duration,
+                                           double max_speed, double safety_duration, bool prepend);
 
 /// Inputs of Alg. 2 besides the free space.
 struct DiscretePlanningInput {
-  Vector3 goal{Vector3::Zero()};   ///< g from goal selection
-  double goal_time{0.0};           ///< T' [s]
+  Vector3 goal{Vector3::Zero()};      ///< g from goal selection
+  double goal_time{0.0};              ///< T' [s]
   Vector3 position{Vector3::Zero()};  ///< p
-  double time{0.0};                ///< current timestamp T~ [s]
-  double max_speed{1.0};           ///< gamma_1 [m/s]
+  double time{0.0};                   ///< current timestamp T~ [s]
+  double max_speed{1.0};              ///< gamma_1 [m/s]
 };
 
 struct DiscretePlanningResult {

@@ -12,9 +12,9 @@ namespace mrnav::planning::rlss {
 /// Pieces whose durations one temporal rescaling multiplies (Sec. 4.5.4 scales "the durations
 /// of pieces"; docs/rlss.md compares the choices).
 enum class RescalingMode {
-  kAllPieces,        ///< every piece, including the first (the text; default)
-  kAllButFirst,      ///< every piece but the first, which keeps T1 = s (all of a one-piece plan)
-  kViolatingPieces,  ///< only the pieces whose own derivatives exceed a limit
+  kAllPieces,           ///< every piece, including the first (the text; default)
+  kAllButFirst,         ///< every piece but the first, which keeps T1 = s (all of a one-piece plan)
+  kViolatingPieces,     ///< only the pieces whose own derivatives exceed a limit
   kFirstWhenViolating,  ///< every piece but the first, and the first only when it exceeds a limit
 };
 [[nodiscard]] const char* toString(RescalingMode m);
@@ -112,28 +112,42 @@ struct RlssConfig {
 template <class V>
 void RlssConfig::visitFields(V& v) {
   v("planning_horizon", planning_horizon, "desired planning horizon tau [s], > 0 (Sec. 4.6: 5)");
-  v("safety_distance", safety_distance, "goal selection safety distance D [m], >= 0 (Sec. 4.6: 0.2)");
-  v("goal_search_time_step", goal_search_time_step, "time step of the eq. 4.9 linear search [s], > 0");
+  v("safety_distance", safety_distance,
+    "goal selection safety distance D [m], >= 0 (Sec. 4.6: 0.2)");
+  v("goal_search_time_step", goal_search_time_step,
+    "time step of the eq. 4.9 linear search [s], > 0");
   v("search_step", search_step, "search grid step sigma [m], > 0 (Sec. 4.6.2: 0.77)");
-  v("safety_duration", safety_duration, "safety duration s [s], >= replanning_period (Sec. 4.6: 0.11)");
+  v("safety_duration", safety_duration,
+    "safety duration s [s], >= replanning_period (Sec. 4.6: 0.11)");
   v("replanning_period", replanning_period, "replanning period delta-t [s], > 0 (Sec. 4.6: 0.1)");
   v("max_search_expansions", max_search_expansions, "best-effort A* expansion budget, > 0");
-  v("max_segment_length", max_segment_length, "split longer segments into equal parts [m], >= 0, 0 = off");
+  v("max_segment_length", max_segment_length,
+    "split longer segments into equal parts [m], >= 0, 0 = off");
   v("prepend", prepend, "prepend e0 = e1 with duration s (Alg. 2 line 4; ablation Sec. 4.6.2)");
   v("bezier_degree", bezier_degree, "Bezier piece degree h, >= 2c + 1 (Sec. 4.6.2: 12)");
-  v("obstacle_check_distance", obstacle_check_distance, "obstacle check distance o~ [m], > 0 (1.0)");
+  v("obstacle_check_distance", obstacle_check_distance,
+    "obstacle check distance o~ [m], > 0 (1.0)");
   v("robot_check_distance", robot_check_distance, "robot check distance r~ [m], > 0 (2.0)");
   v("energy_weights", energy_weights, "lambda_k for derivative k = 1.. (Sec. 4.6: [2.0, 2.8])");
-  v("endpoint_weights", endpoint_weights, "theta_i per piece, last repeats (Sec. 4.6: [0, 150, 240, 300])");
+  v("endpoint_weights", endpoint_weights,
+    "theta_i per piece, last repeats (Sec. 4.6: [0, 150, 240, 300])");
   v("preferred_distance", preferred_distance, "preferred distance to objects p~ [m], >= 0 (0.6)");
-  v("preferred_distance_weight", preferred_distance_weight, "preferred distance weight alpha, >= 0 (0.3)");
-  v("preferred_distance_cost", preferred_distance_cost, "add J_pref (Alg. 3 l. 18-19; ablation Sec. 4.6.2)");
-  v("constraint_tightening", constraint_tightening, "collision/workspace constraint tightening [m], >= 0");
-  v("stop_at_desired_end", stop_at_desired_end, "end at rest when the goal is the desired trajectory's end");
-  v("merge_obstacle_boxes", merge_obstacle_boxes, "merge adjacent obstacle boxes whose union is a box");
+  v("preferred_distance_weight", preferred_distance_weight,
+    "preferred distance weight alpha, >= 0 (0.3)");
+  v("preferred_distance_cost", preferred_distance_cost,
+    "add J_pref (Alg. 3 l. 18-19; ablation Sec. 4.6.2)");
+  v("constraint_tightening", constraint_tightening,
+    "collision/workspace constraint tightening [m], >= 0");
+  v("stop_at_desired_end", stop_at_desired_end,
+    "end at rest when the goal is the desired trajectory's end");
+  v("merge_obstacle_boxes", merge_obstacle_boxes,
+    "merge adjacent obstacle boxes whose union is a box");
   v("rescaling_factor", rescaling_factor, "duration multiplier per temporal rescaling, > 1");
-  v("rescaling_mode", rescaling_mode, "pieces a rescaling stretches: all_pieces, all_but_first, violating_pieces, first_when_violating");
-  v("retry_keeping_first_piece", retry_keeping_first_piece, "on rescaling failure retry with T1 = s kept");
+  v("rescaling_mode", rescaling_mode,
+    "pieces a rescaling stretches: all_pieces, all_but_first, violating_pieces, "
+    "first_when_violating");
+  v("retry_keeping_first_piece", retry_keeping_first_piece,
+    "on rescaling failure retry with T1 = s kept");
   v("max_rescalings", max_rescalings, "temporal rescalings before failing, >= 0");
   v("qp", qp, "trajectory optimisation solver");
 }

@@ -44,35 +44,43 @@ bool parseEnum(const std::string& text, RescalingMode& m) {
 
 void RlssConfig::validate(core::Violations& out, const std::string& path) const {
   const auto at = [&path](const char* key) { return joinPath(path, key); };
-  out.require(finitePositive(planning_horizon), at("planning_horizon"), "finite and > 0", planning_horizon);
-  out.require(finiteNonNegative(safety_distance), at("safety_distance"), "finite and >= 0", safety_distance);
+  out.require(finitePositive(planning_horizon), at("planning_horizon"), "finite and > 0",
+              planning_horizon);
+  out.require(finiteNonNegative(safety_distance), at("safety_distance"), "finite and >= 0",
+              safety_distance);
   out.require(finitePositive(goal_search_time_step), at("goal_search_time_step"), "finite and > 0",
               goal_search_time_step);
   out.require(finitePositive(search_step), at("search_step"), "finite and > 0", search_step);
-  out.require(finitePositive(replanning_period), at("replanning_period"), "finite and > 0", replanning_period);
-  out.require(finitePositive(safety_duration) && safety_duration >= replanning_period, at("safety_duration"),
+  out.require(finitePositive(replanning_period), at("replanning_period"), "finite and > 0",
+              replanning_period);
+  out.require(finitePositive(safety_duration) && safety_duration >= replanning_period,
+              at("safety_duration"),
               ">= replanning_period (" + std::to_string(replanning_period) + ")", safety_duration);
   out.require(max_search_expansions > 0, at("max_search_expansions"), "> 0", max_search_expansions);
-  out.require(bezier_degree >= 1 && bezier_degree <= 30, at("bezier_degree"), "in [1, 30]", bezier_degree);
-  out.require(finitePositive(obstacle_check_distance), at("obstacle_check_distance"), "finite and > 0",
-              obstacle_check_distance);
+  out.require(bezier_degree >= 1 && bezier_degree <= 30, at("bezier_degree"), "in [1, 30]",
+              bezier_degree);
+  out.require(finitePositive(obstacle_check_distance), at("obstacle_check_distance"),
+              "finite and > 0", obstacle_check_distance);
   out.require(finitePositive(robot_check_distance), at("robot_check_distance"), "finite and > 0",
               robot_check_distance);
   for (std::size_t k = 0; k < energy_weights.size(); ++k) {
-    out.require(finiteNonNegative(energy_weights[k]), at("energy_weights") + "[" + std::to_string(k) + "]",
-                "finite and >= 0", energy_weights[k]);
+    out.require(finiteNonNegative(energy_weights[k]),
+                at("energy_weights") + "[" + std::to_string(k) + "]", "finite and >= 0",
+                energy_weights[k]);
   }
   for (std::size_t k = 0; k < endpoint_weights.size(); ++k) {
-    out.require(finiteNonNegative(endpoint_weights[k]), at("endpoint_weights") + "[" + std::to_string(k) + "]",
-                "finite and >= 0", endpoint_weights[k]);
+    out.require(finiteNonNegative(endpoint_weights[k]),
+                at("endpoint_weights") + "[" + std::to_string(k) + "]", "finite and >= 0",
+                endpoint_weights[k]);
   }
-  out.require(finiteNonNegative(preferred_distance), at("preferred_distance"), "finite and >= 0", preferred_distance);
-  out.require(finiteNonNegative(preferred_distance_weight), at("preferred_distance_weight"), "finite and >= 0",
-              preferred_distance_weight);
-  out.require(finiteNonNegative(constraint_tightening) && constraint_tightening <= 0.01, at("constraint_tightening"),
-              "in [0, 0.01]", constraint_tightening);
-  out.require(std::isfinite(rescaling_factor) && rescaling_factor > 1.0, at("rescaling_factor"), "finite and > 1",
-              rescaling_factor);
+  out.require(finiteNonNegative(preferred_distance), at("preferred_distance"), "finite and >= 0",
+              preferred_distance);
+  out.require(finiteNonNegative(preferred_distance_weight), at("preferred_distance_weight"),
+              "finite and >= 0", preferred_distance_weight);
+  out.require(finiteNonNegative(constraint_tightening) && constraint_tightening <= 0.01,
+              at("constraint_tightening"), "in [0, 0.01]", constraint_tightening);
+  out.require(std::isfinite(rescaling_factor) && rescaling_factor > 1.0, at("rescaling_factor"),
+              "finite and > 1", rescaling_factor);
   out.require(max_rescalings >= 0, at("max_rescalings"), ">= 0", max_rescalings);
 }
 
@@ -93,15 +101,17 @@ struct RlssPlanner::Impl {
   RlssDiagnostics diagnostics;
 };
 
-RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config) : Planner(std::move(task)), config_(std::move(config)) {
+RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config)
+    : Planner(std::move(task)), config_(std::move(config)) {
   core::validateConfig(config_, "rlss");
   const RobotTask& t = this->task();
   if (t.max_derivative.empty()) {
     throw std::invalid_argument("RlssPlanner: the task needs at least the velocity limit gamma_1");
   }
   if (config_.bezier_degree < 2 * t.continuity + 1) {
-    throw std::invalid_argument("RlssPlanner: rlss.bezier_degree " + std::to_string(config_.bezier_degree) +
-                                " must be >= 2 * continuity + 1 = " + std::to_string(2 * t.continuity + 1));
+    throw std::invalid_argument(
+        "RlssPlanner: rlss.bezier_degree " + std::to_string(config_.bezier_degree) +
+        " must be >= 2 * continuity + 1 = " + std::to_string(2 * t.continuity + 1));
   }
   (void)geometry::shrinkWorkspace(t.workspace, t.shape);
   impl_ = std::make_unique<Impl>(config_, t.continuity);
@@ -128,7 +138,8 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   impl_->robot_boxes.clear();
   for (const SensedRobot& r : snapshot.robots) {
     if (!r.shape.min().allFinite() || !r.shape.max().allFinite()) {
-      return fail(PlanStatus::kInvalidInput, "sensed robot " + std::to_string(r.id.value) + " has a non-finite shape");
+      return fail(PlanStatus::kInvalidInput,
+                  "sensed robot " + std::to_string(r.id.value) + " has a non-finite shape");
     }
     impl_->robot_boxes.push_back(r.shape);
   }
@@ -155,16 +166,18 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
 
   // 2) Discrete planning (Alg. 2).
   watch.restart();
-  impl_->free_space.reset(snapshot.obstacles, impl_->robot_boxes, task.shape,
-                          positionBounds(task.workspace, task.shape, config_.constraint_tightening, p),
-                          config_.search_step);
+  impl_->free_space.reset(
+      snapshot.obstacles, impl_->robot_boxes, task.shape,
+      positionBounds(task.workspace, task.shape, config_.constraint_tightening, p),
+      config_.search_step);
   DiscretePlanningInput discrete_input;
   discrete_input.goal = diag.goal.goal;
   discrete_input.goal_time = diag.goal.goal_time;
   discrete_input.position = p;
   discrete_input.time = snapshot.time;
   discrete_input.max_speed = task.max_derivative.front();
-  DiscretePlanningResult discrete = planDiscretePath(impl_->free_space, impl_->astar, discrete_input, config_, stop);
+  DiscretePlanningResult discrete =
+      planDiscretePath(impl_->free_space, impl_->astar, discrete_input, config_, stop);
   result.stages.push_back({"discrete_search", watch.elapsedS()});
   diag.search = discrete.search;
   diag.path = discrete.path;
@@ -188,8 +201,9 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   diag.constraints = impl_->optimizer.setConstraints(opt_input);
   if (!diag.constraints.ok()) {
     result.stages.push_back({"optimization", watch.elapsedS()});
-    const PlanStatus status = diag.constraints.status == ConstraintStatus::kOverlap ? PlanStatus::kSearchFailed
-                                                                                     : PlanStatus::kInvalidInput;
+    const PlanStatus status = diag.constraints.status == ConstraintStatus::kOverlap
+                                  ? PlanStatus::kSearchFailed
+                                  : PlanStatus::kInvalidInput;
     return fail(status, "constraint generation: " + diag.constraints.message);
   }
   OptimizationResult solved = impl_->optimizer.solve(diag.path.durations, stop);
@@ -200,15 +214,16 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   diag.qp_rows = solved.rows;
   diag.qp_iterations = solved.iterations;
   if (!solved.ok()) {
-    return fail(solved.status == OptimizationStatus::kStopped ? PlanStatus::kTimeLimit
-                                                              : PlanStatus::kOptimizationFailed,
-                std::string("trajectory optimization ") + toString(solved.status) + ": " + solved.message);
+    return fail(
+        solved.status == OptimizationStatus::kStopped ? PlanStatus::kTimeLimit
+                                                      : PlanStatus::kOptimizationFailed,
+        std::string("trajectory optimization ") + toString(solved.status) + ": " + solved.message);
   }
 
   // 4) Temporal rescaling (Sec. 4.5.4).
   watch.restart();
-  RescalingResult rescaled = rescaleUntilFeasible(impl_->optimizer, solved.trajectory, diag.path.durations,
-                                                  task.max_derivative, config_, stop);
+  RescalingResult rescaled = rescaleUntilFeasible(
+      impl_->optimizer, solved.trajectory, diag.path.durations, task.max_derivative, config_, stop);
   result.stages.push_back({"rescaling", watch.elapsedS()});
   diag.rescalings = rescaled.rescalings;
   diag.durations = rescaled.durations;

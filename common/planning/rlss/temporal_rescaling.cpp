@@ -75,7 +75,8 @@ DynamicLimitCheck checkDynamicLimits(const splines::PiecewiseBezier& trajectory,
       if (static_cast<int>(k) > piece.degree()) {
         continue;
       }
-      double ratio = boundedRatio(piece.derivativeCurve(static_cast<int>(k)), max_derivative[k - 1]);
+      double ratio =
+          boundedRatio(piece.derivativeCurve(static_cast<int>(k)), max_derivative[k - 1]);
       if (ratio < 0.0) {
         check.ok = false;
         check.piece_violates[i] = true;
@@ -93,9 +94,11 @@ DynamicLimitCheck checkDynamicLimits(const splines::PiecewiseBezier& trajectory,
 
 namespace {
 
-RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer, const splines::PiecewiseBezier& initial,
-                            const std::vector<double>& durations, const std::vector<double>& max_derivative,
-                            const RlssConfig& config, const core::StopCondition& stop) {
+RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer,
+                            const splines::PiecewiseBezier& initial,
+                            const std::vector<double>& durations,
+                            const std::vector<double>& max_derivative, const RlssConfig& config,
+                            const core::StopCondition& stop) {
   RescalingResult result;
   result.trajectory = initial;
   result.durations = durations;
@@ -103,8 +106,9 @@ RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer, 
   while (!result.check.ok) {
     if (result.rescalings >= config.max_rescalings) {
       result.status = RescalingStatus::kBudgetSpent;
-      result.message = "dynamic limit of derivative " + std::to_string(result.check.worst_derivative) +
-                       " exceeded by a factor " + std::to_string(result.check.worst_ratio) + " after " +
+      result.message = "dynamic limit of derivative " +
+                       std::to_string(result.check.worst_derivative) + " exceeded by a factor " +
+                       std::to_string(result.check.worst_ratio) + " after " +
                        std::to_string(result.rescalings) + " rescalings";
       return result;
     }
@@ -135,10 +139,11 @@ RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer, 
     ++result.rescalings;
     result.last_solve = optimizer.solve(result.durations, stop);
     if (!result.last_solve.ok()) {
-      result.status = result.last_solve.status == OptimizationStatus::kStopped ? RescalingStatus::kStopped
-                                                                               : RescalingStatus::kOptimizationFailed;
-      result.message = "re-solve after rescaling " + std::to_string(result.rescalings) + " failed: " +
-                       result.last_solve.message;
+      result.status = result.last_solve.status == OptimizationStatus::kStopped
+                          ? RescalingStatus::kStopped
+                          : RescalingStatus::kOptimizationFailed;
+      result.message = "re-solve after rescaling " + std::to_string(result.rescalings) +
+                       " failed: " + result.last_solve.message;
       return result;
     }
     result.trajectory = result.last_solve.trajectory;
@@ -150,20 +155,22 @@ RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer, 
 
 }  // namespace
 
-RescalingResult rescaleUntilFeasible(TrajectoryOptimizer& optimizer, const splines::PiecewiseBezier& initial,
+RescalingResult rescaleUntilFeasible(TrajectoryOptimizer& optimizer,
+                                     const splines::PiecewiseBezier& initial,
                                      const std::vector<double>& durations,
-                                     const std::vector<double>& max_derivative, const RlssConfig& config,
-                                     const core::StopCondition& stop) {
-  RescalingResult result = rescaleWith(config.rescaling_mode, optimizer, initial, durations, max_derivative, config, stop);
-  const bool retry = config.retry_keeping_first_piece && config.rescaling_mode != RescalingMode::kAllButFirst &&
-                     durations.size() > 1 &&
+                                     const std::vector<double>& max_derivative,
+                                     const RlssConfig& config, const core::StopCondition& stop) {
+  RescalingResult result = rescaleWith(config.rescaling_mode, optimizer, initial, durations,
+                                       max_derivative, config, stop);
+  const bool retry = config.retry_keeping_first_piece &&
+                     config.rescaling_mode != RescalingMode::kAllButFirst && durations.size() > 1 &&
                      (result.status == RescalingStatus::kBudgetSpent ||
                       result.status == RescalingStatus::kOptimizationFailed);
   if (!retry) {
     return result;
   }
-  RescalingResult second =
-      rescaleWith(RescalingMode::kAllButFirst, optimizer, initial, durations, max_derivative, config, stop);
+  RescalingResult second = rescaleWith(RescalingMode::kAllButFirst, optimizer, initial, durations,
+                                       max_derivative, config, stop);
   second.rescalings += result.rescalings;
   if (!second.ok()) {
     second.message = result.message + "; keeping T1 = s: " + second.message;

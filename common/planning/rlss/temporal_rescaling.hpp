@@ -14,7 +14,8 @@ namespace mrnav::planning::rlss {
 
 /// Relative slack of the dynamic-limit check (rounding in the derivative control points).
 inline constexpr double kDynamicLimitTolerance = 1e-9;
-/// Deepest de Casteljau subdivision of the dynamic-limit check; undecided parts count as violations.
+/// Deepest de Casteljau subdivision of the dynamic-limit check; undecided parts count as
+/// violations.
 inline constexpr int kMaxSubdivisionDepth = 24;
 
 /// Result of checking |f^(k)| <= gamma_k for k = 1..K.
@@ -39,10 +40,10 @@ struct DynamicLimitCheck {
                                                    const std::vector<double>& max_derivative);
 
 enum class RescalingStatus {
-  kFeasible,          ///< limits hold (possibly after rescalings)
-  kBudgetSpent,       ///< max_rescalings applied, limits still violated
-  kOptimizationFailed,///< a re-solve failed
-  kStopped,           ///< the stop condition fired
+  kFeasible,            ///< limits hold (possibly after rescalings)
+  kBudgetSpent,         ///< max_rescalings applied, limits still violated
+  kOptimizationFailed,  ///< a re-solve failed
+  kStopped,             ///< the stop condition fired
 };
 [[nodiscard]] const char* toString(RescalingStatus s);
 
@@ -51,8 +52,8 @@ struct RescalingResult {
   splines::PiecewiseBezier trajectory;  ///< the last trajectory (valid only when kFeasible)
   std::vector<double> durations;        ///< durations of `trajectory`
   int rescalings{0};
-  DynamicLimitCheck check;              ///< of `trajectory`
-  OptimizationResult last_solve;        ///< diagnostics of the last re-solve (if any)
+  DynamicLimitCheck check;        ///< of `trajectory`
+  OptimizationResult last_solve;  ///< diagnostics of the last re-solve (if any)
   std::string message;
   [[nodiscard]] bool ok() const { return status == RescalingStatus::kFeasible; }
 };

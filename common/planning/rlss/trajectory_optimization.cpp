@@ -67,8 +67,9 @@ const char* toString(OptimizationStatus s) {
 TrajectoryOptimizer::TrajectoryOptimizer(const RlssConfig& config, int continuity)
     : config_(config), continuity_(continuity) {
   if (continuity < 0 || config.bezier_degree < 2 * continuity + 1) {
-    throw std::invalid_argument("TrajectoryOptimizer: bezier_degree " + std::to_string(config.bezier_degree) +
-                                " must be >= 2 * continuity + 1 = " + std::to_string(2 * continuity + 1));
+    throw std::invalid_argument(
+        "TrajectoryOptimizer: bezier_degree " + std::to_string(config.bezier_degree) +
+        " must be >= 2 * continuity + 1 = " + std::to_string(2 * continuity + 1));
   }
   solver_ = qp::makeSolver(config.qp);
 }
@@ -117,14 +118,16 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
       const collision::Separation sep = collision::svm(body, robot.shape);
       if (sep.status == collision::SeparationStatus::kOverlapping ||
           sep.status == collision::SeparationStatus::kInvalidInput) {
-        report.status = sep.status == collision::SeparationStatus::kOverlapping ? ConstraintStatus::kOverlap
-                                                                                 : ConstraintStatus::kInvalidInput;
-        report.message = "robot shape at p overlaps robot " + std::to_string(robot.id.value) + " (" +
-                         collision::toString(sep.status) + ")";
+        report.status = sep.status == collision::SeparationStatus::kOverlapping
+                            ? ConstraintStatus::kOverlap
+                            : ConstraintStatus::kInvalidInput;
+        report.message = "robot shape at p overlaps robot " + std::to_string(robot.id.value) +
+                         " (" + collision::toString(sep.status) + ")";
         return report;
       }
       const double slack = std::max(sep.margin, 0.0);
-      planes_[0].push_back({collision::shiftByShape(sep.plane, input.shape), std::min(eps, 0.25 * slack), true});
+      planes_[0].push_back(
+          {collision::shiftByShape(sep.plane, input.shape), std::min(eps, 0.25 * slack), true});
       ++report.robot_planes;
     }
   }
@@ -132,9 +135,11 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
   // Robot-obstacle BSVMs per piece (Alg. 3 lines 8-13).
   if (input.obstacles != nullptr) {
     for (std::size_t i = 0; i < pieces; ++i) {
-      const geometry::ConvexPolytope zeta = geometry::sweep(input.shape, endpoints_[i], endpoints_[i + 1]);
+      const geometry::ConvexPolytope zeta =
+          geometry::sweep(input.shape, endpoints_[i], endpoints_[i + 1]);
       query_.clear();
-      input.obstacles->boxesIntersecting(zeta.boundingBox().inflated(config_.obstacle_check_distance), query_);
+      input.obstacles->boxesIntersecting(
+          zeta.boundingBox().inflated(config_.obstacle_check_distance), query_);
       report.candidate_boxes += static_cast<int>(query_.size());
       boxes_.clear();
       for (const map::ObstacleBox& o : query_) {
@@ -148,8 +153,9 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
         const collision::Separation sep = collision::svm(zeta, box);
         if (sep.status == collision::SeparationStatus::kOverlapping ||
             sep.status == collision::SeparationStatus::kInvalidInput) {
-          report.status = sep.status == collision::SeparationStatus::kOverlapping ? ConstraintStatus::kOverlap
-                                                                                   : ConstraintStatus::kInvalidInput;
+          report.status = sep.status == collision::SeparationStatus::kOverlapping
+                              ? ConstraintStatus::kOverlap
+                              : ConstraintStatus::kInvalidInput;
           report.message = "sweep of segment " + std::to_string(i + 1) + " overlaps an obstacle (" +
                            collision::toString(sep.status) + ")";
           return report;
@@ -158,7 +164,8 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
           continue;
         }
         const double slack = std::max(sep.margin, 0.0);
-        planes_[i].push_back({collision::shiftByShape(sep.plane, input.shape), std::min(eps, 0.25 * slack), false});
+        planes_[i].push_back(
+            {collision::shiftByShape(sep.plane, input.shape), std::min(eps, 0.25 * slack), false});
         ++report.obstacle_planes;
       }
     }
@@ -168,15 +175,17 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
   return report;
 }
 
-OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& durations, const core::StopCondition& stop) {
+OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& durations,
+                                              const core::StopCondition& stop) {
   OptimizationResult result;
   if (!ready_) {
     result.message = "setConstraints() has not succeeded";
     return result;
   }
   const std::size_t pieces = planes_.size();
-  if (durations.size() != pieces ||
-      std::any_of(durations.begin(), durations.end(), [](double t) { return !(t > 0.0) || !std::isfinite(t); })) {
+  if (durations.size() != pieces || std::any_of(durations.begin(), durations.end(), [](double t) {
+        return !(t > 0.0) || !std::isfinite(t);
+      })) {
     result.status = OptimizationStatus::kNoConstraints;
     result.message = "durations must hold one finite positive value per piece";
     return result;
@@ -210,7 +219,8 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
     for (std::size_t k = 1; k <= config_.energy_weights.size(); ++k) {
       const double lambda = config_.energy_weights[k - 1];
       if (lambda > 0.0 && static_cast<int>(k) <= h) {
-        q += (2.0 * lambda) * splines::linear_maps::energyHessian(h, static_cast<int>(k), durations[i]);
+        q += (2.0 * lambda) *
+             splines::linear_maps::energyHessian(h, static_cast<int>(k), durations[i]);
       }
     }
     if (q.cwiseAbs().maxCoeff() == 0.0) {
@@ -238,7 +248,8 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
   }
 
   // Preferred distance (lines 18-19): alpha sum_{H in Upsilon_1} (n.f(dt) + a + p~)^2.
-  if (config_.preferred_distance_cost && config_.preferred_distance_weight > 0.0 && !planes_[0].empty()) {
+  if (config_.preferred_distance_cost && config_.preferred_distance_weight > 0.0 &&
+      !planes_[0].empty()) {
     const double alpha = config_.preferred_distance_weight;
     const double t = std::min(config_.replanning_period, durations[0]);
     const Eigen::RowVectorXd w = splines::linear_maps::evaluation(h, 0, t, durations[0]);
@@ -358,7 +369,8 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
   for (std::size_t i = 0; i < pieces; ++i) {
     for (int j = 0; j < ncp; ++j) {
       control[i][static_cast<std::size_t>(j)] =
-          origin + Vector3(solved.solution[var(i, j, 0)], solved.solution[var(i, j, 1)], solved.solution[var(i, j, 2)]);
+          origin + Vector3(solved.solution[var(i, j, 0)], solved.solution[var(i, j, 1)],
+                           solved.solution[var(i, j, 2)]);
     }
   }
   restoreContinuity(durations, control);
@@ -370,7 +382,8 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
       for (const PieceConstraint& c : planes_[i]) {
         worst = std::max(worst, c.plane.signedDistance(point));
       }
-      worst = std::max({worst, (bounds_.min() - tol_box - point).maxCoeff(), (point - bounds_.max() - tol_box).maxCoeff()});
+      worst = std::max({worst, (bounds_.min() - tol_box - point).maxCoeff(),
+                        (point - bounds_.max() - tol_box).maxCoeff()});
     }
   }
   result.max_violation = worst;
@@ -389,16 +402,19 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
   return result;
 }
 
-void TrajectoryOptimizer::restoreContinuity(const std::vector<double>& durations, std::vector<Points>& pieces) const {
+void TrajectoryOptimizer::restoreContinuity(const std::vector<double>& durations,
+                                            std::vector<Points>& pieces) const {
   const int h = config_.bezier_degree;
   const int c = continuity_;
   // Start group of piece 1 from the current state: Delta^k P_0 = p^(k) T^k / (h!/(h-k)!).
   Points& first = pieces.front();
   first[0] = state_[0];
   for (int k = 1; k <= c; ++k) {
-    Vector3 diff = state_[static_cast<std::size_t>(k)] * std::pow(durations[0], k) / fallingFactorial(h, k);
+    Vector3 diff =
+        state_[static_cast<std::size_t>(k)] * std::pow(durations[0], k) / fallingFactorial(h, k);
     for (int m = 0; m < k; ++m) {
-      diff -= (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * first[static_cast<std::size_t>(m)];
+      diff -=
+          (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * first[static_cast<std::size_t>(m)];
     }
     first[static_cast<std::size_t>(k)] = diff;
   }
@@ -414,11 +430,13 @@ void TrajectoryOptimizer::restoreContinuity(const std::vector<double>& durations
         // Forward difference of the right piece's start, scaled to the left piece's duration.
         Vector3 forward = Vector3::Zero();
         for (int m = 0; m <= k; ++m) {
-          forward += (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * right[static_cast<std::size_t>(m)];
+          forward += (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) *
+                     right[static_cast<std::size_t>(m)];
         }
         Vector3 backward = forward * std::pow(ratio, k);
         for (int m = 0; m < k; ++m) {
-          backward -= ((m % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
+          backward -=
+              ((m % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
         }
         left[hs - static_cast<std::size_t>(k)] = ((k % 2 == 0) ? 1.0 : -1.0) * backward;
       }
@@ -427,11 +445,13 @@ void TrajectoryOptimizer::restoreContinuity(const std::vector<double>& durations
       for (int k = 1; k <= c; ++k) {
         Vector3 backward = Vector3::Zero();
         for (int m = 0; m <= k; ++m) {
-          backward += ((m % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
+          backward +=
+              ((m % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
         }
         Vector3 forward = backward / std::pow(ratio, k);
         for (int m = 0; m < k; ++m) {
-          forward -= (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * right[static_cast<std::size_t>(m)];
+          forward -= (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) *
+                     right[static_cast<std::size_t>(m)];
         }
         right[static_cast<std::size_t>(k)] = forward;
       }

@@ -24,9 +24,9 @@ namespace mrnav::planning::rlss {
 /// Inputs of Alg. 3 that do not depend on the piece durations. References must outlive the
 /// optimiser's use of them (until the next setConstraints()).
 struct OptimizationInput {
-  const DiscretePath* path{nullptr};                  ///< e0..eL and T1..TL (Alg. 2)
-  const std::vector<SensedRobot>* robots{nullptr};    ///< S (may be null)
-  const map::ObstacleMap* obstacles{nullptr};         ///< O (may be null)
+  const DiscretePath* path{nullptr};                ///< e0..eL and T1..TL (Alg. 2)
+  const std::vector<SensedRobot>* robots{nullptr};  ///< S (may be null)
+  const map::ObstacleMap* obstacles{nullptr};       ///< O (may be null)
   /// Current state: state[k] is the k-th derivative, k = 0..c (state[0] = p = e0).
   std::vector<Vector3> state;
   geometry::AlignedBox shape;      ///< R0
@@ -106,7 +106,9 @@ class TrajectoryOptimizer {
                                          const core::StopCondition& stop = core::StopCondition());
 
   /// Buffered constraints per piece of the last setConstraints().
-  [[nodiscard]] const std::vector<std::vector<PieceConstraint>>& constraints() const { return planes_; }
+  [[nodiscard]] const std::vector<std::vector<PieceConstraint>>& constraints() const {
+    return planes_;
+  }
   /// Control-point position bounds from the buffered workspace (world frame).
   [[nodiscard]] const geometry::AlignedBox& positionBounds() const { return bounds_; }
   [[nodiscard]] std::size_t pieces() const { return planes_.size(); }

@@ -13,8 +13,9 @@
 ///
 /// when the planner guarantees obstacle avoidance only for the first kSafeHorizonS seconds of a
 /// plan (the part executed before the next iteration, e.g. eBVC, which ignores obstacles beyond
-/// its check distance); by default the whole plan must be collision-free. Scenarios are small 3D worlds with box robots (0.2 m cubes),
-/// leaf boxes of a 0.5 m ObstacleMap and straight desired trajectories at the velocity limit.
+/// its check distance); by default the whole plan must be collision-free. Scenarios are small 3D
+/// worlds with box robots (0.2 m cubes), leaf boxes of a 0.5 m ObstacleMap and straight desired
+/// trajectories at the velocity limit.
 
 #include "map/obstacle_map.hpp"
 #include "planning/planner.hpp"
@@ -24,11 +25,11 @@
 
 #include <algorithm>
 #include <atomic>
-#include <type_traits>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 namespace mrnav::planning::testing {
@@ -46,7 +47,8 @@ inline splines::PiecewiseBezier straightLine(const Vector3& from, const Vector3&
 }
 
 /// Task of a 0.2 m cube robot in the Sec. 4.6 workspace with the Sec. 4.6 limits.
-inline RobotTask makeTask(const Vector3& from, const Vector3& to, int continuity = 2, std::uint32_t id = 0) {
+inline RobotTask makeTask(const Vector3& from, const Vector3& to, int continuity = 2,
+                          std::uint32_t id = 0) {
   RobotTask task;
   task.id = RobotId{id};
   task.continuity = continuity;
@@ -65,7 +67,8 @@ inline Snapshot atRest(const Vector3& position, int continuity, double time = 0.
 }
 
 /// The state of `trajectory` at local time t, derivatives 0..continuity.
-inline std::vector<Vector3> stateAt(const splines::PiecewiseBezier& trajectory, double t, int continuity) {
+inline std::vector<Vector3> stateAt(const splines::PiecewiseBezier& trajectory, double t,
+                                    int continuity) {
   std::vector<Vector3> state;
   for (int k = 0; k <= continuity; ++k) {
     state.push_back(trajectory.derivative(t, k));
@@ -75,8 +78,9 @@ inline std::vector<Vector3> stateAt(const splines::PiecewiseBezier& trajectory, 
 
 /// First sampled time in [from, to] at which the robot shape intersects an obstacle of `map`,
 /// or NaN when none does.
-inline double firstObstacleHit(const splines::PiecewiseBezier& trajectory, const geometry::AlignedBox& shape,
-                               const map::ObstacleMap& map, double from, double to) {
+inline double firstObstacleHit(const splines::PiecewiseBezier& trajectory,
+                               const geometry::AlignedBox& shape, const map::ObstacleMap& map,
+                               double from, double to) {
   for (double t = from; t <= to + 1e-12; t += kCheckStep) {
     if (map.anyIntersecting(shape.translated(trajectory.eval(t)))) {
       return t;
@@ -86,7 +90,8 @@ inline double firstObstacleHit(const splines::PiecewiseBezier& trajectory, const
 }
 
 /// Largest sampled |f^(k)(t)| / gamma_k over k and t.
-inline double worstLimitRatio(const splines::PiecewiseBezier& trajectory, const std::vector<double>& limits) {
+inline double worstLimitRatio(const splines::PiecewiseBezier& trajectory,
+                              const std::vector<double>& limits) {
   double worst = 0.0;
   for (double t = 0.0; t <= trajectory.duration() + 1e-12; t += kCheckStep) {
     for (std::size_t k = 1; k <= limits.size(); ++k) {
@@ -133,8 +138,10 @@ TYPED_TEST_P(PlannerConformance, BlockedGoalReturnsAStatusAndStaysSafe) {
   const Vector3 start(0, 0, 2.0);
   const Vector3 goal(5, 0, 2.0);
   map::ObstacleMap map(0.5);
-  const geometry::AlignedBox outer = geometry::AlignedBox::fromCenterSize(goal, Vector3::Constant(3.0));
-  const geometry::AlignedBox inner = geometry::AlignedBox::fromCenterSize(goal, Vector3::Constant(2.0));
+  const geometry::AlignedBox outer =
+      geometry::AlignedBox::fromCenterSize(goal, Vector3::Constant(3.0));
+  const geometry::AlignedBox inner =
+      geometry::AlignedBox::fromCenterSize(goal, Vector3::Constant(2.0));
   for (double x = outer.min().x(); x < outer.max().x(); x += 0.5) {
     for (double y = outer.min().y(); y < outer.max().y(); y += 0.5) {
       for (double z = outer.min().z(); z < outer.max().z(); z += 0.5) {
@@ -188,7 +195,8 @@ TYPED_TEST_P(PlannerConformance, MatchesStartStateUpToContinuity) {
     const PlanResult r = planner->plan(s);
     ASSERT_TRUE(r.ok()) << "c=" << c << " " << toString(r.status) << ": " << r.message;
     for (int k = 0; k <= c; ++k) {
-      EXPECT_LT((r.trajectory.derivative(0.0, k) - s.state[static_cast<std::size_t>(k)]).norm(), 1e-6)
+      EXPECT_LT((r.trajectory.derivative(0.0, k) - s.state[static_cast<std::size_t>(k)]).norm(),
+                1e-6)
           << "c=" << c << " k=" << k;
     }
   }
@@ -211,7 +219,8 @@ TYPED_TEST_P(PlannerConformance, TrajectoryIsContinuousUpToDegree) {
 
 TYPED_TEST_P(PlannerConformance, AvoidsObstaclesAndOtherRobots) {
   map::ObstacleMap map(0.5);
-  for (const Vector3& c : {Vector3(2.0, 0.0, 0.0), Vector3(3.5, 1.0, 0.0), Vector3(3.5, -1.0, 0.0), Vector3(5.0, 0.0, 0.0)}) {
+  for (const Vector3& c : {Vector3(2.0, 0.0, 0.0), Vector3(3.5, 1.0, 0.0), Vector3(3.5, -1.0, 0.0),
+                           Vector3(5.0, 0.0, 0.0)}) {
     map.addBox(geometry::AlignedBox(c + Vector3(-0.5, -0.5, 0.0), c + Vector3(0.5, 0.5, 5.0)));
   }
   const Vector3 start(0, 0, 2);
@@ -233,7 +242,8 @@ TYPED_TEST_P(PlannerConformance, AvoidsObstaclesAndOtherRobots) {
     EXPECT_TRUE(std::isnan(firstObstacleHit(r.trajectory, task.shape, map, 0.0,
                                             this->safeUntil(r.trajectory.duration()))));
     for (double t = 0.0; t <= kRobotSafeHorizon; t += kCheckStep) {
-      ASSERT_FALSE(task.shape.translated(r.trajectory.eval(t)).intersects(other.shape)) << "t=" << t;
+      ASSERT_FALSE(task.shape.translated(r.trajectory.eval(t)).intersects(other.shape))
+          << "t=" << t;
     }
     s.state = stateAt(r.trajectory, 0.1, 2);
     s.time += 0.1;
@@ -258,11 +268,13 @@ TYPED_TEST_P(PlannerConformance, ObeysDynamicLimits) {
 TYPED_TEST_P(PlannerConformance, HonoursStopCondition) {
   const Vector3 start(0, 0, 1);
   auto planner = this->make(makeTask(start, Vector3(10, 0, 1)));
-  const PlanResult expired = planner->plan(atRest(start, 2), core::StopCondition::after(std::chrono::nanoseconds(0)));
+  const PlanResult expired =
+      planner->plan(atRest(start, 2), core::StopCondition::after(std::chrono::nanoseconds(0)));
   EXPECT_EQ(expired.status, PlanStatus::kTimeLimit) << expired.message;
   EXPECT_LT(expired.total_seconds, 0.5);
   auto flag = std::make_shared<std::atomic<bool>>(true);
-  const PlanResult cancelled = planner->plan(atRest(start, 2), core::StopCondition::cancelFlag(flag));
+  const PlanResult cancelled =
+      planner->plan(atRest(start, 2), core::StopCondition::cancelFlag(flag));
   EXPECT_EQ(cancelled.status, PlanStatus::kTimeLimit) << cancelled.message;
   const PlanResult afterwards = planner->plan(atRest(start, 2));
   EXPECT_TRUE(afterwards.ok()) << afterwards.message;
@@ -288,7 +300,8 @@ TYPED_TEST_P(PlannerConformance, RepeatedCallsAreSafeAndDeterministic) {
   double closest = (start - goal).norm();
   for (int iteration = 0; iteration < 40; ++iteration) {
     const PlanResult r = planner->plan(s);
-    ASSERT_TRUE(r.ok()) << "iteration " << iteration << ": " << toString(r.status) << ": " << r.message;
+    ASSERT_TRUE(r.ok()) << "iteration " << iteration << ": " << toString(r.status) << ": "
+                        << r.message;
     EXPECT_TRUE(std::isnan(firstObstacleHit(r.trajectory, task.shape, map, 0.0, 0.1)));
     s.state = stateAt(r.trajectory, 0.1, 2);
     s.time += 0.1;

@@ -23,7 +23,9 @@ struct SearchWorld {
     free.reset(&map, robots, kShape, positionBounds(workspace, kShape, 1e-4, start), 0.77);
     return free;
   }
-  void wall(double x, double y_lo, double y_hi) { map.addBox(AlignedBox(Vector3(x, y_lo, 0), Vector3(x + 0.5, y_hi, 4))); }
+  void wall(double x, double y_lo, double y_hi) {
+    map.addBox(AlignedBox(Vector3(x, y_lo, 0), Vector3(x + 0.5, y_hi, 4)));
+  }
 };
 
 /// Lemma 3: ((ROTATE)(FORWARD)+)*(REACHGOAL){0,1}.
@@ -44,7 +46,8 @@ void expectLemma3Form(const std::vector<SearchAction>& actions) {
 }
 
 /// Table 4.1 cost of an action sequence.
-double planCost(const Vector3& start, const Vector3& goal, double step, const std::vector<SearchAction>& actions) {
+double planCost(const Vector3& start, const Vector3& goal, double step,
+                const std::vector<SearchAction>& actions) {
   double cost = 0.0;
   Vector3 position = start;
   int direction = kZeroDirection;
@@ -81,7 +84,8 @@ TEST(RlssCollisionQueries, SweptBoxTestIsExactAndClosed) {
   const AlignedBox obstacle(Vector3(1, -0.5, -0.5), Vector3(2, 0.5, 0.5));
   EXPECT_TRUE(sweptBoxIntersects(kShape, Vector3(0, 0, 0), Vector3(3, 0, 0), obstacle));
   EXPECT_FALSE(sweptBoxIntersects(kShape, Vector3(0, 0, 0), Vector3(0.85, 0, 0), obstacle));
-  EXPECT_TRUE(sweptBoxIntersects(kShape, Vector3(0, 0, 0), Vector3(0.9, 0, 0), obstacle));  // touching
+  EXPECT_TRUE(
+      sweptBoxIntersects(kShape, Vector3(0, 0, 0), Vector3(0.9, 0, 0), obstacle));  // touching
   EXPECT_FALSE(sweptBoxIntersects(kShape, Vector3(0, 0.7, 0), Vector3(3, 0.7, 0), obstacle));
   EXPECT_TRUE(sweptBoxIntersects(kShape, Vector3(0, 1.5, 0), Vector3(3, -1.5, 0), obstacle));
   // Diagonal that passes the corner region: compare with dense sampling of the swept shape.
@@ -119,14 +123,16 @@ TEST(RlssCollisionQueries, MergingAdjacentBoxesKeepsTheirUnion) {
     merged_volume += b.volume();
   }
   EXPECT_NEAR(merged_volume, volume, 1e-12);
-  EXPECT_NE(std::find(boxes.begin(), boxes.end(), AlignedBox(Vector3(0, 0, 0), Vector3(1, 0.5, 2))), boxes.end());
+  EXPECT_NE(std::find(boxes.begin(), boxes.end(), AlignedBox(Vector3(0, 0, 0), Vector3(1, 0.5, 2))),
+            boxes.end());
 }
 
 TEST(RlssBestEffortAStar, ConnectsAVisibleGoalWithOneReachGoal) {
   SearchWorld w;
   const Vector3 start(0.1, -0.3, 1.0);
   const Vector3 goal(6.0, 2.0, 2.0);
-  const SearchResult r = w.astar.search(w.freeSpace(start), start, goal, 0.77, 1000, core::StopCondition());
+  const SearchResult r =
+      w.astar.search(w.freeSpace(start), start, goal, 0.77, 1000, core::StopCondition());
   EXPECT_EQ(r.status, SearchStatus::kReachedGoal);
   ASSERT_EQ(r.actions.size(), 1U);
   EXPECT_EQ(r.actions[0].type, SearchActionType::kReachGoal);
@@ -139,7 +145,8 @@ TEST(RlssBestEffortAStar, GoesAroundAWallWithRotateForwardRunsOnTheRobotsGrid) {
   w.wall(2.0, -3.0, 3.0);
   const Vector3 start(0.13, 0.07, 1.0);
   const Vector3 goal(5.0, 0.0, 1.0);
-  const SearchResult r = w.astar.search(w.freeSpace(start), start, goal, 0.77, 20000, core::StopCondition());
+  const SearchResult r =
+      w.astar.search(w.freeSpace(start), start, goal, 0.77, 20000, core::StopCondition());
   ASSERT_EQ(r.status, SearchStatus::kReachedGoal);
   expectLemma3Form(r.actions);
   EXPECT_EQ(r.actions.front().type, SearchActionType::kRotate);
@@ -153,7 +160,8 @@ TEST(RlssBestEffortAStar, GoesAroundAWallWithRotateForwardRunsOnTheRobotsGrid) {
   for (std::size_t i = 0; i + 1 < e.size(); ++i) {
     EXPECT_TRUE(w.free.segmentFree(e[i], e[i + 1])) << "segment " << i;
     if (i + 1 < e.size() - 1) {
-      EXPECT_LT((grid.center(grid.cellOf(e[i + 1])) - e[i + 1]).norm(), 1e-9) << "endpoint off the grid";
+      EXPECT_LT((grid.center(grid.cellOf(e[i + 1])) - e[i + 1]).norm(), 1e-9)
+          << "endpoint off the grid";
     }
   }
 }
@@ -163,7 +171,8 @@ TEST(RlssBestEffortAStar, TreatsOtherRobotsAsObstacles) {
   const Vector3 start(0, 0, 1);
   const Vector3 goal(4, 0, 1);
   w.robots.push_back(AlignedBox::fromCenterSize(Vector3(2, 0, 1), Vector3(0.4, 3.0, 6.0)));
-  const SearchResult r = w.astar.search(w.freeSpace(start), start, goal, 0.77, 20000, core::StopCondition());
+  const SearchResult r =
+      w.astar.search(w.freeSpace(start), start, goal, 0.77, 20000, core::StopCondition());
   ASSERT_EQ(r.status, SearchStatus::kReachedGoal);
   EXPECT_GT(r.actions.size(), 1U);
   const Points e = extractSegments(start, goal, 0.77, r.actions);
@@ -177,12 +186,14 @@ TEST(RlssBestEffortAStar, ReturnsThePathToTheClosestStateWhenTheGoalIsEnclosed) 
   w.workspace = AlignedBox(Vector3(-3, -3, 0), Vector3(6, 3, 2));
   const Vector3 goal(4.0, 0.0, 1.0);
   // A closed shell around the goal.
-  const AlignedBox outer = AlignedBox::fromCenterSize(Vector3(4.0, 0.0, 1.0), Vector3(2.0, 2.0, 2.0));
+  const AlignedBox outer =
+      AlignedBox::fromCenterSize(Vector3(4.0, 0.0, 1.0), Vector3(2.0, 2.0, 2.0));
   for (double x = outer.min().x(); x < outer.max().x() - 1e-9; x += 0.5) {
     for (double y = outer.min().y(); y < outer.max().y() - 1e-9; y += 0.5) {
       for (double z = 0.0; z < 2.0 - 1e-9; z += 0.5) {
-        const bool interior = x > outer.min().x() && x < outer.max().x() - 0.5 && y > outer.min().y() &&
-                              y < outer.max().y() - 0.5 && z > 0.0 && z < 1.5;
+        const bool interior = x > outer.min().x() && x < outer.max().x() - 0.5 &&
+                              y > outer.min().y() && y < outer.max().y() - 0.5 && z > 0.0 &&
+                              z < 1.5;
         if (!interior) {
           w.map.addBox(AlignedBox(Vector3(x, y, z), Vector3(x + 0.5, y + 0.5, z + 0.5)));
         }
@@ -190,7 +201,8 @@ TEST(RlssBestEffortAStar, ReturnsThePathToTheClosestStateWhenTheGoalIsEnclosed) 
     }
   }
   const Vector3 start(-1.0, 0.0, 1.0);
-  const SearchResult r = w.astar.search(w.freeSpace(start), start, goal, 0.5, 100000, core::StopCondition());
+  const SearchResult r =
+      w.astar.search(w.freeSpace(start), start, goal, 0.5, 100000, core::StopCondition());
   EXPECT_EQ(r.status, SearchStatus::kBestEffort);
   EXPECT_FALSE(r.budget_spent);
   expectLemma3Form(r.actions);
@@ -207,20 +219,23 @@ TEST(RlssBestEffortAStar, StopsAtTheExpansionBudgetAndOnRequest) {
   w.wall(2.0, -9.5, 9.5);
   const Vector3 start(0, 0, 1);
   const Vector3 goal(5, 0, 1);
-  const SearchResult small = w.astar.search(w.freeSpace(start), start, goal, 0.3, 50, core::StopCondition());
+  const SearchResult small =
+      w.astar.search(w.freeSpace(start), start, goal, 0.3, 50, core::StopCondition());
   EXPECT_EQ(small.status, SearchStatus::kBestEffort);
   EXPECT_TRUE(small.budget_spent);
   EXPECT_EQ(small.expansions, 50);
   expectLemma3Form(small.actions);
-  const SearchResult stopped = w.astar.search(w.freeSpace(start), start, goal, 0.3, 50000,
-                                              core::StopCondition::after(std::chrono::nanoseconds(0)));
+  const SearchResult stopped =
+      w.astar.search(w.freeSpace(start), start, goal, 0.3, 50000,
+                     core::StopCondition::after(std::chrono::nanoseconds(0)));
   EXPECT_EQ(stopped.status, SearchStatus::kStopped);
 }
 
 TEST(RlssBestEffortAStar, StartAtTheGoalNeedsNoAction) {
   SearchWorld w;
   const Vector3 start(1, 1, 1);
-  const SearchResult r = w.astar.search(w.freeSpace(start), start, start, 0.77, 100, core::StopCondition());
+  const SearchResult r =
+      w.astar.search(w.freeSpace(start), start, start, 0.77, 100, core::StopCondition());
   EXPECT_EQ(r.status, SearchStatus::kReachedGoal);
   EXPECT_TRUE(r.actions.empty());
   EXPECT_EQ(extractSegments(start, start, 0.77, r.actions), (Points{start}));
@@ -231,12 +246,14 @@ TEST(RlssSegments, CollapsesForwardRunsAndDropsATinyReachGoal) {
   const double s = 0.5;
   const int px = directionIndex(1, 0, 0);
   const int py = directionIndex(0, 1, 1);
-  const std::vector<SearchAction> actions{{SearchActionType::kRotate, px},  {SearchActionType::kForward, px},
-                                          {SearchActionType::kForward, px}, {SearchActionType::kRotate, py},
-                                          {SearchActionType::kForward, py}, {SearchActionType::kReachGoal, py}};
+  const std::vector<SearchAction> actions{
+      {SearchActionType::kRotate, px},  {SearchActionType::kForward, px},
+      {SearchActionType::kForward, px}, {SearchActionType::kRotate, py},
+      {SearchActionType::kForward, py}, {SearchActionType::kReachGoal, py}};
   const Vector3 corner = p + Vector3(1.0, 0, 0);
   const Vector3 last = corner + Vector3(0, 0.5, 0.5);
-  EXPECT_EQ(extractSegments(p, Vector3(3, 3, 3), s, actions), (Points{p, corner, last, Vector3(3, 3, 3)}));
+  EXPECT_EQ(extractSegments(p, Vector3(3, 3, 3), s, actions),
+            (Points{p, corner, last, Vector3(3, 3, 3)}));
   EXPECT_EQ(extractSegments(p, last + Vector3(0, 0, 1e-4), s, actions), (Points{p, corner, last}));
 }
 
@@ -294,7 +311,8 @@ TEST(RlssDiscretePlanning, RunsSearchExtractionAndDurations) {
   in.time = 1.0;
   in.max_speed = 3.67;
   const RlssConfig config;
-  const DiscretePlanningResult r = planDiscretePath(w.freeSpace(in.position), w.astar, in, config, core::StopCondition());
+  const DiscretePlanningResult r =
+      planDiscretePath(w.freeSpace(in.position), w.astar, in, config, core::StopCondition());
   ASSERT_EQ(r.search.status, SearchStatus::kReachedGoal);
   ASSERT_GE(r.path.endpoints.size(), 4U);
   EXPECT_EQ(r.path.endpoints[0], r.path.endpoints[1]);

@@ -9,7 +9,8 @@ using geometry::AlignedBox;
 
 /// d(t) = (2t, 0, 1) on [0, 10] in a large workspace, robot a 0.2 m cube.
 struct GoalWorld {
-  splines::PiecewiseBezier desired{{splines::Bezier(Points{Vector3(0, 0, 1), Vector3(20, 0, 1)}, 10.0)}};
+  splines::PiecewiseBezier desired{
+      {splines::Bezier(Points{Vector3(0, 0, 1), Vector3(20, 0, 1)}, 10.0)}};
   std::vector<AlignedBox> robots;
   map::ObstacleMap map{0.5};
   std::vector<map::ObstacleBox> scratch;
@@ -55,7 +56,8 @@ TEST(RlssGoalSelection, MovesToTheClosestTimestampThatKeepsTheSafetyDistance) {
   EXPECT_GT(r.goal_time, 6.0);
   EXPECT_TRUE(r.goal.isApprox(w.desired.eval(r.goal_time)));
   EXPECT_TRUE(clearOfObjects(w.input(1.0), r.goal, config.safety_distance, w.scratch));
-  EXPECT_FALSE(clearOfObjects(w.input(1.0), w.desired.eval(r.goal_time - step), config.safety_distance, w.scratch));
+  EXPECT_FALSE(clearOfObjects(w.input(1.0), w.desired.eval(r.goal_time - step),
+                              config.safety_distance, w.scratch));
 }
 
 TEST(RlssGoalSelection, TreatsRobotsAsObjects) {
@@ -70,8 +72,10 @@ TEST(RlssGoalSelection, TreatsRobotsAsObjects) {
 
 TEST(RlssGoalSelection, KeepsTheSafetyDistanceToTheWorkspaceBoundary) {
   GoalWorld w;
-  w.desired = splines::PiecewiseBezier({splines::Bezier(Points{Vector3(0, 0, 4.85), Vector3(20, 0, 4.85)}, 10.0)});
-  const GoalSelectionResult r = selectGoal(w.input(1.0, Vector3(0, 0, 4.85)), RlssConfig{}, w.scratch);
+  w.desired = splines::PiecewiseBezier(
+      {splines::Bezier(Points{Vector3(0, 0, 4.85), Vector3(20, 0, 4.85)}, 10.0)});
+  const GoalSelectionResult r =
+      selectGoal(w.input(1.0, Vector3(0, 0, 4.85)), RlssConfig{}, w.scratch);
   EXPECT_FALSE(r.on_desired);
   RlssConfig no_distance;
   no_distance.safety_distance = 0.0;

@@ -16,7 +16,8 @@ const std::vector<double> kLimits{3.67, 4.88};
 
 TEST(RlssDynamicLimits, AreDecidedExactlyBySubdivision) {
   // Velocity 2 m/s along x for 1 s.
-  const splines::PiecewiseBezier line({splines::Bezier(Points{Vector3::Zero(), Vector3(2, 0, 0)}, 1.0)});
+  const splines::PiecewiseBezier line(
+      {splines::Bezier(Points{Vector3::Zero(), Vector3(2, 0, 0)}, 1.0)});
   DynamicLimitCheck check = checkDynamicLimits(line, {1.0});
   EXPECT_FALSE(check.ok);
   EXPECT_EQ(check.worst_derivative, 1);
@@ -65,14 +66,15 @@ TEST(RlssTemporalRescaling, StretchesDurationsUntilTheLimitsHold) {
   const OptimizationResult first = opt.solve(f.path.durations);
   ASSERT_TRUE(first.ok()) << first.message;
   ASSERT_FALSE(checkDynamicLimits(first.trajectory, kLimits).ok);
-  const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits, config,
-                                                 core::StopCondition());
+  const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits,
+                                                 config, core::StopCondition());
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_GT(r.rescalings, 0);
   EXPECT_TRUE(r.check.ok);
   // Sec. 4.5.4: every piece is stretched by the same factor per rescaling.
   for (std::size_t i = 0; i < r.durations.size(); ++i) {
-    EXPECT_NEAR(r.durations[i], f.path.durations[i] * std::pow(config.rescaling_factor, r.rescalings), 1e-12);
+    EXPECT_NEAR(r.durations[i],
+                f.path.durations[i] * std::pow(config.rescaling_factor, r.rescalings), 1e-12);
   }
   for (double t = 0.0; t <= r.trajectory.duration(); t += 0.001) {
     EXPECT_LE(r.trajectory.derivative(t, 1).norm(), kLimits[0] * (1 + 1e-9));
@@ -91,12 +93,13 @@ TEST(RlssTemporalRescaling, AlternativeModesChooseThePiecesToStretch) {
     ASSERT_TRUE(first.ok()) << first.message;
     const DynamicLimitCheck check = checkDynamicLimits(first.trajectory, kLimits);
     ASSERT_EQ(check.piece_violates.size(), 2U);
-    const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits, config,
-                                                   core::StopCondition());
+    const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits,
+                                                   config, core::StopCondition());
     ASSERT_GT(r.rescalings, 0) << toString(mode);
     if (mode == RescalingMode::kAllButFirst) {
       EXPECT_DOUBLE_EQ(r.durations[0], f.path.durations[0]);
-      EXPECT_NEAR(r.durations[1], f.path.durations[1] * std::pow(config.rescaling_factor, r.rescalings), 1e-12);
+      EXPECT_NEAR(r.durations[1],
+                  f.path.durations[1] * std::pow(config.rescaling_factor, r.rescalings), 1e-12);
     } else {
       EXPECT_GT(r.durations[1], f.path.durations[1]);
     }
@@ -115,7 +118,8 @@ TEST(RlssTemporalRescaling, RetriesKeepingTheFirstPieceWhenStretchingItCannotWor
   path.endpoints = {p, p, p + Vector3(0, 3, 0)};
   path.durations = {0.11, 3.0 / 3.67};
   std::vector<SensedRobot> robots{
-      {RobotId{1}, AlignedBox::fromCenterSize(Vector3(1.1, 0, 2), Vector3::Constant(0.2)), Vector3(1.1, 0, 2)}};
+      {RobotId{1}, AlignedBox::fromCenterSize(Vector3(1.1, 0, 2), Vector3::Constant(0.2)),
+       Vector3(1.1, 0, 2)}};
   OptimizationInput in;
   in.path = &path;
   in.robots = &robots;
@@ -129,8 +133,8 @@ TEST(RlssTemporalRescaling, RetriesKeepingTheFirstPieceWhenStretchingItCannotWor
     ASSERT_TRUE(opt.setConstraints(in).ok());
     const OptimizationResult first = opt.solve(path.durations);
     ASSERT_TRUE(first.ok()) << first.message;
-    const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, path.durations, kLimits, config,
-                                                   core::StopCondition());
+    const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, path.durations, kLimits,
+                                                   config, core::StopCondition());
     if (!retry) {
       EXPECT_FALSE(r.ok());
       continue;
@@ -150,8 +154,8 @@ TEST(RlssTemporalRescaling, FailsWhenTheBudgetIsSpent) {
   ASSERT_TRUE(opt.setConstraints(f.input).ok());
   const OptimizationResult first = opt.solve(f.path.durations);
   ASSERT_TRUE(first.ok()) << first.message;
-  const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits, config,
-                                                 core::StopCondition());
+  const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits,
+                                                 config, core::StopCondition());
   EXPECT_EQ(r.status, RescalingStatus::kBudgetSpent);
   EXPECT_EQ(r.rescalings, 2);
   EXPECT_FALSE(r.check.ok);
@@ -164,8 +168,8 @@ TEST(RlssTemporalRescaling, FeasibleInputIsReturnedUnchanged) {
   ASSERT_TRUE(opt.setConstraints(f.input).ok());
   const OptimizationResult first = opt.solve(f.path.durations);
   ASSERT_TRUE(first.ok()) << first.message;
-  const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits, config,
-                                                 core::StopCondition());
+  const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits,
+                                                 config, core::StopCondition());
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.rescalings, 0);
   EXPECT_EQ(r.durations, f.path.durations);

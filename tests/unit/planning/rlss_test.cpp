@@ -1,6 +1,5 @@
-#include "planning/rlss/rlss_planner.hpp"
-
 #include "planner_conformance.hpp"
+#include "planning/rlss/rlss_planner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -55,14 +54,16 @@ TEST(RlssConfig, DefaultsAreTheDissertationValues) {
 
 TEST(RlssConfig, LoadsYamlStrictlyAndReportsEveryViolation) {
   const auto c = core::loadConfig<RlssConfig>(
-      YAML::Load("{search_step: 0.5, prepend: false, endpoint_weights: [0, 1], qp: {backend: alglib_dense_ipm}}"),
+      YAML::Load("{search_step: 0.5, prepend: false, endpoint_weights: [0, 1], qp: {backend: "
+                 "alglib_dense_ipm}}"),
       "planner.rlss");
   EXPECT_DOUBLE_EQ(c.search_step, 0.5);
   EXPECT_FALSE(c.prepend);
   EXPECT_EQ(c.qp.backend, qp::Backend::kAlglibDenseIpm);
   try {
     (void)core::loadConfig<RlssConfig>(
-        YAML::Load("{search_step: -1, safety_duration: 0.05, rescaling_factor: 1.0, energy_weights: [1, -2]}"),
+        YAML::Load("{search_step: -1, safety_duration: 0.05, rescaling_factor: 1.0, "
+                   "energy_weights: [1, -2]}"),
         "planner.rlss");
     FAIL() << "expected ConfigError";
   } catch (const core::ConfigError& e) {
@@ -73,14 +74,16 @@ TEST(RlssConfig, LoadsYamlStrictlyAndReportsEveryViolation) {
     EXPECT_NE(text.find("planner.rlss.rescaling_factor"), std::string::npos);
     EXPECT_NE(text.find("planner.rlss.energy_weights[1]"), std::string::npos);
   }
-  EXPECT_THROW((void)core::loadConfig<RlssConfig>(YAML::Load("{serach_step: 1}")), core::ConfigError);
+  EXPECT_THROW((void)core::loadConfig<RlssConfig>(YAML::Load("{serach_step: 1}")),
+               core::ConfigError);
   EXPECT_NE(core::describeConfig(RlssConfig{}).find("obstacle_check_distance"), std::string::npos);
 }
 
 TEST(RlssPlanner, RejectsTasksTheConfigCannotServe) {
   RlssConfig low_degree;
   low_degree.bezier_degree = 4;
-  EXPECT_THROW(RlssPlanner(makeTask(Vector3(0, 0, 1), Vector3(1, 0, 1), 2), low_degree), std::invalid_argument);
+  EXPECT_THROW(RlssPlanner(makeTask(Vector3(0, 0, 1), Vector3(1, 0, 1), 2), low_degree),
+               std::invalid_argument);
   RlssConfig bad;
   bad.search_step = 0.0;
   EXPECT_THROW(RlssPlanner(makeTask(Vector3(0, 0, 1), Vector3(1, 0, 1)), bad), core::ConfigError);
@@ -130,7 +133,8 @@ TEST(RlssPlanner, AblationSwitchesStillPlanInFreeSpace) {
       if (prepend) {
         EXPECT_TRUE(r.ok()) << "preferred=" << preferred << ": " << r.message;
       } else {
-        EXPECT_NE(planner.lastDiagnostics().path.endpoints[0], planner.lastDiagnostics().path.endpoints[1]);
+        EXPECT_NE(planner.lastDiagnostics().path.endpoints[0],
+                  planner.lastDiagnostics().path.endpoints[1]);
       }
     }
   }
@@ -143,7 +147,8 @@ TEST(RlssPlanner, RejectsNonFiniteRobotShapesAndFailsWhenStartOverlapsARobot) {
   SensedRobot overlapping;
   overlapping.id = RobotId{1};
   overlapping.position = start + Vector3(0.1, 0, 0);
-  overlapping.shape = geometry::AlignedBox::fromCenterSize(overlapping.position, Vector3::Constant(0.2));
+  overlapping.shape =
+      geometry::AlignedBox::fromCenterSize(overlapping.position, Vector3::Constant(0.2));
   s.robots.push_back(overlapping);
   const PlanResult r = planner.plan(s);
   EXPECT_FALSE(r.ok());
@@ -162,8 +167,8 @@ struct SwarmRun {
   std::vector<double> plan_seconds;
 };
 
-SwarmRun runSwarm(const std::vector<Vector3>& starts, const std::vector<Vector3>& goals, const map::ObstacleMap* map,
-                  int max_iterations, const RlssConfig& config) {
+SwarmRun runSwarm(const std::vector<Vector3>& starts, const std::vector<Vector3>& goals,
+                  const map::ObstacleMap* map, int max_iterations, const RlssConfig& config) {
   constexpr int kContinuity = 2;
   const std::size_t n = starts.size();
   std::vector<std::unique_ptr<RlssPlanner>> planners;
@@ -195,7 +200,8 @@ SwarmRun runSwarm(const std::vector<Vector3>& starts, const std::vector<Vector3>
       s.obstacles = map;
       for (std::size_t j = 0; j < n; ++j) {
         if (j != i) {
-          s.robots.push_back({RobotId{static_cast<std::uint32_t>(j)}, shape.translated(states[j][0]), states[j][0]});
+          s.robots.push_back({RobotId{static_cast<std::uint32_t>(j)},
+                              shape.translated(states[j][0]), states[j][0]});
         }
       }
       results.push_back(planners[i]->plan(s));
@@ -245,7 +251,8 @@ TEST(RlssSmoke, TwoRobotsSwapThroughAForestWithoutCollisions) {
   std::uniform_real_distribution<double> coordinate(-3.0, 3.0);
   for (int tree = 0; tree < 10; ++tree) {
     const Vector3 c(coordinate(rng), coordinate(rng), 0.0);
-    forest.addBox(geometry::AlignedBox(c + Vector3(-0.25, -0.25, 0.0), c + Vector3(0.25, 0.25, 5.0)));
+    forest.addBox(
+        geometry::AlignedBox(c + Vector3(-0.25, -0.25, 0.0), c + Vector3(0.25, 0.25, 5.0)));
   }
   const std::vector<Vector3> starts{Vector3(-5, 0.1, 1.5), Vector3(5, -0.1, 1.5)};
   const std::vector<Vector3> goals{starts[1], starts[0]};

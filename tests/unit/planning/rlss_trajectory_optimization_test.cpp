@@ -1,7 +1,6 @@
-#include "planning/rlss/trajectory_optimization.hpp"
-
 #include "collision/separating_hyperplane.hpp"
 #include "geometry/convex_polytope.hpp"
+#include "planning/rlss/trajectory_optimization.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,14 +25,20 @@ struct OptimizationWorld {
   std::vector<Vector3> state;
 
   explicit OptimizationWorld(int continuity, const Vector3& velocity = Vector3(1.0, 0.2, 0.0)) {
-    for (const Vector3& c : {Vector3(1.5, 0.0, 0), Vector3(3.0, 1.0, 0), Vector3(3.0, -1.5, 0), Vector3(4.5, 0.5, 0)}) {
+    for (const Vector3& c : {Vector3(1.5, 0.0, 0), Vector3(3.0, 1.0, 0), Vector3(3.0, -1.5, 0),
+                             Vector3(4.5, 0.5, 0)}) {
       map.addBox(AlignedBox(c + Vector3(-0.25, -0.25, 0), c + Vector3(0.25, 0.25, 5)));
     }
     const Vector3 p(0, 0, 2);
-    robots.push_back({RobotId{1}, AlignedBox::fromCenterSize(Vector3(0.2, 0.5, 2), Vector3::Constant(0.2)), Vector3(0.2, 0.5, 2)});
-    robots.push_back({RobotId{2}, AlignedBox::fromCenterSize(Vector3(-0.6, -0.1, 2.1), Vector3::Constant(0.2)),
+    robots.push_back({RobotId{1},
+                      AlignedBox::fromCenterSize(Vector3(0.2, 0.5, 2), Vector3::Constant(0.2)),
+                      Vector3(0.2, 0.5, 2)});
+    robots.push_back({RobotId{2},
+                      AlignedBox::fromCenterSize(Vector3(-0.6, -0.1, 2.1), Vector3::Constant(0.2)),
                       Vector3(-0.6, -0.1, 2.1)});
-    robots.push_back({RobotId{3}, AlignedBox::fromCenterSize(Vector3(-4, 0, 2), Vector3::Constant(0.2)), Vector3(-4, 0, 2)});
+    robots.push_back({RobotId{3},
+                      AlignedBox::fromCenterSize(Vector3(-4, 0, 2), Vector3::Constant(0.2)),
+                      Vector3(-4, 0, 2)});
     std::vector<AlignedBox> boxes;
     for (const SensedRobot& r : robots) {
       boxes.push_back(r.shape);
@@ -88,7 +93,8 @@ TEST(RlssTrajectoryOptimization, ObstaclePlanesCoverExactlyTheObstaclesWithinChe
   TrajectoryOptimizer opt(config, 1);
   ASSERT_TRUE(opt.setConstraints(w.input()).ok());
   for (std::size_t i = 0; i < opt.pieces(); ++i) {
-    const geometry::ConvexPolytope zeta = geometry::sweep(kShape, w.path.endpoints[i], w.path.endpoints[i + 1]);
+    const geometry::ConvexPolytope zeta =
+        geometry::sweep(kShape, w.path.endpoints[i], w.path.endpoints[i + 1]);
     int expected = 0;
     for (const map::ObstacleBox& o : w.map.boxes()) {
       expected += collision::svm(zeta, o.box).margin <= config.obstacle_check_distance ? 1 : 0;
@@ -108,7 +114,8 @@ TEST(RlssTrajectoryOptimization, TheDiscretePathSatisfiesEveryConstraint) {
   ASSERT_TRUE(opt.setConstraints(w.input()).ok());
   for (std::size_t i = 0; i < opt.pieces(); ++i) {
     for (int k = 0; k <= 20; ++k) {
-      const Vector3 x = w.path.endpoints[i] + (w.path.endpoints[i + 1] - w.path.endpoints[i]) * (k / 20.0);
+      const Vector3 x =
+          w.path.endpoints[i] + (w.path.endpoints[i + 1] - w.path.endpoints[i]) * (k / 20.0);
       for (const PieceConstraint& c : opt.constraints()[i]) {
         EXPECT_LE(c.plane.signedDistance(x), -c.tightening + 1e-12) << "piece " << i;
       }
@@ -139,7 +146,9 @@ TEST(RlssTrajectoryOptimization, QpObeysEveryHyperplaneAtEveryControlPoint) {
       }
     }
     for (int k = 0; k <= c; ++k) {
-      EXPECT_LT((r.trajectory.derivative(0.0, k) - w.state[static_cast<std::size_t>(k)]).norm(), 1e-9) << k;
+      EXPECT_LT((r.trajectory.derivative(0.0, k) - w.state[static_cast<std::size_t>(k)]).norm(),
+                1e-9)
+          << k;
     }
     EXPECT_LT(r.trajectory.continuityError(c), 1e-9);
   }
@@ -157,7 +166,8 @@ TEST(RlssTrajectoryOptimization, ReusesItsPlanesForLongerDurations) {
     }
     const OptimizationResult r = opt.solve(durations);
     ASSERT_TRUE(r.ok()) << r.message;
-    EXPECT_NEAR(r.trajectory.duration(), std::accumulate(durations.begin(), durations.end(), 0.0), 1e-9);
+    EXPECT_NEAR(r.trajectory.duration(), std::accumulate(durations.begin(), durations.end(), 0.0),
+                1e-9);
   }
   ASSERT_EQ(opt.constraints().size(), planes.size());
   for (std::size_t i = 0; i < planes.size(); ++i) {
@@ -191,7 +201,8 @@ TEST(RlssTrajectoryOptimization, ReportsOverlapsAndMisuse) {
   OptimizationWorld w(1);
   TrajectoryOptimizer opt(RlssConfig{}, 1);
   EXPECT_EQ(opt.solve(w.path.durations).status, OptimizationStatus::kNoConstraints);
-  w.robots[0].shape = AlignedBox::fromCenterSize(w.state[0] + Vector3(0.05, 0, 0), Vector3::Constant(0.2));
+  w.robots[0].shape =
+      AlignedBox::fromCenterSize(w.state[0] + Vector3(0.05, 0, 0), Vector3::Constant(0.2));
   EXPECT_EQ(opt.setConstraints(w.input()).status, ConstraintStatus::kOverlap);
   OptimizationInput bad = w.input();
   bad.state.pop_back();
@@ -203,8 +214,9 @@ TEST(RlssTrajectoryOptimization, HonoursAnExpiredStopCondition) {
   OptimizationWorld w(1);
   TrajectoryOptimizer opt(RlssConfig{}, 1);
   ASSERT_TRUE(opt.setConstraints(w.input()).ok());
-  EXPECT_EQ(opt.solve(w.path.durations, core::StopCondition::after(std::chrono::nanoseconds(0))).status,
-            OptimizationStatus::kStopped);
+  EXPECT_EQ(
+      opt.solve(w.path.durations, core::StopCondition::after(std::chrono::nanoseconds(0))).status,
+      OptimizationStatus::kStopped);
 }
 
 }  // namespace
