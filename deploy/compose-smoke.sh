@@ -13,17 +13,24 @@ repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo"
 rebuild=0
 [ "${1:-}" = "--rebuild" ] && rebuild=1
+packages="podman podman-compose debootstrap golang-github-containernetworking-plugin-dnsname"
 for tool in podman podman-compose debootstrap unshare; do
   if ! command -v "$tool" >/dev/null; then
-    echo "compose-smoke: $tool not installed (apt-get install podman podman-compose debootstrap): skipped"
+    echo "compose-smoke: $tool not installed (apt-get install $packages): skipped"
     exit 77
   fi
 done
+# Containers find their peers by service name: the CNI backend needs the dnsname plugin.
+if [ ! -x /usr/lib/cni/dnsname ] && ! command -v aardvark-dns >/dev/null && [ ! -x /usr/lib/podman/aardvark-dns ]; then
+  echo "compose-smoke: no container name resolution (apt-get install $packages): skipped"
+  exit 77
+fi
 out="$repo/out/compose"
 rm -rf "$out"
 mkdir -p "$out"
 
-# Everything podman does runs inside one private mount namespace (platform-notes.md).
+# Everything podman does runs inside one private mount namespace (platform-notes.md). The inner
+# script arrives on stdin, so every podman command gets /dev/null as its stdin.
 unshare -m bash -euo pipefail -s "$repo" "$out" "$rebuild" <<'INNER'
 repo="$1"; out="$2"; rebuild="$3"
 umount /sys/fs/cgroup/unified 2>/dev/null || true
@@ -43,10 +50,11 @@ cd "$repo/deploy"
 # and leaves the others running; `down` then stops them with SIGTERM (the recorder writes its
 # final line) and removes them.
 MRNAV_OUT="$out" timeout 600 podman-compose --podman-args="--cgroup-manager=cgroupfs" \
-  --podman-run-args="--cgroups=disabled" -f docker-compose.yml up --abort-on-container-exit || true
+  --podman-run-args="--cgroups=disabled" -f docker-compose.yml up --abort-on-container-exit </dev/null || true
 MRNAV_OUT="$out" podman-compose --podman-args="--cgroup-manager=cgroupfs" -f docker-compose.yml \
-  down --timeout 10 || true
-"${podman[@]}" run --rm --cgroups=disabled -v "$out:/out" localhost/mrnav:latest \
+  down --timeout 10 </dev/null || true
+"${podman[@]}" run --rm --cgroups=disabled --ulimit nofile=4096:4096 --ulimit nproc=4096:4096 \
+  -v "$out:/out" localhost/mrnav:latest </dev/null \
   build/bin/mrnav-report --recording /out/recording.jsonl \
   --scenario deploy/scenarios/stack/kinematic_2.yaml --out /out/summary.json
 INNER

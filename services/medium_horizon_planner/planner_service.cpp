@@ -234,8 +234,9 @@ int PlannerService::run() {
   spdlog::info("planning: {} iterations, {} failures ({} late), {:.3f} s planning", stats_.iterations,
                stats_.failures, stats_.late, stats_.planning_s);
   lifecycle_.report(dds::LifecycleState::kStopped, statisticsDetail());
-  // Give the reliable lifecycle sample time to reach the recorder before the participant goes.
-  std::this_thread::sleep_for(std::chrono::seconds(1));
+  // Give the reliable lifecycle sample time to reach the recorder before the participant goes;
+  // on an impaired link its repair may take several heartbeat rounds.
+  std::this_thread::sleep_for(participant_.impaired() ? std::chrono::seconds(3) : std::chrono::seconds(1));
   return service_kit::kExitOk;
 }
 

@@ -10,6 +10,7 @@ CASE: exit_codes | clean_udp | lossy_udp | planner_killed | multihost. Exit 0 pa
 import argparse
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -47,6 +48,8 @@ def read_recording(path):
 
 
 def launch(args, work, extra, background=False):
+    # A previous run's pid files and recording must not be mistaken for this run's.
+    shutil.rmtree(work, ignore_errors=True)
     work.mkdir(parents=True, exist_ok=True)
     cmd = [str(LAUNCH), str(args.scenario), "--bin", args.bin, "--out", str(work)] + extra
     print("running:", " ".join(cmd), flush=True)
@@ -162,11 +165,11 @@ def case_planner_killed(args):
     killed = None
     while time.monotonic() < deadline and proc.poll() is None:
         if pid_file.is_file() and recording.is_file():
-            # Mid-run: robot 2 has published plans and the world's clock is past 1 s.
-            lines = open(recording).read().splitlines()
+            # Mid-run: robot 2 has published plans and the world's clock is past 1 s (the last
+            # line may still be half written).
+            lines = open(recording).read().split("\n")[:-1]
             planned = any('"mrnav/reference_trajectory"' in l and '"robot":2,' in l for l in lines)
-            running = any(l.startswith('{"recv_sim_s":') and '"mrnav/clock"' in l and
-                          json.loads(l)["recv_sim_s"] > 1.0 for l in lines[-50:] if l.strip())
+            running = any(json.loads(l).get("recv_sim_s", 0.0) > 1.0 for l in lines[-20:])
             if planned and running:
                 killed = int(pid_file.read_text().strip())
                 os.kill(killed, signal.SIGKILL)
