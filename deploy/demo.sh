@@ -14,7 +14,9 @@ shift || true
 out="out/demo"
 
 ./deploy/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMRNAV_BUILD_TESTS=OFF -DMRNAV_BUILD_BENCHMARKS=OFF
+# Same build tree and options as tests/run.sh (only one target is built), so that running the
+# demo and the tests one after the other never reconfigures and rebuilds everything.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMRNAV_BUILD_TESTS=ON -DMRNAV_WARNINGS_AS_ERRORS=ON
 cmake --build build -j2 --target mrnav-experiment
 
 mkdir -p "$out"

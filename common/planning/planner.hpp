@@ -74,6 +74,9 @@ struct PlanResult {
   std::vector<StageTiming> stages;      ///< per-stage wall time, in pipeline order
   double total_seconds{0.0};            ///< wall time of the whole plan() call
   std::string message;                  ///< human-readable detail on failure
+  /// The trajectory is the planner's safe fallback (e.g. RLSS's stop-in-cell plan), not its
+  /// nominal plan; status is kSuccess and `message` says why the nominal plan failed.
+  bool fallback{false};
   [[nodiscard]] bool ok() const { return status == PlanStatus::kSuccess; }
 };
 

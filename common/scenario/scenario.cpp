@@ -154,6 +154,8 @@ void CircleFormation::validate(core::Violations& out, const std::string& path) c
   out.require(radius > 0.0, core::joinPath(path, "radius"), "> 0", radius);
   out.require(center_xy.size() == 2, core::joinPath(path, "center_xy"), "2 numbers [x, y]",
               std::to_string(center_xy.size()) + " numbers");
+  out.require(std::isfinite(start_jitter) && start_jitter >= 0.0 && start_jitter <= 0.05,
+              core::joinPath(path, "start_jitter"), "in [0, 0.05]", start_jitter);
 }
 
 void ShapeSpec::validate(core::Violations& out, const std::string& path) const {
@@ -405,9 +407,64 @@ Scenario loadScenario(const YAML::Node& node, const std::string& base_dir,
   return scenario;
 }
 
+void applyOverride(YAML::Node& root, const std::string& assignment) {
+  const auto fail = [&assignment](const std::string& why) {
+    throw core::ConfigError({"override '" + assignment + "': " + why});
+  };
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos) {
+    fail("expected KEY=VALUE");
+  }
+  const std::string key = assignment.substr(0, eq);
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', begin);
+    parts.push_back(key.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin));
+    if (parts.back().empty()) {
+      fail("empty key part");
+    }
+    if (dot == std::string::npos) {
+      break;
+    }
+    begin = dot + 1;
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    fail(std::string("value is not YAML: ") + e.what());
+  }
+  if (!root.IsDefined() || root.IsNull()) {
+    root = YAML::Node(YAML::NodeType::Map);
+  }
+  // yaml-cpp nodes are handles: walk with fresh handles so `root` itself is never reassigned.
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node parent = chain.back();
+    if (!parent.IsMap()) {
+      fail("'" + parts[i] + "' is inside a value that is not a map");
+    }
+    YAML::Node child = parent[parts[i]];
+    if (!child.IsDefined() || child.IsNull()) {
+      parent[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      child = parent[parts[i]];
+    }
+    chain.push_back(child);
+  }
+  if (!chain.back().IsMap()) {
+    fail("the parent of '" + parts.back() + "' is not a map");
+  }
+  chain.back()[parts.back()] = value;
+}
+
 Scenario loadScenarioFile(const std::string& file,
-                          const std::vector<std::string>& extension_sections) {
-  const YAML::Node node = core::loadYamlFile(file);
+                          const std::vector<std::string>& extension_sections,
+                          const std::vector<std::string>& overrides) {
+  YAML::Node node = core::loadYamlFile(file);
+  for (const std::string& assignment : overrides) {
+    applyOverride(node, assignment);
+  }
   std::string dir = std::filesystem::path(file).parent_path().string();
   try {
     return loadScenario(node, dir.empty() ? std::string(".") : dir, extension_sections);

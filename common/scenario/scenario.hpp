@@ -110,6 +110,10 @@ struct CircleFormation {
   double height{2.5};                       ///< z of the circle [m]
   std::vector<double> center_xy{0.0, 0.0};  ///< circle centre (x, y) [m]
   double phase_deg{0.0};                    ///< angle of robot 0 from the +x axis [deg]
+  /// Each start moves by an offset drawn uniformly from [-j, j] on x and y with the run's seed
+  /// (goals stay antipodal to the exact circle) [m], in [0, 0.05]; 0 = the exact circle. Breaks
+  /// the perfect symmetry that deadlocks BVC-style planners (docs/results/rlss.md).
+  double start_jitter{0.0};
 
   template <class V>
   void visitFields(V& v) {
@@ -118,6 +122,7 @@ struct CircleFormation {
     v("height", height, "z of the circle [m]");
     v("center_xy", center_xy, "circle centre [x, y] [m]");
     v("phase_deg", phase_deg, "angle of robot 0 from +x [deg]");
+    v("start_jitter", start_jitter, "uniform start offset on x, y per robot [m], in [0, 0.05]");
   }
   void validate(core::Violations& out, const std::string& path) const;
 };
@@ -326,10 +331,16 @@ struct Scenario {
 /// are not checked and are kept verbatim in Scenario::extensions.
 [[nodiscard]] Scenario loadScenario(const YAML::Node& node, const std::string& base_dir = ".",
                                     const std::vector<std::string>& extension_sections = {});
-/// Loads a scenario file; relative files resolve against the file's directory. Violations are
-/// prefixed with the file name.
+/// Sets one value in a YAML document from "dotted.key=value" (value parsed as YAML, missing maps
+/// created), e.g. "planner.rlss.braking_reserve=false". Throws core::ConfigError naming the
+/// assignment when it has no '=', an empty key part, or walks through a non-map node.
+void applyOverride(YAML::Node& root, const std::string& assignment);
+/// Loads a scenario file; relative files resolve against the file's directory. `overrides`
+/// (applyOverride() assignments) are applied in order before loading. Violations are prefixed
+/// with the file name.
 [[nodiscard]] Scenario loadScenarioFile(const std::string& file,
-                                        const std::vector<std::string>& extension_sections = {});
+                                        const std::vector<std::string>& extension_sections = {},
+                                        const std::vector<std::string>& overrides = {});
 /// The effective scenario as YAML (planner sections as written).
 [[nodiscard]] YAML::Node scenarioToYaml(const Scenario& scenario);
 /// scenarioToYaml() as text.

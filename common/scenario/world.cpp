@@ -1,5 +1,6 @@
 #include "scenario/world.hpp"
 
+#include <random>
 #include <stdexcept>
 
 #include "map/generators.hpp"
@@ -54,7 +55,21 @@ map::ObstacleMap buildMap(const MapSource& source, std::uint64_t seed, const std
 }
 
 World buildWorld(const Scenario& scenario, std::uint64_t seed) {
-  const std::vector<RobotEndpoints> ends = scenario.endpoints();
+  std::vector<RobotEndpoints> ends = scenario.endpoints();
+  if (scenario.robots.formation == FormationKind::kCircle &&
+      scenario.robots.circle.start_jitter > 0.0) {
+    // Own uniform mapping of the 64-bit engine so the offsets are the same on every platform.
+    std::mt19937_64 rng(seed ^ 0x6a09e667f3bcc909ULL);
+    const double j = scenario.robots.circle.start_jitter;
+    const auto uniform = [&rng, j]() {
+      return j * (2.0 * static_cast<double>(rng() >> 11) * 0x1.0p-53 - 1.0);
+    };
+    for (RobotEndpoints& e : ends) {
+      const double dx = uniform();
+      e.start.x() += dx;
+      e.start.y() += uniform();
+    }
+  }
   Points keep_free;
   for (const RobotEndpoints& e : ends) {
     keep_free.push_back(e.start);

@@ -153,6 +153,14 @@ void PlannerService::planOnce(double start_s) {
     }
     return;
   }
+  if (result.fallback) {
+    ++stats_.fallbacks;
+    if (failure_log_.allow()) {
+      spdlog::warn("iteration {} at t = {:.3f} s: executing the fallback plan: {}; {} similar warnings "
+                   "suppressed",
+                   iteration, start_s, result.message, failure_log_.heldBack());
+    }
+  }
   if (finished > activation) {
     ++stats_.failures;
     ++stats_.late;
@@ -196,6 +204,7 @@ std::string PlannerService::statisticsDetail() const {
   const nlohmann::json j{{"planning_iterations", stats_.iterations},
                          {"planning_failures", stats_.failures},
                          {"late_plans", stats_.late},
+                         {"fallback_plans", stats_.fallbacks},
                          {"planning_seconds", stats_.planning_s},
                          {"status_counts", stats_.statuses},
                          {"projections", stats_.projections},
@@ -231,8 +240,8 @@ int PlannerService::run() {
     k = std::max<std::int64_t>(k + 1, static_cast<std::int64_t>(std::ceil(clock_->now() / period - 1e-9)));
   }
   lifecycle_.report(dds::LifecycleState::kStopping, "signal " + std::to_string(context_.shutdown.signalNumber()));
-  spdlog::info("planning: {} iterations, {} failures ({} late), {:.3f} s planning", stats_.iterations,
-               stats_.failures, stats_.late, stats_.planning_s);
+  spdlog::info("planning: {} iterations, {} failures ({} late), {} fallback plans, {:.3f} s planning",
+               stats_.iterations, stats_.failures, stats_.late, stats_.fallbacks, stats_.planning_s);
   lifecycle_.report(dds::LifecycleState::kStopped, statisticsDetail());
   // Give the reliable lifecycle sample time to reach the recorder before the participant goes;
   // on an impaired link its repair may take several heartbeat rounds.

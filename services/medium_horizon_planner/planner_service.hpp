@@ -32,6 +32,7 @@ struct PlanningStatistics {
   std::uint64_t iterations{0};  ///< plan() calls
   std::uint64_t failures{0};    ///< calls without a usable plan (status != success, or late)
   std::uint64_t late{0};        ///< successful plans that finished after their activation time
+  std::uint64_t fallbacks{0};   ///< plans that are the planner's safe fallback (PlanResult::fallback)
   double planning_s{0.0};       ///< summed wall time of plan() [s]
   std::vector<double> call_ms;  ///< wall time of every plan() call [ms]
   std::map<std::string, std::uint64_t> statuses;                  ///< by toString(PlanStatus)

@@ -208,6 +208,7 @@ Summary summarize(const ExperimentResult& result) {
     teammate_colliding += m.teammate_colliding;
     s.planning_iterations += m.planning_iterations;
     s.planning_failures += m.planning_failures;
+    s.planning_fallbacks += m.planning_fallbacks;
     s.simulated_time_s += run.end_time_s;
     for (const RobotOutcome& o : run.robots) {
       s.desired_fallbacks += o.desired_fallback ? 1 : 0;

@@ -87,7 +87,8 @@ struct Summary {
   double makespan_s{kNotAvailable};  ///< mean over runs of the per-run makespan
   // Planning.
   std::size_t planning_iterations{0};        ///< plan() calls of all robots and runs
-  std::size_t planning_failures{0};          ///< calls that did not succeed
+  std::size_t planning_failures{0};          ///< calls whose nominal plan failed
+  std::size_t planning_fallbacks{0};         ///< of which a fallback plan was executed
   double planning_fail_rate{kNotAvailable};  ///< failures / iterations
   double avg_planning_ms{kNotAvailable};     ///< mean wall time per call [ms]
   double p50_planning_ms{kNotAvailable};     ///< median wall time per call [ms]

@@ -216,6 +216,7 @@ RunMetrics computeRunMetrics(const std::vector<RobotOutcome>& outcomes) {
     }
     m.planning_iterations += o.planning_iterations;
     m.planning_failures += o.planning_failures;
+    m.planning_fallbacks += o.planning_fallbacks;
     m.planning_seconds += o.planning_seconds;
   }
   auto mean = [](double sum, std::size_t n) {

@@ -62,7 +62,8 @@ struct RobotOutcome {
   bool success{false};
   double path_length_m{0.0};           ///< length of the sampled executed path [m]
   std::size_t planning_iterations{0};  ///< plan() calls of this robot
-  std::size_t planning_failures{0};    ///< calls that did not return kSuccess
+  std::size_t planning_failures{0};    ///< calls whose nominal plan failed (fallbacks included)
+  std::size_t planning_fallbacks{0};   ///< failed calls that returned a safe fallback plan
   double planning_seconds{0.0};        ///< summed wall time of this robot's plan() calls [s]
   bool desired_fallback{false};        ///< see scenario::DesiredPath::fallback
 };
@@ -154,6 +155,7 @@ struct RunMetrics {
   double makespan_s{kNotAvailable};
   std::size_t planning_iterations{0};  ///< plan() calls of all robots
   std::size_t planning_failures{0};    ///< calls that did not succeed
+  std::size_t planning_fallbacks{0};   ///< of which recovered by a fallback plan
   double planning_seconds{0.0};        ///< summed wall time of the calls [s]
 };
 

@@ -37,6 +37,21 @@ std::string priorLabel(const scenario::Scenario& s) {
                                                       : scenario::toString(s.prior_map.kind);
 }
 
+/// RFC 4180 field: quoted, inner quotes doubled, line breaks flattened to spaces.
+std::string csvQuoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') {
+      out += "\"\"";
+    } else if (c == '\n' || c == '\r') {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 std::string fixed(double v, int digits) {
   if (!std::isfinite(v)) {
     return "NA";
@@ -108,6 +123,7 @@ json robotJson(std::size_t run, const RobotOutcome& o) {
               {"path_length_m", o.path_length_m},
               {"planning_iterations", o.planning_iterations},
               {"planning_failures", o.planning_failures},
+              {"planning_fallbacks", o.planning_fallbacks},
               {"avg_planning_ms",
                o.planning_iterations == 0
                    ? json(nullptr)
@@ -169,6 +185,7 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
 
   j["planning_iterations"] = s.planning_iterations;
   j["planning_failures"] = s.planning_failures;
+  j["planning_fallbacks"] = s.planning_fallbacks;
   j["planning_fail_rate"] = number(s.planning_fail_rate);
   j["avg_planning_ms"] = number(s.avg_planning_ms);
   j["p50_planning_ms"] = number(s.p50_planning_ms);
@@ -247,6 +264,7 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
   j["per_robot"] = robots;
   j["files"] = json{{"robots", "robots.csv"},
                     {"runs", "runs.csv"},
+                    {"failures", "failures.csv"},
                     {"trajectories", "trajectories.csv"},
                     {"desired", "desired.csv"},
                     {"obstacles", "obstacles.csv"},
@@ -319,6 +337,18 @@ void writeResults(const std::string& dir, const scenario::Scenario& scenario,
           << ',' << m.deadlocked << ',' << m.stalled << ',' << m.colliding << ','
           << m.colliding_not_deadlocked << ',' << m.planning_iterations << ','
           << m.planning_failures << '\n';
+    }
+    finish(out, path);
+  }
+  {
+    const auto path = root / "failures.csv";
+    auto out = openFile(path);
+    out << "run,robot,t,status,message\n";
+    for (const RunResult& run : result.runs) {
+      for (const PlanFailure& f : run.failures) {
+        out << run.index << ',' << f.robot << ',' << fixed(f.t, 4) << ',' << f.status << ','
+            << csvQuoted(f.message) << '\n';
+      }
     }
     finish(out, path);
   }
@@ -412,7 +442,7 @@ std::string formatTable(const scenario::Scenario& scenario, const Summary& s) {
       << "avg. navigation duration " << fixed(s.avg_navigation_duration_s, 2)
       << " s (successful robots), makespan " << fixed(s.makespan_s, 2) << " s, planning fail rate "
       << fixed(s.planning_fail_rate, 4) << " (" << s.planning_failures << " / "
-      << s.planning_iterations << ")\n"
+      << s.planning_iterations << ", " << s.planning_fallbacks << " recovered by a fallback plan)\n"
       << "planning time per call: mean " << fixed(s.avg_planning_ms, 2) << " ms, p50 "
       << fixed(s.p50_planning_ms, 2) << " ms, p99 " << fixed(s.p99_planning_ms, 2) << " ms, max "
       << fixed(s.max_planning_ms, 2) << " ms";

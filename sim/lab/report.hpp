@@ -22,8 +22,8 @@ struct ReportContext {
                                       const ExperimentResult& result, const Summary& summary,
                                       const ReportContext& context);
 
-/// Creates `dir` and writes summary.json, robots.csv, runs.csv, trajectories.csv, desired.csv,
-/// obstacles.csv and scenario.yaml (the effective scenario). Throws std::runtime_error naming the
+/// Creates `dir` and writes summary.json, robots.csv, runs.csv, failures.csv, trajectories.csv,
+/// desired.csv, obstacles.csv and scenario.yaml (the effective scenario). Throws std::runtime_error naming the
 /// file on I/O failure.
 void writeResults(const std::string& dir, const scenario::Scenario& scenario,
                   const ExperimentResult& result, const Summary& summary,

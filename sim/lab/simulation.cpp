@@ -125,6 +125,7 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World&
   MetricsRecorder recorder(bodies, world.obstacles.get(), scenario.metrics);
   std::vector<std::size_t> iterations(n, 0);
   std::vector<std::size_t> failures(n, 0);
+  std::vector<std::size_t> fallbacks(n, 0);
   std::vector<double> planning_seconds(n, 0.0);
   std::map<std::string, std::size_t> status_counts;
 
@@ -207,10 +208,19 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World&
         addStage(result.planning.stages, stage);
       }
       ++status_counts[planning::toString(plan.status)];
-      if (plan.ok()) {
+      if (plan.ok() && plan.fallback) {
+        ++failures[i];
+        ++fallbacks[i];
+        result.failures.push_back(PlanFailure{static_cast<std::uint32_t>(i), t, "fallback",
+                                              plan.message});
+        next[i] = Motion(std::move(plan.trajectory), t);
+      } else if (plan.ok()) {
         next[i] = Motion(std::move(plan.trajectory), t);
       } else {
         ++failures[i];
+        result.failures.push_back(PlanFailure{static_cast<std::uint32_t>(i), t,
+                                              planning::toString(plan.status),
+                                              std::move(plan.message)});
       }
     }
     motions = std::move(next);
@@ -254,6 +264,7 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World&
     result.robots[i].id = world.robots[i].task.id;
     result.robots[i].planning_iterations = iterations[i];
     result.robots[i].planning_failures = failures[i];
+    result.robots[i].planning_fallbacks = fallbacks[i];
     result.robots[i].planning_seconds = planning_seconds[i];
     result.robots[i].desired_fallback = world.robots[i].desired_fallback;
   }

@@ -41,6 +41,15 @@ struct PlanningStats {
   std::vector<std::pair<std::string, std::size_t>> status_counts;
 };
 
+/// One failed plan() call: the robot kept its previous trajectory, or executed the planner's
+/// fallback plan (status "fallback").
+struct PlanFailure {
+  std::uint32_t robot{0};
+  double t{0.0};        ///< simulated time of the call [s]
+  std::string status;   ///< toString(PlanStatus), or "fallback"
+  std::string message;  ///< PlanResult::message
+};
+
 /// Everything a run produced.
 struct RunResult {
   std::size_t index{0};    ///< run number r
@@ -52,6 +61,7 @@ struct RunResult {
   std::size_t iterations{0};         ///< synchronized planning iterations
   std::vector<RobotOutcome> robots;  ///< outcomes with planning counters, by robot id
   PlanningStats planning;
+  std::vector<PlanFailure> failures;       ///< every failed call, in call order
   std::vector<TrajectorySample> executed;  ///< executed positions every output period
   std::vector<TrajectorySample> desired;   ///< desired-trajectory waypoints with their times
   std::vector<geometry::AlignedBox> obstacle_boxes;  ///< real map (when recorded)

@@ -29,8 +29,9 @@ const std::vector<std::string> kForeignSections{"stack"};
 
 scenario::Scenario loadWithOverrides(const std::string& file,
                                      const std::optional<std::string>& planner,
-                                     const std::optional<std::uint64_t>& seed) {
-  scenario::Scenario s = scenario::loadScenarioFile(file, kForeignSections);
+                                     const std::optional<std::uint64_t>& seed,
+                                     const std::vector<std::string>& overrides) {
+  scenario::Scenario s = scenario::loadScenarioFile(file, kForeignSections, overrides);
   if (planner) {
     s.planner.name = lab::parsePlannerName(*planner, "--planner");
   }
@@ -86,7 +87,7 @@ std::string formatProgress(const lab::Progress& p) {
 }  // namespace
 
 int runCommand(const RunArgs& args) {
-  const scenario::Scenario s = loadWithOverrides(args.scenario_file, args.planner, args.seed);
+  const scenario::Scenario s = loadWithOverrides(args.scenario_file, args.planner, args.seed, args.overrides);
   const lab::PlannerFactory factory = lab::plannerFactory(s);
   preflight(s, factory);
 
@@ -136,7 +137,7 @@ int runCommand(const RunArgs& args) {
 }
 
 int validateCommand(const ValidateArgs& args) {
-  const scenario::Scenario s = loadWithOverrides(args.scenario_file, args.planner, args.seed);
+  const scenario::Scenario s = loadWithOverrides(args.scenario_file, args.planner, args.seed, args.overrides);
   preflight(s, lab::plannerFactory(s));
   YAML::Node effective = scenario::scenarioToYaml(s);
   for (scenario::PlannerKind kind : scenario::allPlannerKinds()) {

@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace mrnav::tools {
 
@@ -20,6 +21,7 @@ struct RunArgs {
   std::optional<std::size_t> runs;     ///< N, default 1
   std::optional<std::uint64_t> seed;   ///< S, default the scenario's seed
   std::optional<std::string> planner;  ///< overrides planner.name
+  std::vector<std::string> overrides;  ///< --set KEY=VALUE, applied before loading
   std::optional<std::string> out_dir;  ///< default out/<scenario name>
   unsigned jobs{0};                    ///< 0 = hardware concurrency
   bool quiet{false};                   ///< no progress lines
@@ -31,6 +33,7 @@ struct RunArgs {
 struct ValidateArgs {
   std::string scenario_file;           ///< scenario YAML
   std::optional<std::string> planner;  ///< overrides planner.name
+  std::vector<std::string> overrides;  ///< --set KEY=VALUE, applied before loading
   std::optional<std::uint64_t> seed;   ///< seed of the world drawn with build_world
   bool build_world{false};  ///< also draw the maps and desired trajectories of the first run
 };

@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
       ->check(kPositiveInteger);
   run_cmd->add_option("--seed", run.seed, "base seed S (default: the scenario's seed)");
   run_cmd->add_option("--planner", run.planner, "override planner.name (rlss | ebvc)");
+  run_cmd->add_option("--set", run.overrides,
+                      "KEY=VALUE: set a scenario key before loading, e.g. "
+                      "planner.rlss.braking_reserve=false (repeatable)");
   run_cmd->add_option("--out", run.out_dir, "output directory (default: out/<scenario name>)");
   run_cmd->add_option("--jobs", run.jobs, "worker threads (default: hardware concurrency)")
       ->check(kPositiveInteger);
@@ -56,6 +59,8 @@ int main(int argc, char** argv) {
       app.add_subcommand("validate", "load a scenario and print its effective configuration");
   validate_cmd->add_option("scenario", validate.scenario_file, "scenario YAML file")->required();
   validate_cmd->add_option("--planner", validate.planner, "override planner.name (rlss | ebvc)");
+  validate_cmd->add_option("--set", validate.overrides,
+                           "KEY=VALUE: set a scenario key before loading (repeatable)");
   validate_cmd->add_option("--seed", validate.seed, "seed used with --world");
   validate_cmd->add_flag("--world", validate.build_world,
                          "also draw the first run's maps and desired trajectories");

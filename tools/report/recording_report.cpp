@@ -258,6 +258,7 @@ json summarize(const service_kit::StackScenario& config, std::uint64_t seed, con
     const json& d = pd->second;
     o.planning_iterations = d.value("planning_iterations", std::size_t{0});
     o.planning_failures = d.value("planning_failures", std::size_t{0});
+    o.planning_fallbacks = d.value("fallback_plans", std::size_t{0});
     o.planning_seconds = d.value("planning_seconds", 0.0);
     run.iterations = std::max(run.iterations, o.planning_iterations);
     const json call_ms = d.value("call_ms", json::array());

@@ -20,6 +20,14 @@ enum class RescalingMode {
 [[nodiscard]] const char* toString(RescalingMode m);
 [[nodiscard]] bool parseEnum(const std::string& text, RescalingMode& m);
 
+/// Shape of the preferred distance cost J_pref (Alg. 3 line 19).
+enum class PreferredDistanceMode {
+  kTwoSided,  ///< alpha sum (n.f(dt) + a + p~)^2, the text: also pulls far robots towards p~
+  kOneSided,  ///< alpha sum max(0, n.f(dt) + a + p~)^2: only being closer than p~ costs
+};
+[[nodiscard]] const char* toString(PreferredDistanceMode m);
+[[nodiscard]] bool parseEnum(const std::string& text, PreferredDistanceMode& m);
+
 /// Every parameter of Sec. 4.6 (l. 2516-2560, 4.6.2, 4.6.3) with the dissertation's value as the
 /// default, plus the few implementation parameters the text leaves open (marked "not in the text").
 struct RlssConfig {
@@ -72,6 +80,11 @@ struct RlssConfig {
   double preferred_distance_weight{0.3};
   /// Ablation switch of Sec. 4.6.2: add the preferred distance cost term J_pref (Alg. 3 l. 18-19).
   bool preferred_distance_cost{true};
+  /// Shape of J_pref (two_sided is the text's squared distance, weight alpha; one_sided is not
+  /// in the text, weight `preferred_distance_one_sided_weight`; docs/rlss.md "Safety terms").
+  PreferredDistanceMode preferred_distance_mode{PreferredDistanceMode::kOneSided};
+  /// Weight of the one-sided J_pref, >= 0 (not in the text; tuned on Table 4.3 exp. 1).
+  double preferred_distance_one_sided_weight{30.0};
   /// Each collision-avoidance and workspace constraint is tightened by min(this, a quarter of
   /// the separation the discrete path has from it) [m], >= 0, so that solver tolerances never
   /// turn into contact; the discrete path stays feasible (Remark 2). Not in the text.
@@ -81,6 +94,19 @@ struct RlssConfig {
   /// the durations of Alg. 2 line 6 (total length / gamma_1 once T' < T~) make robots pass their
   /// goals at speed and fail to turn back (docs/rlss.md).
   bool stop_at_desired_end{true};
+  /// Braking reserve (not in the text; docs/rlss.md "Braking reserve"): penalise, at
+  /// t = min(delta-t, T1), a speed towards any robot BSVM above sqrt(2 a g), g being the distance
+  /// to the plane and a = braking_fraction * gamma_2, so that the robot can still stop inside its
+  /// cell at the next iteration. Without it robots keep full speed until a plane is 0.37 m away
+  /// and the next first piece (0.11 s) cannot brake within the acceleration limit: the
+  /// dynamics_violated failures that let teammates collide. Needs continuity >= 1 and gamma_2.
+  bool braking_reserve{true};
+  /// Also apply the braking reserve to the obstacle planes of the first piece (those of R(p)).
+  bool braking_reserve_obstacles{true};
+  /// Fraction of gamma_2 the braking reserve assumes, in (0, 1] (margin for turning).
+  double braking_fraction{0.3};
+  /// Weight of the squared speed excess of the braking reserve [1/(m/s)^2 cost units], >= 0.
+  double braking_weight{1000.0};
   /// Merge exactly adjacent obstacle boxes whose union is a box before generating constraints
   /// (fewer, equivalent obstacles; not in the text, see docs/rlss.md).
   bool merge_obstacle_boxes{true};
@@ -89,11 +115,26 @@ struct RlssConfig {
   /// Factor > 1 that multiplies every piece duration per rescaling (not in the text; the public
   /// RLSS examples use 1.2).
   double rescaling_factor{1.2};
+  /// Multiply by the factor the violation asks for, max(rescaling_factor, ratio_1,
+  /// sqrt(ratio_2), cbrt(ratio_3), ...) capped at rescaling_factor^4, instead of always by
+  /// rescaling_factor (ratio_k = worst |f^(k)| / gamma_k; a pure time scaling by x divides
+  /// f^(k) by x^k). Not in the text: fewer re-solves for the same result.
+  bool adaptive_rescaling{false};
   /// Which piece durations a temporal rescaling multiplies (see RescalingMode).
   RescalingMode rescaling_mode{RescalingMode::kAllPieces};
   /// When rescaling fails, retry it from the first solution keeping T1 = s (all_but_first).
   /// Not in the text: the two modes fail in different situations (docs/rlss.md).
   bool retry_keeping_first_piece{true};
+  /// When the optimisation or the rescaling fails, plan a stop inside the current cell instead
+  /// (path p, p, p: piece 1 of duration s under the teammate BSVMs, piece 2 ending at rest, both
+  /// under the obstacle planes of R(p)); returned as a successful plan flagged `fallback`.
+  /// Not in the text, where a failed call keeps the previous plan (docs/rlss.md).
+  bool stop_in_cell_fallback{true};
+  /// When even the stop inside the cell breaks a dynamic limit, brake with the teammate BSVMs of
+  /// piece 1 as soft constraints (slack weight 1e6, obstacle planes stay hard), i.e. as hard as
+  /// the limits allow with the least intrusion; flagged in the message. Not in the text (the
+  /// public RLSS code falls back to a soft QP in the same way).
+  bool soft_stop_fallback{true};
   /// Number of rescalings before the iteration fails, >= 0 (not in the text; the public RLSS
   /// examples use 6-10).
   int max_rescalings{10};
@@ -136,18 +177,34 @@ void RlssConfig::visitFields(V& v) {
     "preferred distance weight alpha, >= 0 (0.3)");
   v("preferred_distance_cost", preferred_distance_cost,
     "add J_pref (Alg. 3 l. 18-19; ablation Sec. 4.6.2)");
+  v("preferred_distance_mode", preferred_distance_mode,
+    "J_pref shape: two_sided (the text) or one_sided (only closer than p~ costs)");
+  v("preferred_distance_one_sided_weight", preferred_distance_one_sided_weight,
+    "weight of the one-sided J_pref, >= 0 (not in the text: 30)");
   v("constraint_tightening", constraint_tightening,
     "collision/workspace constraint tightening [m], >= 0");
   v("stop_at_desired_end", stop_at_desired_end,
     "end at rest when the goal is the desired trajectory's end");
+  v("braking_reserve", braking_reserve,
+    "penalise approach speeds to robot BSVMs above sqrt(2 a g) (not in the text)");
+  v("braking_reserve_obstacles", braking_reserve_obstacles,
+    "also apply the braking reserve to the obstacle planes of the first piece");
+  v("braking_fraction", braking_fraction, "a = braking_fraction * gamma_2, in (0, 1]");
+  v("braking_weight", braking_weight, "weight of the braking-reserve slack, >= 0");
   v("merge_obstacle_boxes", merge_obstacle_boxes,
     "merge adjacent obstacle boxes whose union is a box");
   v("rescaling_factor", rescaling_factor, "duration multiplier per temporal rescaling, > 1");
+  v("adaptive_rescaling", adaptive_rescaling,
+    "stretch by the factor the worst violation asks for (capped), not a fixed factor");
   v("rescaling_mode", rescaling_mode,
     "pieces a rescaling stretches: all_pieces, all_but_first, violating_pieces, "
     "first_when_violating");
   v("retry_keeping_first_piece", retry_keeping_first_piece,
     "on rescaling failure retry with T1 = s kept");
+  v("stop_in_cell_fallback", stop_in_cell_fallback,
+    "on optimisation/rescaling failure plan a stop inside the current cell (not in the text)");
+  v("soft_stop_fallback", soft_stop_fallback,
+    "if no stop fits the cell, brake with soft teammate planes (not in the text)");
   v("max_rescalings", max_rescalings, "temporal rescalings before failing, >= 0");
   v("qp", qp, "trajectory optimisation solver");
 }

@@ -42,6 +42,27 @@ bool parseEnum(const std::string& text, RescalingMode& m) {
   return false;
 }
 
+const char* toString(PreferredDistanceMode m) {
+  switch (m) {
+    case PreferredDistanceMode::kTwoSided:
+      return "two_sided";
+    case PreferredDistanceMode::kOneSided:
+      return "one_sided";
+  }
+  return "unknown";
+}
+
+bool parseEnum(const std::string& text, PreferredDistanceMode& m) {
+  for (PreferredDistanceMode candidate :
+       {PreferredDistanceMode::kTwoSided, PreferredDistanceMode::kOneSided}) {
+    if (text == toString(candidate)) {
+      m = candidate;
+      return true;
+    }
+  }
+  return false;
+}
+
 void RlssConfig::validate(core::Violations& out, const std::string& path) const {
   const auto at = [&path](const char* key) { return joinPath(path, key); };
   out.require(finitePositive(planning_horizon), at("planning_horizon"), "finite and > 0",
@@ -79,6 +100,13 @@ void RlssConfig::validate(core::Violations& out, const std::string& path) const 
               "finite and >= 0", preferred_distance_weight);
   out.require(finiteNonNegative(constraint_tightening) && constraint_tightening <= 0.01,
               at("constraint_tightening"), "in [0, 0.01]", constraint_tightening);
+  out.require(std::isfinite(braking_fraction) && braking_fraction > 0.0 && braking_fraction <= 1.0,
+              at("braking_fraction"), "in (0, 1]", braking_fraction);
+  out.require(finiteNonNegative(braking_weight), at("braking_weight"), "finite and >= 0",
+              braking_weight);
+  out.require(finiteNonNegative(preferred_distance_one_sided_weight),
+              at("preferred_distance_one_sided_weight"), "finite and >= 0",
+              preferred_distance_one_sided_weight);
   out.require(std::isfinite(rescaling_factor) && rescaling_factor > 1.0, at("rescaling_factor"),
               "finite and > 1", rescaling_factor);
   out.require(max_rescalings >= 0, at("max_rescalings"), ">= 0", max_rescalings);
@@ -92,7 +120,8 @@ double RlssConfig::endpointWeight(std::size_t piece) const {
 }
 
 struct RlssPlanner::Impl {
-  Impl(const RlssConfig& config, int continuity) : optimizer(config, continuity) {}
+  Impl(const RlssConfig& config, int continuity, double max_acceleration)
+      : optimizer(config, continuity, max_acceleration) {}
   FreeSpace free_space;
   BestEffortAStar astar;
   TrajectoryOptimizer optimizer;
@@ -114,7 +143,8 @@ RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config)
         " must be >= 2 * continuity + 1 = " + std::to_string(2 * t.continuity + 1));
   }
   (void)geometry::shrinkWorkspace(t.workspace, t.shape);
-  impl_ = std::make_unique<Impl>(config_, t.continuity);
+  impl_ = std::make_unique<Impl>(config_, t.continuity,
+                                 t.max_derivative.size() >= 2 ? t.max_derivative[1] : 0.0);
 }
 
 RlssPlanner::~RlssPlanner() = default;
@@ -214,10 +244,13 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   diag.qp_rows = solved.rows;
   diag.qp_iterations = solved.iterations;
   if (!solved.ok()) {
-    return fail(
-        solved.status == OptimizationStatus::kStopped ? PlanStatus::kTimeLimit
-                                                      : PlanStatus::kOptimizationFailed,
-        std::string("trajectory optimization ") + toString(solved.status) + ": " + solved.message);
+    if (solved.status == OptimizationStatus::kStopped) {
+      return fail(PlanStatus::kTimeLimit, "trajectory optimization stopped: " + solved.message);
+    }
+    return stopInCell(snapshot, stop,
+                      fail(PlanStatus::kOptimizationFailed,
+                           std::string("trajectory optimization ") + toString(solved.status) +
+                               ": " + solved.message));
   }
 
   // 4) Temporal rescaling (Sec. 4.5.4).
@@ -235,15 +268,93 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     case RescalingStatus::kFeasible:
       break;
     case RescalingStatus::kBudgetSpent:
-      return fail(PlanStatus::kDynamicsViolated, rescaled.message);
+      return stopInCell(snapshot, stop, fail(PlanStatus::kDynamicsViolated, rescaled.message));
     case RescalingStatus::kOptimizationFailed:
-      return fail(PlanStatus::kOptimizationFailed, rescaled.message);
+      return stopInCell(snapshot, stop, fail(PlanStatus::kOptimizationFailed, rescaled.message));
     case RescalingStatus::kStopped:
       return fail(PlanStatus::kTimeLimit, rescaled.message);
   }
   result.status = PlanStatus::kSuccess;
   result.trajectory = std::move(rescaled.trajectory);
   return result;
+}
+
+PlanResult RlssPlanner::stopInCell(const Snapshot& snapshot, const core::StopCondition& stop,
+                                   PlanResult failed) {
+  if (!config_.stop_in_cell_fallback || stop.stopRequested()) {
+    return failed;
+  }
+  const RobotTask& task = this->task();
+  RlssDiagnostics& diag = impl_->diagnostics;
+  core::Stopwatch watch;
+  const Vector3 p = snapshot.state[0];
+  const double speed = task.continuity >= 1 ? snapshot.state[1].norm() : 0.0;
+  const double decel = task.max_derivative.size() >= 2 ? task.max_derivative[1] : 0.0;
+  // Long enough to stop at half the acceleration limit; at least 0.5 s.
+  const double brake = decel > 0.0 ? std::max(0.5, 2.0 * speed / decel) : 0.5;
+  DiscretePath hold;
+  hold.endpoints = {p, p, p};
+  hold.durations = {config_.safety_duration, brake};
+
+  OptimizationInput input;
+  input.path = &hold;
+  input.robots = &snapshot.robots;
+  input.obstacles = snapshot.obstacles;
+  input.state = snapshot.state;
+  input.shape = task.shape;
+  input.workspace = task.workspace;
+  input.end_at_rest = true;
+  const ConstraintReport constraints = impl_->optimizer.setConstraints(input);
+  PlanResult out = std::move(failed);
+  if (!constraints.ok()) {
+    out.stages.push_back({"fallback", watch.elapsedS()});
+    return out;
+  }
+  // First with the teammate BSVMs hard; when no stop inside the cell meets the limits, brake as
+  // hard as the limits allow with the teammate planes soft (least intrusion, docs/rlss.md).
+  RescalingResult rescaled;
+  rescaled.status = RescalingStatus::kOptimizationFailed;
+  std::string soft_note;
+  for (bool soft : {false, true}) {
+    if (soft && (!config_.soft_stop_fallback || constraints.robot_planes == 0)) {
+      break;
+    }
+    impl_->optimizer.setSoftRobotPlanes(soft, decel);
+    const OptimizationResult solved = impl_->optimizer.solve(hold.durations, stop);
+    if (!solved.ok()) {
+      out.message += std::string("; ") + (soft ? "soft " : "") +
+                     "stop-in-cell fallback: " + solved.message;
+      continue;
+    }
+    rescaled = rescaleUntilFeasible(impl_->optimizer, solved.trajectory, hold.durations,
+                                    task.max_derivative, config_, stop);
+    if (rescaled.ok()) {
+      if (soft) {
+        soft_note = " (teammate planes soft, intrusion " +
+                    std::to_string(rescaled.rescalings > 0
+                                       ? rescaled.last_solve.robot_plane_intrusion
+                                       : solved.robot_plane_intrusion) +
+                    " m)";
+      }
+      break;
+    }
+    out.message += std::string("; ") + (soft ? "soft " : "") +
+                   "stop-in-cell fallback: " + rescaled.message;
+  }
+  impl_->optimizer.setSoftRobotPlanes(false);
+  out.stages.push_back({"fallback", watch.elapsedS()});
+  if (!rescaled.ok()) {
+    return out;
+  }
+  diag.fallback = true;
+  diag.path = hold;
+  diag.constraints = constraints;
+  diag.durations = rescaled.durations;
+  out.status = PlanStatus::kSuccess;
+  out.fallback = true;
+  out.message = "stop-in-cell fallback" + soft_note + " after: " + out.message;
+  out.trajectory = std::move(rescaled.trajectory);
+  return out;
 }
 
 }  // namespace mrnav::planning::rlss

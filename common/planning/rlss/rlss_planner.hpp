@@ -29,6 +29,8 @@ struct RlssDiagnostics {
   int qp_iterations{0};  ///< of the first solve plus the last re-solve
   int rescalings{0};
   std::vector<double> durations;  ///< piece durations of the returned trajectory
+  /// The nominal plan failed and the stop-in-cell fallback was returned (docs/rlss.md).
+  bool fallback{false};
 };
 
 /// RLSS behind the common Planner interface (goal selection, discrete planning, trajectory
@@ -47,6 +49,11 @@ class RlssPlanner final : public Planner {
 
  private:
   PlanResult doPlan(const Snapshot& snapshot, const core::StopCondition& stop) override;
+  /// The stop-in-cell fallback after a failed optimisation or rescaling: the path p, p, p
+  /// (pieces of s and of a braking duration, the second ending at rest) under the same kind of
+  /// constraints. Returns `failed` unchanged when it does not succeed either.
+  PlanResult stopInCell(const Snapshot& snapshot, const core::StopCondition& stop,
+                        PlanResult failed);
   RlssConfig config_;
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -1,6 +1,7 @@
 #include "planning/rlss/temporal_rescaling.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace mrnav::planning::rlss {
@@ -106,16 +107,34 @@ RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer,
   while (!result.check.ok) {
     if (result.rescalings >= config.max_rescalings) {
       result.status = RescalingStatus::kBudgetSpent;
+      std::string pieces;
+      for (std::size_t i = 0; i < result.check.piece_violates.size(); ++i) {
+        if (result.check.piece_violates[i]) {
+          pieces += (pieces.empty() ? "" : " ") + std::to_string(i + 1);
+        }
+      }
       result.message = "dynamic limit of derivative " +
                        std::to_string(result.check.worst_derivative) + " exceeded by a factor " +
                        std::to_string(result.check.worst_ratio) + " after " +
-                       std::to_string(result.rescalings) + " rescalings";
+                       std::to_string(result.rescalings) + " rescalings (pieces " + pieces + " of " +
+                       std::to_string(result.durations.size()) + ")";
       return result;
     }
     if (stop.stopRequested()) {
       result.status = RescalingStatus::kStopped;
       result.message = "stop requested during temporal rescaling";
       return result;
+    }
+    double factor = config.rescaling_factor;
+    if (config.adaptive_rescaling) {
+      for (std::size_t k = 0; k < result.check.ratio_per_derivative.size(); ++k) {
+        const double ratio = result.check.ratio_per_derivative[k];
+        if (std::isfinite(ratio) && ratio > 1.0) {
+          // 2 % over the pure time-scaling estimate: the re-solve changes the curve a little.
+          factor = std::max(factor, 1.02 * std::pow(ratio, 1.0 / static_cast<double>(k + 1)));
+        }
+      }
+      factor = std::min(factor, std::pow(config.rescaling_factor, 4));
     }
     for (std::size_t i = 0; i < result.durations.size(); ++i) {
       bool stretch = true;
@@ -133,7 +152,7 @@ RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer,
           break;
       }
       if (stretch) {
-        result.durations[i] *= config.rescaling_factor;
+        result.durations[i] *= factor;
       }
     }
     ++result.rescalings;

@@ -64,8 +64,12 @@ const char* toString(OptimizationStatus s) {
   return "unknown";
 }
 
-TrajectoryOptimizer::TrajectoryOptimizer(const RlssConfig& config, int continuity)
-    : config_(config), continuity_(continuity) {
+TrajectoryOptimizer::TrajectoryOptimizer(const RlssConfig& config, int continuity,
+                                         double max_acceleration)
+    : config_(config),
+      continuity_(continuity),
+      braking_deceleration_(std::isfinite(max_acceleration) ? std::max(max_acceleration, 0.0)
+                                                            : 0.0) {
   if (continuity < 0 || config.bezier_degree < 2 * continuity + 1) {
     throw std::invalid_argument(
         "TrajectoryOptimizer: bezier_degree " + std::to_string(config.bezier_degree) +
@@ -78,6 +82,8 @@ TrajectoryOptimizer::~TrajectoryOptimizer() = default;
 
 ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& input) {
   ready_ = false;
+  soft_robot_planes_ = false;
+  soft_acceleration_box_ = 0.0;
   ConstraintReport report;
   if (input.path == nullptr || input.path->endpoints.size() < 2 ||
       input.path->endpoints.size() != input.path->durations.size() + 1) {
@@ -202,7 +208,32 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
     return (static_cast<int>(piece) * ncp + j) * 3 + axis;
   };
   const Vector3 origin = state_[0];
-  qp::ProblemBuilder builder(n);
+  // One slack per robot plane for the braking-reserve term (after the control points).
+  int braking_planes = 0;
+  if (config_.braking_reserve && config_.braking_weight > 0.0 && braking_deceleration_ > 0.0 &&
+      continuity_ >= 1) {
+    for (const PieceConstraint& c : planes_[0]) {
+      braking_planes += (c.robot || config_.braking_reserve_obstacles) ? 1 : 0;
+    }
+  }
+  // One-sided preferred distance: one slack per first-piece plane (after the braking slacks).
+  const bool one_sided = config_.preferred_distance_cost &&
+                         config_.preferred_distance_mode == PreferredDistanceMode::kOneSided &&
+                         config_.preferred_distance_one_sided_weight > 0.0;
+  int pref_slacks = 0;
+  if (one_sided) {
+    for (const PieceConstraint& c : planes_[0]) {
+      pref_slacks += c.robot ? 1 : 0;
+    }
+  }
+  int soft_slacks = 0;
+  if (soft_robot_planes_) {
+    for (const PieceConstraint& c : planes_[0]) {
+      soft_slacks += c.robot ? 1 : 0;
+    }
+  }
+  const int soft_first = n + braking_planes + pref_slacks;
+  qp::ProblemBuilder builder(soft_first + soft_slacks);
 
   for (std::size_t i = 0; i < pieces; ++i) {
     for (int j = 0; j < ncp; ++j) {
@@ -248,6 +279,37 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
   }
 
   // Preferred distance (lines 18-19): alpha sum_{H in Upsilon_1} (n.f(dt) + a + p~)^2.
+  if (one_sided) {
+    // alpha sum max(0, n.f(dt) + a + p~)^2: only closer than p~ costs (see PreferredDistanceMode).
+    const double t = std::min(config_.replanning_period, durations[0]);
+    const Eigen::RowVectorXd w = splines::linear_maps::evaluation(h, 0, t, durations[0]);
+    int slack = n + braking_planes;
+    for (const PieceConstraint& c : planes_[0]) {
+      if (!c.robot) {
+        continue;
+      }
+      const Vector3& nrm = c.plane.normal();
+      builder.setBounds(slack, 0.0, kInf);
+      builder.addHessian(slack, slack, 2.0 * config_.preferred_distance_one_sided_weight);
+      row_index_.clear();
+      row_coeff_.clear();
+      for (int j = 0; j < ncp; ++j) {
+        for (int a = 0; a < 3; ++a) {
+          if (nrm[a] != 0.0 && w[j] != 0.0) {
+            row_index_.push_back(var(0, j, a));
+            row_coeff_.push_back(nrm[a] * w[j]);
+          }
+        }
+      }
+      row_index_.push_back(slack);
+      row_coeff_.push_back(-1.0);
+      builder.addRow(row_index_, row_coeff_, -kInf,
+                     -(nrm.dot(origin) + c.plane.offset() + config_.preferred_distance));
+      ++slack;
+    }
+  }
+  // The text's two-sided term: on every plane of Upsilon_1 in two_sided mode, on the obstacle
+  // planes of Upsilon_1 in one_sided mode (static obstacles do not approach).
   if (config_.preferred_distance_cost && config_.preferred_distance_weight > 0.0 &&
       !planes_[0].empty()) {
     const double alpha = config_.preferred_distance_weight;
@@ -258,6 +320,9 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
     VectorX coef(m);
     VectorX linear = VectorX::Zero(m);
     for (const PieceConstraint& c : planes_[0]) {
+      if (one_sided && c.robot) {
+        continue;
+      }
       const Vector3& nrm = c.plane.normal();
       for (int j = 0; j < ncp; ++j) {
         for (int a = 0; a < 3; ++a) {
@@ -277,11 +342,81 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
     builder.addHessianBlock(first, block);
   }
 
+  // Braking reserve (not in the text, docs/rlss.md): at t_b = min(delta-t, T1) the speed towards
+  // each robot BSVM of piece 1 should not exceed sqrt(2 a g), g being the distance to the plane and
+  // a = braking_fraction * gamma_2, so that the next iteration can still stop inside the cell.
+  // The concave bound is replaced by its secant interpolation (an inner approximation) on knots
+  // g = 0, 0.01, 0.02, ... (doubling) up to max(r~, o~), capped beyond; violations are paid by a
+  // slack. Obstacle planes of R(p) get the same rows when braking_reserve_obstacles is set.
+  if (braking_planes > 0) {
+    const double t = std::min(config_.replanning_period, durations[0]);
+    const Eigen::RowVectorXd wx = splines::linear_maps::evaluation(h, 0, t, durations[0]);
+    const Eigen::RowVectorXd wv = splines::linear_maps::evaluation(h, 1, t, durations[0]);
+    const double accel = config_.braking_fraction * braking_deceleration_;
+    const double top = std::max(config_.robot_check_distance, config_.obstacle_check_distance);
+    std::vector<double> knots{0.0};
+    for (double g = 0.01;; g *= 2.0) {
+      knots.push_back(std::min(g, top));
+      if (g >= top) {
+        break;
+      }
+    }
+    const auto bound = [accel](double g) { return std::sqrt(2.0 * accel * g); };
+    int slack = n;
+    for (const PieceConstraint& c : planes_[0]) {
+      if (!c.robot && !config_.braking_reserve_obstacles) {
+        continue;
+      }
+      builder.setBounds(slack, 0.0, kInf);
+      builder.addHessian(slack, slack, 2.0 * config_.braking_weight);
+      const Vector3& nrm = c.plane.normal();
+      const double b0 = nrm.dot(origin) + c.plane.offset();
+      const auto addSecant = [&](double slope, double intercept) {
+        // n.V(t) + slope * n.X(t) - sigma <= intercept - slope * b0
+        row_index_.clear();
+        row_coeff_.clear();
+        for (int j = 0; j < ncp; ++j) {
+          const double wj = wv[j] + slope * wx[j];
+          for (int a = 0; a < 3; ++a) {
+            if (nrm[a] != 0.0 && wj != 0.0) {
+              row_index_.push_back(var(0, j, a));
+              row_coeff_.push_back(nrm[a] * wj);
+            }
+          }
+        }
+        row_index_.push_back(slack);
+        row_coeff_.push_back(-1.0);
+        builder.addRow(row_index_, row_coeff_, -kInf, intercept - slope * b0);
+      };
+      // Already faster than the reserve allows: ask only for a deceleration of `accel` over
+      // t_b (reachable within the limits) instead of the bound, which would demand more.
+      const double w0 = continuity_ >= 1 ? nrm.dot(state_[1]) : 0.0;
+      const double g0 = -b0;
+      if (w0 > bound(std::max(g0, 0.0))) {
+        addSecant(0.0, w0 - accel * t);
+      } else {
+        for (std::size_t k = 1; k < knots.size(); ++k) {
+          const double slope =
+              (bound(knots[k]) - bound(knots[k - 1])) / (knots[k] - knots[k - 1]);
+          addSecant(slope, bound(knots[k - 1]) - slope * knots[k - 1]);
+        }
+        addSecant(0.0, bound(knots.back()));
+      }
+      ++slack;
+    }
+  }
+
   // Collision avoidance (line 14): n.P_ij + a <= -tightening for every control point.
+  int soft_slack = soft_first;
   for (std::size_t i = 0; i < pieces; ++i) {
     for (const PieceConstraint& c : planes_[i]) {
       const Vector3& nrm = c.plane.normal();
       const double rhs = -(c.plane.offset() + nrm.dot(origin)) - c.tightening;
+      const bool soft = soft_robot_planes_ && c.robot;
+      if (soft) {
+        builder.setBounds(soft_slack, 0.0, kInf);
+        builder.addHessian(soft_slack, soft_slack, 2.0 * kSoftPlaneWeight);
+      }
       for (int j = 0; j < ncp; ++j) {
         row_index_.clear();
         row_coeff_.clear();
@@ -291,8 +426,13 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
             row_coeff_.push_back(nrm[a]);
           }
         }
+        if (soft) {
+          row_index_.push_back(soft_slack);
+          row_coeff_.push_back(-1.0);
+        }
         builder.addRow(row_index_, row_coeff_, -kInf, rhs);
       }
+      soft_slack += soft ? 1 : 0;
     }
   }
 
@@ -329,6 +469,31 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
           row_coeff_.push_back(-first_row[j] * right);
         }
         builder.addRow(row_index_, row_coeff_, 0.0, 0.0);
+      }
+    }
+  }
+
+  // Fallback only: acceleration control points boxed per axis (|f''| <= gamma_2 by the hull).
+  if (soft_acceleration_box_ > 0.0 && h >= 2) {
+    Vector3 limit = Vector3::Constant(soft_acceleration_box_ / std::sqrt(3.0));
+    if (continuity_ >= 2) {
+      limit = limit.cwiseMax(state_[2].cwiseAbs());
+    }
+    for (std::size_t i = 0; i < pieces; ++i) {
+      const MatrixX d = splines::linear_maps::derivativeControlPoints(h, 2, durations[i]);
+      for (int r = 0; r < d.rows(); ++r) {
+        const double scale = 1.0 / d.row(r).cwiseAbs().maxCoeff();  // O(1) coefficients
+        for (int a = 0; a < 3; ++a) {
+          row_index_.clear();
+          row_coeff_.clear();
+          for (int j = 0; j < ncp; ++j) {
+            if (d(r, j) != 0.0) {
+              row_index_.push_back(var(i, j, a));
+              row_coeff_.push_back(d(r, j) * scale);
+            }
+          }
+          builder.addRow(row_index_, row_coeff_, -limit[a] * scale, limit[a] * scale);
+        }
       }
     }
   }
@@ -380,6 +545,11 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
   for (std::size_t i = 0; i < pieces; ++i) {
     for (const Vector3& point : control[i]) {
       for (const PieceConstraint& c : planes_[i]) {
+        if (soft_robot_planes_ && c.robot) {
+          result.robot_plane_intrusion =
+              std::max(result.robot_plane_intrusion, c.plane.signedDistance(point));
+          continue;
+        }
         worst = std::max(worst, c.plane.signedDistance(point));
       }
       worst = std::max({worst, (bounds_.min() - tol_box - point).maxCoeff(),

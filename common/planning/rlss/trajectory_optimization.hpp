@@ -78,8 +78,11 @@ struct OptimizationResult {
   int rows{0};
   int iterations{0};
   double solve_seconds{0.0};
-  /// Largest violation of a buffered plane or workspace bound over all control points [m].
+  /// Largest violation of a buffered plane or workspace bound over all control points [m]
+  /// (robot planes excluded when they are soft).
   double max_violation{0.0};
+  /// With soft robot planes: the largest intrusion of piece 1 beyond a teammate BSVM [m].
+  double robot_plane_intrusion{0.0};
   std::string message;
   [[nodiscard]] bool ok() const { return status == OptimizationStatus::kSolved; }
 };
@@ -89,10 +92,11 @@ struct OptimizationResult {
 /// with cached hyperplanes (they do not depend on durations). Identity type.
 class TrajectoryOptimizer {
  public:
-  /// Uses bezier_degree, o~, r~, lambda, theta, p~, alpha, delta-t, tightening and the QP
-  /// settings of `config`; `continuity` is the task's c. Throws std::invalid_argument when
-  /// bezier_degree < 2 * continuity + 1.
-  TrajectoryOptimizer(const RlssConfig& config, int continuity);
+  /// Uses bezier_degree, o~, r~, lambda, theta, p~, alpha, delta-t, tightening, the braking
+  /// reserve and the QP settings of `config`; `continuity` is the task's c and
+  /// `max_acceleration` its gamma_2 [m/s^2] (0 = none: no braking-reserve term). Throws
+  /// std::invalid_argument when bezier_degree < 2 * continuity + 1.
+  TrajectoryOptimizer(const RlssConfig& config, int continuity, double max_acceleration = 0.0);
   ~TrajectoryOptimizer();
   TrajectoryOptimizer(const TrajectoryOptimizer&) = delete;
   TrajectoryOptimizer& operator=(const TrajectoryOptimizer&) = delete;
@@ -104,6 +108,17 @@ class TrajectoryOptimizer {
   /// preferred distance costs, solve, and exact continuity restoration (docs/rlss.md).
   [[nodiscard]] OptimizationResult solve(const std::vector<double>& durations,
                                          const core::StopCondition& stop = core::StopCondition());
+  /// Soft robot-robot planes for the following solves (until the next setConstraints()): each
+  /// robot BSVM of piece 1 gets one slack sigma >= 0 on its rows, paid sigma^2 *
+  /// kSoftPlaneWeight, and, when `max_acceleration` > 0, every acceleration control point of
+  /// every piece is boxed per axis by max(max_acceleration / sqrt(3), |start acceleration|) so
+  /// that the QP itself respects gamma_2 (convex hull). Only RLSS's last-resort fallback uses
+  /// this (docs/rlss.md).
+  void setSoftRobotPlanes(bool soft, double max_acceleration = 0.0) {
+    soft_robot_planes_ = soft;
+    soft_acceleration_box_ = soft ? max_acceleration : 0.0;
+  }
+  static constexpr double kSoftPlaneWeight = 1e6;
 
   /// Buffered constraints per piece of the last setConstraints().
   [[nodiscard]] const std::vector<std::vector<PieceConstraint>>& constraints() const {
@@ -118,9 +133,12 @@ class TrajectoryOptimizer {
 
   RlssConfig config_;
   int continuity_;
+  double braking_deceleration_;
   std::unique_ptr<qp::Solver> solver_;
   bool ready_{false};
   bool end_at_rest_{false};
+  bool soft_robot_planes_{false};
+  double soft_acceleration_box_{0.0};
   Points endpoints_;
   std::vector<Vector3> state_;
   geometry::AlignedBox bounds_;

@@ -82,6 +82,38 @@ TEST(RlssTemporalRescaling, StretchesDurationsUntilTheLimitsHold) {
   }
 }
 
+TEST(RlssTemporalRescaling, AdaptiveFactorsNeedFewerResolves) {
+  FastPath f(0.8);
+  const RlssConfig fixed;
+  RlssConfig adaptive;
+  adaptive.adaptive_rescaling = true;
+  TrajectoryOptimizer a(adaptive, 2);
+  TrajectoryOptimizer b(fixed, 2);
+  ASSERT_TRUE(a.setConstraints(f.input).ok());
+  ASSERT_TRUE(b.setConstraints(f.input).ok());
+  const OptimizationResult first = a.solve(f.path.durations);
+  ASSERT_TRUE(first.ok()) << first.message;
+  const RescalingResult ra = rescaleUntilFeasible(a, first.trajectory, f.path.durations, kLimits,
+                                                  adaptive, core::StopCondition());
+  const RescalingResult rb = rescaleUntilFeasible(b, first.trajectory, f.path.durations, kLimits,
+                                                  fixed, core::StopCondition());
+  ASSERT_TRUE(ra.ok() && rb.ok()) << ra.message << rb.message;
+  EXPECT_GE(ra.rescalings, 1);
+  EXPECT_LT(ra.rescalings, rb.rescalings);
+  // Still one common factor for every piece, each step at least rescaling_factor and at most
+  // rescaling_factor^4.
+  const double total = ra.durations[0] / f.path.durations[0];
+  for (std::size_t i = 0; i < ra.durations.size(); ++i) {
+    EXPECT_NEAR(ra.durations[i] / f.path.durations[i], total, 1e-12);
+  }
+  EXPECT_GE(total, std::pow(adaptive.rescaling_factor, ra.rescalings) * (1 - 1e-12));
+  EXPECT_LE(total, std::pow(adaptive.rescaling_factor, 4 * ra.rescalings) * (1 + 1e-12));
+  for (double t = 0.0; t <= ra.trajectory.duration(); t += 0.001) {
+    EXPECT_LE(ra.trajectory.derivative(t, 1).norm(), kLimits[0] * (1 + 1e-9));
+    EXPECT_LE(ra.trajectory.derivative(t, 2).norm(), kLimits[1] * (1 + 1e-9));
+  }
+}
+
 TEST(RlssTemporalRescaling, AlternativeModesChooseThePiecesToStretch) {
   for (RescalingMode mode : {RescalingMode::kAllButFirst, RescalingMode::kViolatingPieces}) {
     FastPath f(0.8);

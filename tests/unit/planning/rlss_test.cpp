@@ -140,6 +140,34 @@ TEST(RlssPlanner, AblationSwitchesStillPlanInFreeSpace) {
   }
 }
 
+TEST(RlssPlanner, FallsBackToAStopInsideItsCellWhenTheNominalPlanFails) {
+  // No rescaling allowed: the nominal plan, timed at gamma_1 from rest, violates gamma_2.
+  const Vector3 start(0, 0, 2);
+  RlssConfig config;
+  config.max_rescalings = 0;
+  config.retry_keeping_first_piece = false;
+  RlssConfig without = config;
+  without.stop_in_cell_fallback = false;
+  const Snapshot s = atRest(start, 2);
+  RlssPlanner plain(makeTask(start, Vector3(6, 0, 2)), without);
+  const PlanResult failed = plain.plan(s);
+  ASSERT_EQ(failed.status, PlanStatus::kDynamicsViolated) << failed.message;
+  EXPECT_FALSE(failed.fallback);
+
+  RlssPlanner planner(makeTask(start, Vector3(6, 0, 2)), config);
+  const PlanResult r = planner.plan(s);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(r.fallback);
+  EXPECT_TRUE(planner.lastDiagnostics().fallback);
+  EXPECT_NE(r.message.find("stop-in-cell fallback after"), std::string::npos) << r.message;
+  EXPECT_EQ(r.stages.back().stage, "fallback");
+  ASSERT_EQ(r.trajectory.size(), 2U);
+  for (double t = 0.0; t <= r.trajectory.duration(); t += 0.01) {
+    EXPECT_LT((r.trajectory.eval(t) - start).norm(), 1e-6) << t;
+  }
+  EXPECT_LT(r.trajectory.derivative(r.trajectory.duration(), 1).norm(), 1e-9);
+}
+
 TEST(RlssPlanner, RejectsNonFiniteRobotShapesAndFailsWhenStartOverlapsARobot) {
   const Vector3 start(0, 0, 2);
   RlssPlanner planner(makeTask(start, Vector3(6, 0, 2)), RlssConfig{});

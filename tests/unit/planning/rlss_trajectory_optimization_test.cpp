@@ -131,11 +131,14 @@ TEST(RlssTrajectoryOptimization, QpObeysEveryHyperplaneAtEveryControlPoint) {
       w.state[2] = Vector3(-0.5, 0.3, 0.2);
     }
     TrajectoryOptimizer opt(RlssConfig{}, c);
-    ASSERT_TRUE(opt.setConstraints(w.input()).ok());
+    const ConstraintReport report = opt.setConstraints(w.input());
+    ASSERT_TRUE(report.ok());
     const OptimizationResult r = opt.solve(w.path.durations);
     ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
     ASSERT_EQ(r.trajectory.size(), opt.pieces());
-    EXPECT_EQ(r.variables, static_cast<int>(opt.pieces()) * 13 * 3);
+    // Control points plus one slack per robot plane (one-sided preferred distance; no braking
+    // reserve without gamma_2).
+    EXPECT_EQ(r.variables, static_cast<int>(opt.pieces()) * 13 * 3 + report.robot_planes);
     for (std::size_t i = 0; i < opt.pieces(); ++i) {
       EXPECT_DOUBLE_EQ(r.trajectory.piece(i).duration(), w.path.durations[i]);
       for (const Vector3& point : r.trajectory.piece(i).controlPoints()) {
@@ -195,6 +198,108 @@ TEST(RlssTrajectoryOptimization, PreferredDistanceTermPushesAwayFromCloseRobots)
   const OptimizationResult rb = b.solve(hold.durations);
   ASSERT_TRUE(ra.ok() && rb.ok()) << ra.message << rb.message;
   EXPECT_LT(ra.trajectory.eval(0.1).x(), rb.trajectory.eval(0.1).x() - 1e-6);
+}
+
+/// A robot at p = (0, 0, 2) facing one teammate on +x at centre distance `gap + 0.2`, moving
+/// towards it at `speed`, with a discrete path that goes straight through the teammate's side
+/// (the first piece is the only one the teammate constrains).
+struct HeadOn : OptimizationWorld {
+  HeadOn(double gap, double speed) : OptimizationWorld(1, Vector3(speed, 0, 0)) {
+    map = mrnav::map::ObstacleMap(0.5);
+    robots.resize(1);
+    robots[0].position = Vector3(gap + 0.2, 0, 2);
+    robots[0].shape = AlignedBox::fromCenterSize(robots[0].position, Vector3::Constant(0.2));
+    path.endpoints = {state[0], state[0], Vector3(3, 0, 2)};
+    path.durations = {0.11, 3.0 / 3.67};
+  }
+};
+
+TEST(RlssTrajectoryOptimization, BrakingReserveSlowsTheApproachToATeammatePlane) {
+  // g0 = 0.5 m to the buffered plane, reserve bound sqrt(2 * 1.464 * 0.5) = 1.21 m/s > 1.1 m/s.
+  const HeadOn w(1.2, 1.1);
+  RlssConfig with;
+  RlssConfig without;
+  without.braking_reserve = false;
+  TrajectoryOptimizer a(with, 1, 4.88);
+  TrajectoryOptimizer b(without, 1, 4.88);
+  ASSERT_TRUE(a.setConstraints(w.input()).ok());
+  ASSERT_TRUE(b.setConstraints(w.input()).ok());
+  const OptimizationResult ra = a.solve(w.path.durations);
+  const OptimizationResult rb = b.solve(w.path.durations);
+  ASSERT_TRUE(ra.ok() && rb.ok()) << ra.message << rb.message;
+  // The plane is the bisector x = 0.6 buffered by 0.1: x <= 0.5. At delta-t the reserve asks for
+  // v_x <= sqrt(2 * 0.3 * 4.88 * (0.5 - x)) (up to its slack) and the plain QP does not care.
+  const double xa = ra.trajectory.eval(0.1).x();
+  const double va = ra.trajectory.derivative(0.1, 1).x();
+  const double vb = rb.trajectory.derivative(0.1, 1).x();
+  EXPECT_LT(va, vb - 0.1) << "with " << va << " without " << vb;
+  // Soft: a small excess remains (weight 1000 against the endpoint pull).
+  EXPECT_LE(va, std::sqrt(2.0 * 0.3 * 4.88 * std::max(0.5 - xa, 0.0)) + 0.15);
+  EXPECT_GT(rb.trajectory.derivative(0.1, 1).x(), std::sqrt(2.0 * 0.3 * 4.88 * (0.5 - xa)));
+  // Already faster than the bound (3 m/s): only a deceleration of 0.3 gamma_2 over delta-t is
+  // asked for, which the limits allow.
+  const HeadOn fast(1.2, 3.0);
+  ASSERT_TRUE(a.setConstraints(fast.input()).ok());
+  const OptimizationResult rf = a.solve(fast.path.durations);
+  ASSERT_TRUE(rf.ok()) << rf.message;
+  EXPECT_LE(rf.trajectory.derivative(0.1, 1).x(), 3.0 - 0.3 * 4.88 * 0.1 + 0.02);
+  // Without gamma_2 (or with continuity 0) the term is not built.
+  TrajectoryOptimizer c(with, 1);
+  ASSERT_TRUE(c.setConstraints(w.input()).ok());
+  const OptimizationResult rc = c.solve(w.path.durations);
+  ASSERT_TRUE(rc.ok()) << rc.message;
+  EXPECT_EQ(rc.variables, rb.variables);
+  EXPECT_EQ(ra.variables, rb.variables + 1);
+}
+
+TEST(RlssTrajectoryOptimization, OneSidedPreferredDistanceLeavesFarRobotsAlone) {
+  // Teammate 1.8 m away on +x, robot at rest, a path that stays put: the text's two-sided term
+  // pulls the robot towards the preferred plane 0.6 m inside the BSVM; the one-sided term does not.
+  HeadOn w(1.6, 0.0);
+  DiscretePath hold;
+  hold.endpoints = {w.state[0], w.state[0]};
+  hold.durations = {0.11};
+  w.path = hold;
+  RlssConfig one;
+  RlssConfig two;
+  two.preferred_distance_mode = PreferredDistanceMode::kTwoSided;
+  two.preferred_distance_weight = 30.0;
+  TrajectoryOptimizer a(one, 1, 4.88);
+  TrajectoryOptimizer b(two, 1, 4.88);
+  ASSERT_TRUE(a.setConstraints(w.input()).ok());
+  ASSERT_TRUE(b.setConstraints(w.input()).ok());
+  const OptimizationResult ra = a.solve(hold.durations);
+  const OptimizationResult rb = b.solve(hold.durations);
+  ASSERT_TRUE(ra.ok() && rb.ok()) << ra.message << rb.message;
+  EXPECT_NEAR(ra.trajectory.eval(0.1).x(), 0.0, 1e-6);
+  EXPECT_GT(rb.trajectory.eval(0.1).x(), 1e-4);
+  // Closer than p~ both push away.
+  HeadOn near(0.3, 0.0);
+  near.path = hold;
+  ASSERT_TRUE(a.setConstraints(near.input()).ok());
+  const OptimizationResult rn = a.solve(hold.durations);
+  ASSERT_TRUE(rn.ok()) << rn.message;
+  EXPECT_LT(rn.trajectory.eval(0.1).x(), -1e-4);
+}
+
+TEST(RlssTrajectoryOptimization, SoftRobotPlanesTradeIntrusionForFeasibility) {
+  // 2 cm gap, 3 m/s towards the teammate: P1 = p + v T1 / h lies 2.75 cm ahead, beyond the
+  // buffered plane 1 cm away, so the hard QP is infeasible; soft planes give a solution that
+  // crosses the plane by about the unavoidable amount.
+  const HeadOn w(0.02, 3.0);
+  TrajectoryOptimizer opt(RlssConfig{}, 1, 4.88);
+  ASSERT_TRUE(opt.setConstraints(w.input()).ok());
+  const OptimizationResult hard = opt.solve(w.path.durations);
+  EXPECT_FALSE(hard.ok());
+  opt.setSoftRobotPlanes(true);
+  const OptimizationResult soft = opt.solve(w.path.durations);
+  ASSERT_TRUE(soft.ok()) << soft.message;
+  EXPECT_GT(soft.robot_plane_intrusion, 0.005);
+  EXPECT_LT(soft.robot_plane_intrusion, 0.2);
+  EXPECT_LE(soft.max_violation, RlssConfig{}.qp.feasibility_tolerance);
+  // setConstraints() makes the planes hard again.
+  ASSERT_TRUE(opt.setConstraints(w.input()).ok());
+  EXPECT_FALSE(opt.solve(w.path.durations).ok());
 }
 
 TEST(RlssTrajectoryOptimization, ReportsOverlapsAndMisuse) {

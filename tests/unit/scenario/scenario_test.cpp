@@ -336,6 +336,57 @@ TEST(ShippedScenarios, EveryFileLoads) {
   }
 }
 
+TEST(CircleFormation, StartJitterIsSeededSmallAndLeavesGoalsExact) {
+  Scenario s;
+  s.robots.circle.count = 8;
+  s.obstacles.kind = MapKind::kEmpty;
+  s.prior_map.kind = MapKind::kSame;
+  const World exact = buildWorld(s, 0);
+  s.robots.circle.start_jitter = 0.001;
+  const World a = buildWorld(s, 5);
+  const World b = buildWorld(s, 5);
+  const World c = buildWorld(s, 6);
+  bool differs = false;
+  for (std::size_t i = 0; i < exact.robots.size(); ++i) {
+    const Vector3 d = a.robots[i].start - exact.robots[i].start;
+    EXPECT_LE(d.cwiseAbs().maxCoeff(), 0.001);
+    EXPECT_GT(d.norm(), 0.0);
+    EXPECT_EQ(d.z(), 0.0);
+    EXPECT_EQ(a.robots[i].start, b.robots[i].start);
+    EXPECT_EQ(a.robots[i].goal, exact.robots[i].goal);
+    differs = differs || a.robots[i].start != c.robots[i].start;
+  }
+  EXPECT_TRUE(differs);
+  EXPECT_TRUE(mentions(violationsOf("robots: {circle: {start_jitter: 0.5}}"),
+                       "robots.circle.start_jitter"));
+}
+
+TEST(ScenarioOverrides, SetNestedKeysCreatingMissingMaps) {
+  YAML::Node root = YAML::Load("seed: 3\nplanner: {name: rlss}\n");
+  applyOverride(root, "seed=7");
+  applyOverride(root, "planner.rlss.braking_reserve=false");
+  applyOverride(root, "planner.rlss.energy_weights=[1.0, 2.0]");
+  EXPECT_EQ(root["seed"].as<int>(), 7);
+  EXPECT_EQ(root["planner"]["name"].as<std::string>(), "rlss");
+  EXPECT_FALSE(root["planner"]["rlss"]["braking_reserve"].as<bool>());
+  EXPECT_EQ(root["planner"]["rlss"]["energy_weights"].size(), 2U);
+  const Scenario s = loadScenario(root);
+  EXPECT_EQ(s.seed, 7U);
+  EXPECT_FALSE(s.planner.params(PlannerKind::kRlss)["braking_reserve"].as<bool>());
+}
+
+TEST(ScenarioOverrides, MalformedAssignmentsNameThemselves) {
+  for (const char* bad : {"seed", "a..b=1", ".a=1", "seed.x=1", "planner.rlss=[1", "=3"}) {
+    YAML::Node root = YAML::Load("seed: 3\nplanner: {name: rlss}\n");
+    try {
+      applyOverride(root, bad);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const core::ConfigError& e) {
+      EXPECT_TRUE(mentions(e.violations(), std::string("override '") + bad + "'")) << bad;
+    }
+  }
+}
+
 TEST(ScenarioLoading, ExtensionSectionsAreKeptVerbatim) {
   const YAML::Node node = YAML::Load("name: x\nstack: {world: {step_s: 0.01}}");
   EXPECT_THROW((void)loadScenario(node), core::ConfigError);
