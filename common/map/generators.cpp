@@ -130,8 +130,14 @@ void KeepOutRegion::validate(core::Violations& out, const std::string& path) con
               "finite and >= 0", radius);
 }
 
-void ForestConfig::validate(core::Violations& out, const std::string& path) const {
+void GeneratorCommon::validateCommon(core::Violations& out, const std::string& path) const {
   validateWorkspace(workspace_min, workspace_max, out, path);
+  requirePositive(resolution, out, core::joinPath(path, "resolution"));
+  requireProbability(existence_probability, out, core::joinPath(path, "existence_probability"));
+}
+
+void ForestConfig::validate(core::Violations& out, const std::string& path) const {
+  validateCommon(out, path);
   if (!forest_center.allFinite()) {
     out.add(core::joinPath(path, "forest_center"),
             "must be finite, got " + describe(forest_center));
@@ -142,19 +148,15 @@ void ForestConfig::validate(core::Violations& out, const std::string& path) cons
               density);
   requirePositive(tree_radius, out, core::joinPath(path, "tree_radius"));
   requirePositive(tree_height, out, core::joinPath(path, "tree_height"));
-  requirePositive(resolution, out, core::joinPath(path, "resolution"));
-  requireProbability(existence_probability, out, core::joinPath(path, "existence_probability"));
 }
 
 void MazeConfig::validate(core::Violations& out, const std::string& path) const {
-  validateWorkspace(workspace_min, workspace_max, out, path);
+  validateCommon(out, path);
   if (!maze_center.allFinite()) {
     out.add(core::joinPath(path, "maze_center"), "must be finite, got " + describe(maze_center));
   }
   out.require(cell_count >= 1, core::joinPath(path, "cell_count"), ">= 1", cell_count);
-  requirePositive(resolution, out, core::joinPath(path, "resolution"));
   requirePositive(wall_height, out, core::joinPath(path, "wall_height"));
-  requireProbability(existence_probability, out, core::joinPath(path, "existence_probability"));
   out.require(extra_opening_probability >= 0.0 && extra_opening_probability <= 1.0,
               core::joinPath(path, "extra_opening_probability"), "in [0, 1]",
               extra_opening_probability);

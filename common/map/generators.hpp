@@ -27,6 +27,33 @@ struct KeepOutRegion {
   void validate(core::Violations& out, const std::string& path) const;
 };
 
+/// Fields every generator shares: the workspace it fills, the octree leaf size, the existence
+/// probability of its voxels and the balls it must leave free. Generator configs derive from it
+/// and list these fields first.
+struct GeneratorCommon {
+  /// Workspace minimum corner [m] (Sec. 4.6).
+  Vector3 workspace_min{-25.0, -25.0, 0.0};
+  /// Workspace maximum corner [m], > workspace_min per axis.
+  Vector3 workspace_max{25.0, 25.0, 5.0};
+  /// Octree leaf size [m], > 0 (Sec. 4.6, 6.4.1.4: 0.5 m).
+  double resolution{0.5};
+  /// Existence probability of every generated voxel, in (0.5, 1].
+  double existence_probability{1.0};
+  /// Balls no obstacle may touch (robot starts and goals).
+  std::vector<KeepOutRegion> keep_out;
+
+  template <class V>
+  void visitCommonFields(V& v) {
+    v("workspace_min", workspace_min, "workspace minimum corner [m]");
+    v("workspace_max", workspace_max, "workspace maximum corner [m], > workspace_min");
+    v("resolution", resolution, "octree leaf size [m], > 0");
+    v("existence_probability", existence_probability, "probability of obstacle voxels, (0.5, 1]");
+    v("keep_out", keep_out, "balls no obstacle may touch (robot starts and goals)");
+  }
+  /// Workspace, resolution and probability checks (keep_out balls validate themselves).
+  void validateCommon(core::Violations& out, const std::string& path) const;
+};
+
 /// Random forest of vertical cylinders (Sec. 4.6: radius-15 m forest, trees of radius 0.5 m,
 /// 10 % occupancy at 0.5 m resolution in a 50 x 50 x 5 m workspace; Sec. 6.4.1.4: 6 m trees,
 /// density rho = ratio of occupied octree cells within the forest).
@@ -38,11 +65,8 @@ struct KeepOutRegion {
 /// `tree_radius` of its axis (at least the column containing the axis), for the region's full
 /// height. Because trees fill whole columns, rho is also the covered fraction of the forest's
 /// ground area.
-struct ForestConfig {
-  /// Workspace minimum corner [m] (Sec. 4.6).
-  Vector3 workspace_min{-25.0, -25.0, 0.0};
-  /// Workspace maximum corner [m], > workspace_min per axis.
-  Vector3 workspace_max{25.0, 25.0, 5.0};
+/// A tree that would touch a keep-out ball is not planted.
+struct ForestConfig : GeneratorCommon {
   /// Horizontal centre of the forest disc [m]; z is ignored.
   Vector3 forest_center{Vector3::Zero()};
   /// Forest disc radius [m], >= 0; 0 = the whole workspace footprint (Table 4.3: 15 m).
@@ -53,25 +77,15 @@ struct ForestConfig {
   double tree_radius{0.5};
   /// Tree height above the workspace floor [m], > 0; clipped to the workspace (Sec. 6.4.1.4: 6 m).
   double tree_height{6.0};
-  /// Octree leaf size [m], > 0 (Sec. 4.6, 6.4.1.4: 0.5 m).
-  double resolution{0.5};
-  /// Existence probability of every tree voxel, in (0.5, 1].
-  double existence_probability{1.0};
-  /// Balls no tree may touch (robot starts and goals); a tree that would is not planted.
-  std::vector<KeepOutRegion> keep_out;
 
   template <class V>
   void visitFields(V& v) {
-    v("workspace_min", workspace_min, "workspace minimum corner [m]");
-    v("workspace_max", workspace_max, "workspace maximum corner [m], > workspace_min");
+    visitCommonFields(v);
     v("forest_center", forest_center, "horizontal centre of the forest disc [m]; z ignored");
     v("forest_radius", forest_radius, "forest disc radius [m], >= 0; 0 = whole workspace");
     v("density", density, "rho: occupied fraction of forest voxels, in [0, 1)");
     v("tree_radius", tree_radius, "tree cylinder radius [m], > 0");
     v("tree_height", tree_height, "tree height above the floor [m], > 0");
-    v("resolution", resolution, "octree leaf size [m], > 0");
-    v("existence_probability", existence_probability, "probability of tree voxels, (0.5, 1]");
-    v("keep_out", keep_out, "balls no tree may touch (robot starts and goals)");
   }
   void validate(core::Violations& out, const std::string& path) const;
 };
@@ -89,11 +103,7 @@ struct ForestConfig {
 /// corridor (`cell_size - wall_thickness`) are the choke regions. Lengths are in whole voxels,
 /// so `cell_size`, `wall_thickness` and `door_width` must be multiples of `resolution`. Wall
 /// voxels inside a keep-out ball are left out.
-struct MazeConfig {
-  /// Workspace minimum corner [m] (Sec. 4.6).
-  Vector3 workspace_min{-25.0, -25.0, 0.0};
-  /// Workspace maximum corner [m], > workspace_min per axis.
-  Vector3 workspace_max{25.0, 25.0, 5.0};
+struct MazeConfig : GeneratorCommon {
   /// Horizontal centre of the maze [m]; z is ignored.
   Vector3 maze_center{Vector3::Zero()};
   /// Cells per side, >= 1.
@@ -110,17 +120,10 @@ struct MazeConfig {
   double extra_opening_probability{0.15};
   /// Doors in each side of the outer wall, in [0, cell_count].
   int entrances_per_side{2};
-  /// Octree leaf size [m], > 0.
-  double resolution{0.5};
-  /// Existence probability of every wall voxel, in (0.5, 1].
-  double existence_probability{1.0};
-  /// Balls kept free of walls (robot starts and goals).
-  std::vector<KeepOutRegion> keep_out;
 
   template <class V>
   void visitFields(V& v) {
-    v("workspace_min", workspace_min, "workspace minimum corner [m]");
-    v("workspace_max", workspace_max, "workspace maximum corner [m], > workspace_min");
+    visitCommonFields(v);
     v("maze_center", maze_center, "horizontal centre of the maze [m]; z ignored");
     v("cell_count", cell_count, "cells per side, >= 1");
     v("cell_size", cell_size, "grid pitch [m], multiple of resolution, > wall_thickness");
@@ -131,9 +134,6 @@ struct MazeConfig {
       "probability of a door in an inner wall off the spanning tree, [0, 1]");
     v("entrances_per_side", entrances_per_side,
       "doors per side of the outer wall, [0, cell_count]");
-    v("resolution", resolution, "octree leaf size [m], > 0");
-    v("existence_probability", existence_probability, "probability of wall voxels, (0.5, 1]");
-    v("keep_out", keep_out, "balls kept free of walls (robot starts and goals)");
   }
   void validate(core::Violations& out, const std::string& path) const;
 };

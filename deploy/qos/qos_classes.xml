@@ -149,8 +149,7 @@
     </data_reader>
 
     <!--
-      SIGNALS: planning-success signals (j, tau) between planners, collision / goal / lifecycle
-      events for the recorder. Every signal should arrive, so RELIABLE with a 100 ms heartbeat
+      SIGNALS: planning-success signals (j, tau) between planners. Every signal should arrive, so RELIABLE with a 100 ms heartbeat
       (the 3 s default would leave a lost signal unrepaired for several planning periods) and
       KEEP_LAST 32 per instance (a burst of events is not overwritten before it is
       acknowledged). VOLATILE: a signal is an event in time; a planner that joins late starts
@@ -214,6 +213,80 @@
         </reliability>
         <durability>
           <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+      <times>
+        <heartbeatResponseDelay>
+          <sec>0</sec>
+          <nanosec>5000000</nanosec>
+        </heartbeatResponseDelay>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
+    <!--
+      EVENTS: lifecycle (configured / running / stopping / stopped), collision and goal events,
+      read by the recorder and the launcher. Like SIGNALS (RELIABLE, 100 ms heartbeat, KEEP_LAST
+      32 per instance) but TRANSIENT_LOCAL: a recorder that starts or rediscovers a process late
+      still receives the events that process already published (the last 32 per instance), so
+      a run's record never misses its "configured" or early collision events.
+    -->
+    <data_writer profile_name="mrnav_event_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>16384</max_samples>
+          <max_instances>512</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time>
+            <sec>0</sec>
+            <nanosec>100000000</nanosec>
+          </max_blocking_time>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <publishMode>
+          <kind>SYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="mrnav_event_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>16384</max_samples>
+          <max_instances>512</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
       <times>

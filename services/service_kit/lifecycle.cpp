@@ -12,7 +12,7 @@ namespace mrnav::service_kit {
 Lifecycle::Lifecycle(const dds::Participant& participant, std::string process, std::optional<RobotId> robot)
     : process_(std::move(process)),
       robot_(robot),
-      writer_(participant, dds::topics::kLifecycle, dds::qos::kSignalWriter) {}
+      writer_(participant, dds::topics::kLifecycle, dds::qos::kEventWriter) {}
 
 void Lifecycle::report(dds::LifecycleState state, const std::string& detail) {
   spdlog::info("lifecycle {}: {}", dds::toString(state), detail);

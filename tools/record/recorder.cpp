@@ -97,9 +97,9 @@ Recorder::Recorder(service_kit::ServiceContext& context, const std::string& out_
   add(std::common_type<msgs::Trajectory>{}, t::kDesiredTrajectory, q::kTrajectoryReader);
   add(std::common_type<msgs::Trajectory>{}, t::kReferenceTrajectory, q::kTrajectoryReader);
   add(std::common_type<msgs::Trajectory>{}, t::kActiveTrajectory, q::kTrajectoryReader);
-  add(std::common_type<msgs::CollisionEvent>{}, t::kCollisions, q::kSignalReader);
-  add(std::common_type<msgs::GoalReachedEvent>{}, t::kGoals, q::kSignalReader);
-  add(std::common_type<msgs::LifecycleEvent>{}, t::kLifecycle, q::kSignalReader);
+  add(std::common_type<msgs::CollisionEvent>{}, t::kCollisions, q::kEventReader);
+  add(std::common_type<msgs::GoalReachedEvent>{}, t::kGoals, q::kEventReader);
+  add(std::common_type<msgs::LifecycleEvent>{}, t::kLifecycle, q::kEventReader);
   spdlog::info("entities created: participant '{}' on domain {}{}, {} readers; recording to {}",
                participant_.profile(), participant_.domainId(), participant_.impaired() ? " (impaired link)" : "",
                taps_.size(), out_file_);

@@ -112,11 +112,13 @@ TEST(Profiles, TopicsHeaderNamesExistingProfiles) {
   loadProfileDirectory(MRNAV_QOS_DIR);
   Participant participant(qos::kLinkClean, options("profiles_test_names"));
   for (const char* w : {qos::kStateWriter, qos::kCommandWriter, qos::kSignalWriter,
-                        qos::kTrajectoryWriter, qos::kMapWriter, qos::kProbeWriter}) {
+                        qos::kEventWriter, qos::kTrajectoryWriter, qos::kMapWriter,
+                        qos::kProbeWriter}) {
     EXPECT_NO_THROW(Writer<msgs::LinkProbe>(participant, uniqueTopic(w), w)) << w;
   }
   for (const char* r : {qos::kStateReader, qos::kCommandReader, qos::kSignalReader,
-                        qos::kTrajectoryReader, qos::kMapReader, qos::kProbeReader}) {
+                        qos::kEventReader, qos::kTrajectoryReader, qos::kMapReader,
+                        qos::kProbeReader}) {
     EXPECT_NO_THROW(Reader<msgs::LinkProbe>(participant, uniqueTopic(r), r)) << r;
   }
   for (const char* p : {qos::kLinkCleanUdp, qos::kLinkLossy, qos::kLinkLossyFast}) {
