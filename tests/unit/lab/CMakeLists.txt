@@ -26,4 +26,18 @@ if(MRNAV_BUILD_TESTS AND TARGET mrnav-experiment)
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_invalid_input
       -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_invalid_input.cmake)
   set_tests_properties(lab.cli_run_smoke lab.cli_run_smoke_ebvc PROPERTIES TIMEOUT 600)
+  # The reproduction table script reads what the two smoke runs wrote (as exp1 and exp1_ebvc).
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME lab.rlss_tables_script
+      COMMAND ${CMAKE_COMMAND}
+        -DPYTHON=${Python3_EXECUTABLE}
+        -DSCRIPT=${PROJECT_SOURCE_DIR}/tools/experiment/rlss_tables.py
+        -DRLSS=${CMAKE_CURRENT_BINARY_DIR}/cli_run_smoke
+        -DEBVC=${CMAKE_CURRENT_BINARY_DIR}/cli_run_smoke_ebvc
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/rlss_tables
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/rlss_tables.cmake)
+    set_tests_properties(lab.rlss_tables_script PROPERTIES
+      DEPENDS "lab.cli_run_smoke;lab.cli_run_smoke_ebvc")
+  endif()
 endif()

@@ -20,6 +20,11 @@ expect_usage_error("unknown planner" run "${DATA}/lab_smoke.yaml" --planner rrt 
 expect_usage_error("bad --runs" run "${DATA}/lab_smoke.yaml" --runs abc --out "${OUT}")
 expect_usage_error("zero --jobs" run "${DATA}/lab_smoke.yaml" --jobs 0 --out "${OUT}")
 expect_usage_error("unknown flag" run "${DATA}/lab_smoke.yaml" --fast)
+expect_usage_error("--set without =" run "${DATA}/lab_smoke.yaml" --set seed --out "${OUT}")
+expect_usage_error("--set unknown key" run "${DATA}/lab_smoke.yaml"
+                   --set planner.rlss.no_such_key=1 --out "${OUT}")
+expect_usage_error("--set bad value" validate "${DATA}/lab_smoke.yaml"
+                   --set planner.rlss.braking_fraction=2)
 expect_usage_error("no subcommand")
 if(EXISTS "${OUT}/summary.json")
   message(FATAL_ERROR "invalid input must not produce results")
