@@ -15,16 +15,17 @@
 /// std::vector<std::string>, enums with ADL `toString(E)` / `parseEnum(const std::string&, E&)`,
 /// nested config structs, and std::vector of nested config structs.
 
-#include "core/types.hpp"
-
 #include <yaml-cpp/yaml.h>
 
+#include <initializer_list>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#include "core/types.hpp"
 
 namespace mrnav::core {
 
@@ -62,6 +63,24 @@ class Violations {
 /// Joins a dotted path.
 std::string joinPath(const std::string& prefix, const std::string& key);
 
+/// The body of an enum's `parseEnum(text, value)`: finds the value in `all` whose ADL
+/// `toString()` equals `text`; false (value unchanged) when none does.
+template <class E, class Range>
+[[nodiscard]] bool parseEnumByName(const std::string& text, E& value, const Range& all) {
+  for (const E candidate : all) {
+    if (text == toString(candidate)) {
+      value = candidate;
+      return true;
+    }
+  }
+  return false;
+}
+template <class E>
+[[nodiscard]] bool parseEnumByName(const std::string& text, E& value,
+                                   std::initializer_list<E> all) {
+  return parseEnumByName<E, std::initializer_list<E>>(text, value, all);
+}
+
 namespace detail {
 
 template <class T, class = void>
@@ -71,7 +90,8 @@ struct NullVisitor {
   void operator()(const char*, F&, const char*) {}
 };
 template <class T>
-struct IsConfig<T, std::void_t<decltype(std::declval<T&>().visitFields(std::declval<NullVisitor&>()))>>
+struct IsConfig<T,
+                std::void_t<decltype(std::declval<T&>().visitFields(std::declval<NullVisitor&>()))>>
     : std::true_type {};
 
 template <class T, class = void>

@@ -1,15 +1,14 @@
 #include "qp/qp.hpp"
 
-#include "core/config.hpp"
-
-#include "qp/backends.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+
+#include "core/config.hpp"
+#include "qp/backends.hpp"
 
 namespace mrnav::qp {
 
@@ -37,7 +36,8 @@ std::string validateProblem(const Problem& p) {
     return "problem has no variables";
   }
   if (p.hessian.rows() != n || p.hessian.cols() != n) {
-    out << "hessian is " << p.hessian.rows() << "x" << p.hessian.cols() << ", expected " << n << "x" << n;
+    out << "hessian is " << p.hessian.rows() << "x" << p.hessian.cols() << ", expected " << n << "x"
+        << n;
     return out.str();
   }
   if (p.constraints.cols() != n && !(m == 0 && p.constraints.cols() == 0)) {
@@ -45,12 +45,13 @@ std::string validateProblem(const Problem& p) {
     return out.str();
   }
   if (p.lower.size() != m || p.upper.size() != m) {
-    out << "row bounds have sizes " << p.lower.size() << "/" << p.upper.size() << ", expected " << m;
+    out << "row bounds have sizes " << p.lower.size() << "/" << p.upper.size() << ", expected "
+        << m;
     return out.str();
   }
   if (p.var_lower.size() != n || p.var_upper.size() != n) {
-    out << "variable bounds have sizes " << p.var_lower.size() << "/" << p.var_upper.size() << ", expected "
-        << n;
+    out << "variable bounds have sizes " << p.var_lower.size() << "/" << p.var_upper.size()
+        << ", expected " << n;
     return out.str();
   }
   if (!p.linear.allFinite()) {
@@ -79,7 +80,8 @@ std::string validateProblem(const Problem& p) {
     }
     return true;
   };
-  if (!check_bounds(p.lower, p.upper, "row") || !check_bounds(p.var_lower, p.var_upper, "variable")) {
+  if (!check_bounds(p.lower, p.upper, "row") ||
+      !check_bounds(p.var_lower, p.var_upper, "variable")) {
     return out.str();
   }
   // Symmetry: both triangles must be stored (backends read one triangle only).
@@ -136,8 +138,8 @@ ProblemBuilder::ProblemBuilder(int num_variables)
 namespace {
 void checkIndex(int i, int n, const char* where) {
   if (i < 0 || i >= n) {
-    throw std::out_of_range(std::string("qp::ProblemBuilder::") + where + ": index " + std::to_string(i) +
-                            " outside [0, " + std::to_string(n) + ")");
+    throw std::out_of_range(std::string("qp::ProblemBuilder::") + where + ": index " +
+                            std::to_string(i) + " outside [0, " + std::to_string(n) + ")");
   }
 }
 }  // namespace
@@ -154,9 +156,9 @@ void ProblemBuilder::addHessian(int i, int j, double value) {
 void ProblemBuilder::addHessianBlock(const std::vector<int>& index, const MatrixX& block) {
   const auto k = static_cast<Eigen::Index>(index.size());
   if (block.rows() != k || block.cols() != k) {
-    throw std::invalid_argument("qp::ProblemBuilder::addHessianBlock: block is " + std::to_string(block.rows()) +
-                                "x" + std::to_string(block.cols()) + ", index has " + std::to_string(k) +
-                                " entries");
+    throw std::invalid_argument("qp::ProblemBuilder::addHessianBlock: block is " +
+                                std::to_string(block.rows()) + "x" + std::to_string(block.cols()) +
+                                ", index has " + std::to_string(k) + " entries");
   }
   const double tol = 1e-9 * std::max(1.0, block.cwiseAbs().maxCoeff());
   if (k > 0 && (block - block.transpose()).cwiseAbs().maxCoeff() > tol) {
@@ -168,7 +170,8 @@ void ProblemBuilder::addHessianBlock(const std::vector<int>& index, const Matrix
   for (Eigen::Index a = 0; a < k; ++a) {
     for (Eigen::Index b = 0; b < k; ++b) {
       if (block(a, b) != 0.0) {
-        hessian_.emplace_back(index[static_cast<std::size_t>(a)], index[static_cast<std::size_t>(b)], block(a, b));
+        hessian_.emplace_back(index[static_cast<std::size_t>(a)],
+                              index[static_cast<std::size_t>(b)], block(a, b));
       }
     }
   }
@@ -179,11 +182,11 @@ void ProblemBuilder::addLinear(int i, double value) {
   linear_[i] += value;
 }
 
-int ProblemBuilder::addRow(const std::vector<int>& index, const std::vector<double>& coeff, double lower,
-                           double upper) {
+int ProblemBuilder::addRow(const std::vector<int>& index, const std::vector<double>& coeff,
+                           double lower, double upper) {
   if (index.size() != coeff.size()) {
-    throw std::invalid_argument("qp::ProblemBuilder::addRow: " + std::to_string(index.size()) + " indices but " +
-                                std::to_string(coeff.size()) + " coefficients");
+    throw std::invalid_argument("qp::ProblemBuilder::addRow: " + std::to_string(index.size()) +
+                                " indices but " + std::to_string(coeff.size()) + " coefficients");
   }
   const int row = numConstraints();
   for (std::size_t k = 0; k < index.size(); ++k) {
@@ -253,14 +256,9 @@ const char* toString(Backend b) {
 }
 
 bool parseEnum(const std::string& text, Backend& b) {
-  for (Backend candidate : {Backend::kAlglibSparseIpm, Backend::kAlglibDenseIpm, Backend::kAlglibDenseAul,
-                            Backend::kMrnavIpm}) {
-    if (text == toString(candidate)) {
-      b = candidate;
-      return true;
-    }
-  }
-  return false;
+  return core::parseEnumByName(text, b,
+                               {Backend::kAlglibSparseIpm, Backend::kAlglibDenseIpm,
+                                Backend::kAlglibDenseAul, Backend::kMrnavIpm});
 }
 
 Result Solver::solve(const Problem& problem, const core::StopCondition& stop) const {
@@ -290,19 +288,22 @@ Result Solver::solve(const Problem& problem, const core::StopCondition& stop) co
     if (!std::isfinite(result.objective) || !std::isfinite(result.max_violation)) {
       if (result.status == Status::kOptimal) {
         result.status = Status::kNumericalFailure;
-        result.message += (result.message.empty() ? "" : "; ") + std::string("solution is not finite");
+        result.message +=
+            (result.message.empty() ? "" : "; ") + std::string("solution is not finite");
       }
-    } else if (result.status == Status::kOptimal && result.max_violation > settings_.feasibility_tolerance) {
+    } else if (result.status == Status::kOptimal &&
+               result.max_violation > settings_.feasibility_tolerance) {
       std::ostringstream out;
-      out << "converged point violates constraints by " << result.max_violation << " > feasibility_tolerance "
-          << settings_.feasibility_tolerance;
+      out << "converged point violates constraints by " << result.max_violation
+          << " > feasibility_tolerance " << settings_.feasibility_tolerance;
       result.status = Status::kNumericalFailure;
       result.message += (result.message.empty() ? "" : "; ") + out.str();
     }
   } else {
     if (result.status == Status::kOptimal) {
       result.status = Status::kNumericalFailure;
-      result.message += (result.message.empty() ? "" : "; ") + std::string("backend returned no solution");
+      result.message +=
+          (result.message.empty() ? "" : "; ") + std::string("backend returned no solution");
     }
     result.solution.resize(0);
     result.objective = 0.0;
@@ -313,9 +314,11 @@ Result Solver::solve(const Problem& problem, const core::StopCondition& stop) co
 }
 
 std::unique_ptr<Solver> makeSolver(const SolverSettings& settings) {
-  if (!(settings.tolerance > 0.0) || !(settings.feasibility_tolerance > 0.0) || settings.max_iterations < 0) {
-    throw std::invalid_argument("qp::makeSolver: tolerance and feasibility_tolerance must be > 0 and "
-                                "max_iterations >= 0");
+  if (!(settings.tolerance > 0.0) || !(settings.feasibility_tolerance > 0.0) ||
+      settings.max_iterations < 0) {
+    throw std::invalid_argument(
+        "qp::makeSolver: tolerance and feasibility_tolerance must be > 0 and "
+        "max_iterations >= 0");
   }
   switch (settings.backend) {
     case Backend::kAlglibSparseIpm:
@@ -330,8 +333,8 @@ std::unique_ptr<Solver> makeSolver(const SolverSettings& settings) {
 
 void SolverSettings::validate(core::Violations& out, const std::string& path) const {
   using core::joinPath;
-  out.require(std::isfinite(tolerance) && tolerance > 0.0, joinPath(path, "tolerance"), "finite and > 0",
-              tolerance);
+  out.require(std::isfinite(tolerance) && tolerance > 0.0, joinPath(path, "tolerance"),
+              "finite and > 0", tolerance);
   out.require(max_iterations >= 0, joinPath(path, "max_iterations"), ">= 0", max_iterations);
   out.require(std::isfinite(feasibility_tolerance) && feasibility_tolerance > 0.0,
               joinPath(path, "feasibility_tolerance"), "finite and > 0", feasibility_tolerance);

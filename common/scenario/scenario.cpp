@@ -55,14 +55,9 @@ const char* toString(MapKind kind) {
 }
 
 bool parseEnum(const std::string& text, MapKind& kind) {
-  for (MapKind k : {MapKind::kEmpty, MapKind::kForest, MapKind::kMaze, MapKind::kOctomap,
-                    MapKind::kBoxes, MapKind::kSame}) {
-    if (text == toString(k)) {
-      kind = k;
-      return true;
-    }
-  }
-  return false;
+  return core::parseEnumByName(text, kind,
+                               {MapKind::kEmpty, MapKind::kForest, MapKind::kMaze,
+                                MapKind::kOctomap, MapKind::kBoxes, MapKind::kSame});
 }
 
 const char* toString(FormationKind kind) {
@@ -76,13 +71,7 @@ const char* toString(FormationKind kind) {
 }
 
 bool parseEnum(const std::string& text, FormationKind& kind) {
-  for (FormationKind k : {FormationKind::kCircle, FormationKind::kList}) {
-    if (text == toString(k)) {
-      kind = k;
-      return true;
-    }
-  }
-  return false;
+  return core::parseEnumByName(text, kind, {FormationKind::kCircle, FormationKind::kList});
 }
 
 const char* toString(DesiredKind kind) {
@@ -96,13 +85,7 @@ const char* toString(DesiredKind kind) {
 }
 
 bool parseEnum(const std::string& text, DesiredKind& kind) {
-  for (DesiredKind k : {DesiredKind::kStraight, DesiredKind::kShortestPath}) {
-    if (text == toString(k)) {
-      kind = k;
-      return true;
-    }
-  }
-  return false;
+  return core::parseEnumByName(text, kind, {DesiredKind::kStraight, DesiredKind::kShortestPath});
 }
 
 const char* toString(PlannerKind kind) {
@@ -116,13 +99,7 @@ const char* toString(PlannerKind kind) {
 }
 
 bool parseEnum(const std::string& text, PlannerKind& kind) {
-  for (PlannerKind k : allPlannerKinds()) {
-    if (text == toString(k)) {
-      kind = k;
-      return true;
-    }
-  }
-  return false;
+  return core::parseEnumByName(text, kind, allPlannerKinds());
 }
 
 std::vector<PlannerKind> allPlannerKinds() { return {PlannerKind::kRlss, PlannerKind::kEbvc}; }

@@ -1,9 +1,9 @@
 #include "planning/rlss/rlss_planner.hpp"
 
-#include "planning/rlss/collision_queries.hpp"
-
 #include <cmath>
 #include <stdexcept>
+
+#include "planning/rlss/collision_queries.hpp"
 
 namespace mrnav::planning::rlss {
 
@@ -31,15 +31,10 @@ const char* toString(RescalingMode m) {
 }
 
 bool parseEnum(const std::string& text, RescalingMode& m) {
-  for (RescalingMode candidate :
-       {RescalingMode::kAllPieces, RescalingMode::kAllButFirst, RescalingMode::kViolatingPieces,
-        RescalingMode::kFirstWhenViolating}) {
-    if (text == toString(candidate)) {
-      m = candidate;
-      return true;
-    }
-  }
-  return false;
+  return core::parseEnumByName(
+      text, m,
+      {RescalingMode::kAllPieces, RescalingMode::kAllButFirst, RescalingMode::kViolatingPieces,
+       RescalingMode::kFirstWhenViolating});
 }
 
 const char* toString(PreferredDistanceMode m) {
@@ -53,14 +48,8 @@ const char* toString(PreferredDistanceMode m) {
 }
 
 bool parseEnum(const std::string& text, PreferredDistanceMode& m) {
-  for (PreferredDistanceMode candidate :
-       {PreferredDistanceMode::kTwoSided, PreferredDistanceMode::kOneSided}) {
-    if (text == toString(candidate)) {
-      m = candidate;
-      return true;
-    }
-  }
-  return false;
+  return core::parseEnumByName(
+      text, m, {PreferredDistanceMode::kTwoSided, PreferredDistanceMode::kOneSided});
 }
 
 void RlssConfig::validate(core::Violations& out, const std::string& path) const {
@@ -247,10 +236,10 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     if (solved.status == OptimizationStatus::kStopped) {
       return fail(PlanStatus::kTimeLimit, "trajectory optimization stopped: " + solved.message);
     }
-    return stopInCell(snapshot, stop,
-                      fail(PlanStatus::kOptimizationFailed,
-                           std::string("trajectory optimization ") + toString(solved.status) +
-                               ": " + solved.message));
+    return stopInCell(
+        snapshot, stop,
+        fail(PlanStatus::kOptimizationFailed, std::string("trajectory optimization ") +
+                                                  toString(solved.status) + ": " + solved.message));
   }
 
   // 4) Temporal rescaling (Sec. 4.5.4).
@@ -322,24 +311,24 @@ PlanResult RlssPlanner::stopInCell(const Snapshot& snapshot, const core::StopCon
     impl_->optimizer.setSoftRobotPlanes(soft, decel);
     const OptimizationResult solved = impl_->optimizer.solve(hold.durations, stop);
     if (!solved.ok()) {
-      out.message += std::string("; ") + (soft ? "soft " : "") +
-                     "stop-in-cell fallback: " + solved.message;
+      out.message +=
+          std::string("; ") + (soft ? "soft " : "") + "stop-in-cell fallback: " + solved.message;
       continue;
     }
     rescaled = rescaleUntilFeasible(impl_->optimizer, solved.trajectory, hold.durations,
                                     task.max_derivative, config_, stop);
     if (rescaled.ok()) {
       if (soft) {
-        soft_note = " (teammate planes soft, intrusion " +
-                    std::to_string(rescaled.rescalings > 0
-                                       ? rescaled.last_solve.robot_plane_intrusion
-                                       : solved.robot_plane_intrusion) +
-                    " m)";
+        soft_note =
+            " (teammate planes soft, intrusion " +
+            std::to_string(rescaled.rescalings > 0 ? rescaled.last_solve.robot_plane_intrusion
+                                                   : solved.robot_plane_intrusion) +
+            " m)";
       }
       break;
     }
-    out.message += std::string("; ") + (soft ? "soft " : "") +
-                   "stop-in-cell fallback: " + rescaled.message;
+    out.message +=
+        std::string("; ") + (soft ? "soft " : "") + "stop-in-cell fallback: " + rescaled.message;
   }
   impl_->optimizer.setSoftRobotPlanes(false);
   out.stages.push_back({"fallback", watch.elapsedS()});
