@@ -49,7 +49,7 @@ struct RlssConfig {
   double replanning_period{0.1};
   /// Budget of best-effort A* state expansions per call, > 0; when spent, the search returns the
   /// path to the state heuristically closest to the goal (not in the text: A* is unbounded there).
-  int max_search_expansions{20000};
+  int max_search_expansions{5000};
   /// Segments longer than this are split into equal collinear parts before durations are
   /// assigned [m], >= 0, 0 = never (not in the text; the public code splits segments to reach
   /// a piece count). Without it a long REACHGOAL piece through a forest corridor forbids any

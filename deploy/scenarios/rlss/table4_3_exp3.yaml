@@ -35,6 +35,7 @@ planner:
     obstacle_check_distance: 1.0
     robot_check_distance: 2.0
     bezier_degree: 12
+    max_search_expansions: 20000  # 5000 left a robot stuck in a tree pocket (docs/rlss.md)
   ebvc:
     horizon_steps: 50
     time_step: 0.1
