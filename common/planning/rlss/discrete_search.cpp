@@ -375,6 +375,18 @@ DiscretePlanningResult planDiscretePath(FreeSpace& free_space, BestEffortAStar& 
   DiscretePlanningResult out;
   out.search = astar.search(free_space, input.position, input.goal, config.search_step,
                             config.max_search_expansions, stop);
+  // The budget ran out and the best state found is where the robot already is: a pocket whose
+  // way out is longer than the budget reaches. Search once more with a larger budget.
+  if (out.search.budget_spent && out.search.status == SearchStatus::kBestEffort &&
+      config.stuck_search_factor > 1 &&
+      (out.search.end - input.position).norm() < 0.5 * config.search_step) {
+    const long long budget =
+        static_cast<long long>(config.max_search_expansions) * config.stuck_search_factor;
+    out.search = astar.search(free_space, input.position, input.goal, config.search_step,
+                              static_cast<int>(std::min<long long>(budget, 1'000'000'000LL)),
+                              stop);
+    out.widened = true;
+  }
   if (out.stopped()) {
     return out;
   }

@@ -148,12 +148,17 @@ struct DiscretePlanningInput {
 struct DiscretePlanningResult {
   SearchResult search;
   DiscretePath path;
+  /// The first search spent its budget without leaving p, and `search` is the second one with
+  /// max_search_expansions * stuck_search_factor.
+  bool widened{false};
   [[nodiscard]] bool stopped() const { return search.status == SearchStatus::kStopped; }
 };
 
 /// Alg. 2: best-effort A* from p toward g in `free_space` (already reset to W \ (O u S)),
 /// segment extraction, optional splitting of long segments (max_segment_length), prepend and
-/// durations, with sigma, s, the budget and prepend from `config`.
+/// durations, with sigma, s, the budget and prepend from `config`. When the budget is spent and
+/// the best state found is p itself (within sigma / 2), searches once more with the budget
+/// multiplied by stuck_search_factor.
 [[nodiscard]] DiscretePlanningResult planDiscretePath(FreeSpace& free_space, BestEffortAStar& astar,
                                                       const DiscretePlanningInput& input,
                                                       const RlssConfig& config,

@@ -50,6 +50,10 @@ struct RlssConfig {
   /// Budget of best-effort A* state expansions per call, > 0; when spent, the search returns the
   /// path to the state heuristically closest to the goal (not in the text: A* is unbounded there).
   int max_search_expansions{5000};
+  /// When a search spends its budget and its best state is the robot's own position (stuck in
+  /// a pocket), search once more with max_search_expansions times this, >= 1, 1 = never (not in
+  /// the text, whose A* is unbounded; docs/rlss.md "Best effort").
+  int stuck_search_factor{8};
   /// Segments longer than this are split into equal collinear parts before durations are
   /// assigned [m], >= 0, 0 = never (not in the text; the public code splits segments to reach
   /// a piece count). Without it a long REACHGOAL piece through a forest corridor forbids any
@@ -162,6 +166,8 @@ void RlssConfig::visitFields(V& v) {
     "safety duration s [s], >= replanning_period (Sec. 4.6: 0.11)");
   v("replanning_period", replanning_period, "replanning period delta-t [s], > 0 (Sec. 4.6: 0.1)");
   v("max_search_expansions", max_search_expansions, "best-effort A* expansion budget, > 0");
+  v("stuck_search_factor", stuck_search_factor,
+    "budget multiplier of the one retry when the search cannot leave p, >= 1");
   v("max_segment_length", max_segment_length,
     "split longer segments into equal parts [m], >= 0, 0 = off");
   v("prepend", prepend, "prepend e0 = e1 with duration s (Alg. 2 line 4; ablation Sec. 4.6.2)");

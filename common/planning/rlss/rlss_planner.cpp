@@ -67,6 +67,7 @@ void RlssConfig::validate(core::Violations& out, const std::string& path) const 
               at("safety_duration"),
               ">= replanning_period (" + std::to_string(replanning_period) + ")", safety_duration);
   out.require(max_search_expansions > 0, at("max_search_expansions"), "> 0", max_search_expansions);
+  out.require(stuck_search_factor >= 1, at("stuck_search_factor"), ">= 1", stuck_search_factor);
   out.require(bezier_degree >= 1 && bezier_degree <= 30, at("bezier_degree"), "in [1, 30]",
               bezier_degree);
   out.require(finitePositive(obstacle_check_distance), at("obstacle_check_distance"),
@@ -199,6 +200,7 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
       planDiscretePath(impl_->free_space, impl_->astar, discrete_input, config_, stop);
   result.stages.push_back({"discrete_search", watch.elapsedS()});
   diag.search = discrete.search;
+  diag.search_widened = discrete.widened;
   diag.path = discrete.path;
   if (discrete.stopped()) {
     return fail(PlanStatus::kTimeLimit, "stop requested during discrete search");

@@ -324,5 +324,34 @@ TEST(RlssDiscretePlanning, RunsSearchExtractionAndDurations) {
   EXPECT_NEAR(total, 4.0, 1e-9);
 }
 
+TEST(RlssDiscretePlanning, WidensTheBudgetOnceWhenTheSearchCannotLeaveThePosition) {
+  // Right in front of a wall with the goal behind it: every state the small budget reaches is
+  // farther from the goal than p, so the best-effort path is p itself.
+  SearchWorld w;
+  w.wall(1.0, -2.0, 2.0);  // voxel-aligned, 0.65 m ahead of the robot's face: no full step fits
+  DiscretePlanningInput in;
+  in.position = Vector3(0.25, 0, 1);
+  in.goal = Vector3(5, 0, 1);
+  in.goal_time = 5.0;
+  in.time = 0.0;
+  in.max_speed = 3.67;
+  RlssConfig once;
+  once.max_search_expansions = 100;
+  once.stuck_search_factor = 1;
+  const DiscretePlanningResult stuck =
+      planDiscretePath(w.freeSpace(in.position), w.astar, in, once, core::StopCondition());
+  ASSERT_EQ(stuck.search.status, SearchStatus::kBestEffort);
+  ASSERT_TRUE(stuck.search.budget_spent) << stuck.search.expansions << " expansions, end " << stuck.search.end.transpose();
+  EXPECT_LT((stuck.search.end - in.position).norm(), 1e-9);
+  EXPECT_FALSE(stuck.widened);
+  RlssConfig widen = once;
+  widen.stuck_search_factor = 200;
+  const DiscretePlanningResult r =
+      planDiscretePath(w.freeSpace(in.position), w.astar, in, widen, core::StopCondition());
+  EXPECT_TRUE(r.widened);
+  EXPECT_EQ(r.search.status, SearchStatus::kReachedGoal);
+  EXPECT_GT(r.search.expansions, once.max_search_expansions);
+}
+
 }  // namespace
 }  // namespace mrnav::planning::rlss
