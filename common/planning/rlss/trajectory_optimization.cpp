@@ -70,6 +70,15 @@ TrajectoryOptimizer::TrajectoryOptimizer(const RlssConfig& config, int continuit
       continuity_(continuity),
       braking_deceleration_(std::isfinite(max_acceleration) ? std::max(max_acceleration, 0.0)
                                                             : 0.0) {
+  // Braking-reserve knots g = 0, 0.01, 0.02, 0.04, ... up to max(r~, o~) (see solve()).
+  const double top = std::max(config.robot_check_distance, config.obstacle_check_distance);
+  braking_knots_.push_back(0.0);
+  for (double g = 0.01;; g *= 2.0) {
+    braking_knots_.push_back(std::min(g, top));
+    if (g >= top) {
+      break;
+    }
+  }
   if (continuity < 0 || config.bezier_degree < 2 * continuity + 1) {
     throw std::invalid_argument(
         "TrajectoryOptimizer: bezier_degree " + std::to_string(config.bezier_degree) +
@@ -208,32 +217,42 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
     return (static_cast<int>(piece) * ncp + j) * 3 + axis;
   };
   const Vector3 origin = state_[0];
-  // One slack per robot plane for the braking-reserve term (after the control points).
-  int braking_planes = 0;
-  if (config_.braking_reserve && config_.braking_weight > 0.0 && braking_deceleration_ > 0.0 &&
-      continuity_ >= 1) {
-    for (const PieceConstraint& c : planes_[0]) {
-      braking_planes += (c.robot || config_.braking_reserve_obstacles) ? 1 : 0;
-    }
-  }
-  // One-sided preferred distance: one slack per first-piece plane (after the braking slacks).
+  // Slack variables follow the control points: braking reserve, one-sided J_pref, soft planes.
+  const auto firstPiecePlanes = [this](bool with_obstacles) {
+    return static_cast<int>(std::count_if(
+        planes_[0].begin(), planes_[0].end(),
+        [with_obstacles](const PieceConstraint& c) { return c.robot || with_obstacles; }));
+  };
+  const bool braking = config_.braking_reserve && config_.braking_weight > 0.0 &&
+                       braking_deceleration_ > 0.0 && continuity_ >= 1;
+  const int braking_planes = braking ? firstPiecePlanes(config_.braking_reserve_obstacles) : 0;
   const bool one_sided = config_.preferred_distance_cost &&
                          config_.preferred_distance_mode == PreferredDistanceMode::kOneSided &&
                          config_.preferred_distance_one_sided_weight > 0.0;
-  int pref_slacks = 0;
-  if (one_sided) {
-    for (const PieceConstraint& c : planes_[0]) {
-      pref_slacks += c.robot ? 1 : 0;
-    }
-  }
-  int soft_slacks = 0;
-  if (soft_robot_planes_) {
-    for (const PieceConstraint& c : planes_[0]) {
-      soft_slacks += c.robot ? 1 : 0;
-    }
-  }
+  const int pref_slacks = one_sided ? firstPiecePlanes(false) : 0;
+  const int soft_slacks = soft_robot_planes_ ? firstPiecePlanes(false) : 0;
   const int soft_first = n + braking_planes + pref_slacks;
   qp::ProblemBuilder builder(soft_first + soft_slacks);
+  // J_pref and the braking reserve act on the state at t_b = min(delta-t, T1).
+  const double t_b = std::min(config_.replanning_period, durations[0]);
+  const Eigen::RowVectorXd at_tb = splines::linear_maps::evaluation(h, 0, t_b, durations[0]);
+  // Adds sum_j weights_j n.P_1j - sigma <= rhs for a first-piece plane with slack sigma.
+  const auto addFirstPieceSlackRow = [&](const Vector3& nrm, const Eigen::RowVectorXd& weights,
+                                         int slack, double rhs) {
+    row_index_.clear();
+    row_coeff_.clear();
+    for (int j = 0; j < ncp; ++j) {
+      for (int a = 0; a < 3; ++a) {
+        if (nrm[a] != 0.0 && weights[j] != 0.0) {
+          row_index_.push_back(var(0, j, a));
+          row_coeff_.push_back(nrm[a] * weights[j]);
+        }
+      }
+    }
+    row_index_.push_back(slack);
+    row_coeff_.push_back(-1.0);
+    builder.addRow(row_index_, row_coeff_, -kInf, rhs);
+  };
 
   for (std::size_t i = 0; i < pieces; ++i) {
     for (int j = 0; j < ncp; ++j) {
@@ -281,8 +300,6 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
   // Preferred distance (lines 18-19): alpha sum_{H in Upsilon_1} (n.f(dt) + a + p~)^2.
   if (one_sided) {
     // alpha sum max(0, n.f(dt) + a + p~)^2: only closer than p~ costs (see PreferredDistanceMode).
-    const double t = std::min(config_.replanning_period, durations[0]);
-    const Eigen::RowVectorXd w = splines::linear_maps::evaluation(h, 0, t, durations[0]);
     int slack = n + braking_planes;
     for (const PieceConstraint& c : planes_[0]) {
       if (!c.robot) {
@@ -291,20 +308,8 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
       const Vector3& nrm = c.plane.normal();
       builder.setBounds(slack, 0.0, kInf);
       builder.addHessian(slack, slack, 2.0 * config_.preferred_distance_one_sided_weight);
-      row_index_.clear();
-      row_coeff_.clear();
-      for (int j = 0; j < ncp; ++j) {
-        for (int a = 0; a < 3; ++a) {
-          if (nrm[a] != 0.0 && w[j] != 0.0) {
-            row_index_.push_back(var(0, j, a));
-            row_coeff_.push_back(nrm[a] * w[j]);
-          }
-        }
-      }
-      row_index_.push_back(slack);
-      row_coeff_.push_back(-1.0);
-      builder.addRow(row_index_, row_coeff_, -kInf,
-                     -(nrm.dot(origin) + c.plane.offset() + config_.preferred_distance));
+      addFirstPieceSlackRow(nrm, at_tb, slack,
+                            -(nrm.dot(origin) + c.plane.offset() + config_.preferred_distance));
       ++slack;
     }
   }
@@ -313,8 +318,7 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
   if (config_.preferred_distance_cost && config_.preferred_distance_weight > 0.0 &&
       !planes_[0].empty()) {
     const double alpha = config_.preferred_distance_weight;
-    const double t = std::min(config_.replanning_period, durations[0]);
-    const Eigen::RowVectorXd w = splines::linear_maps::evaluation(h, 0, t, durations[0]);
+    const Eigen::RowVectorXd& w = at_tb;
     const int m = ncp * 3;
     MatrixX block = MatrixX::Zero(m, m);
     VectorX coef(m);
@@ -349,18 +353,9 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
   // g = 0, 0.01, 0.02, ... (doubling) up to max(r~, o~), capped beyond; violations are paid by a
   // slack. Obstacle planes of R(p) get the same rows when braking_reserve_obstacles is set.
   if (braking_planes > 0) {
-    const double t = std::min(config_.replanning_period, durations[0]);
-    const Eigen::RowVectorXd wx = splines::linear_maps::evaluation(h, 0, t, durations[0]);
-    const Eigen::RowVectorXd wv = splines::linear_maps::evaluation(h, 1, t, durations[0]);
+    const Eigen::RowVectorXd wv = splines::linear_maps::evaluation(h, 1, t_b, durations[0]);
     const double accel = config_.braking_fraction * braking_deceleration_;
-    const double top = std::max(config_.robot_check_distance, config_.obstacle_check_distance);
-    std::vector<double> knots{0.0};
-    for (double g = 0.01;; g *= 2.0) {
-      knots.push_back(std::min(g, top));
-      if (g >= top) {
-        break;
-      }
-    }
+    const std::vector<double>& knots = braking_knots_;
     const auto bound = [accel](double g) { return std::sqrt(2.0 * accel * g); };
     int slack = n;
     for (const PieceConstraint& c : planes_[0]) {
@@ -372,28 +367,16 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
       const Vector3& nrm = c.plane.normal();
       const double b0 = nrm.dot(origin) + c.plane.offset();
       const auto addSecant = [&](double slope, double intercept) {
-        // n.V(t) + slope * n.X(t) - sigma <= intercept - slope * b0
-        row_index_.clear();
-        row_coeff_.clear();
-        for (int j = 0; j < ncp; ++j) {
-          const double wj = wv[j] + slope * wx[j];
-          for (int a = 0; a < 3; ++a) {
-            if (nrm[a] != 0.0 && wj != 0.0) {
-              row_index_.push_back(var(0, j, a));
-              row_coeff_.push_back(nrm[a] * wj);
-            }
-          }
-        }
-        row_index_.push_back(slack);
-        row_coeff_.push_back(-1.0);
-        builder.addRow(row_index_, row_coeff_, -kInf, intercept - slope * b0);
+        // n.V(t_b) + slope * n.X(t_b) - sigma <= intercept - slope * b0
+        const Eigen::RowVectorXd weights = wv + slope * at_tb;
+        addFirstPieceSlackRow(nrm, weights, slack, intercept - slope * b0);
       };
       // Already faster than the reserve allows: ask only for a deceleration of `accel` over
       // t_b (reachable within the limits) instead of the bound, which would demand more.
       const double w0 = continuity_ >= 1 ? nrm.dot(state_[1]) : 0.0;
       const double g0 = -b0;
       if (w0 > bound(std::max(g0, 0.0))) {
-        addSecant(0.0, w0 - accel * t);
+        addSecant(0.0, w0 - accel * t_b);
       } else {
         for (std::size_t k = 1; k < knots.size(); ++k) {
           const double slope =

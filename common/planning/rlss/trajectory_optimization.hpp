@@ -134,6 +134,7 @@ class TrajectoryOptimizer {
   RlssConfig config_;
   int continuity_;
   double braking_deceleration_;
+  std::vector<double> braking_knots_;
   std::unique_ptr<qp::Solver> solver_;
   bool ready_{false};
   bool end_at_rest_{false};
