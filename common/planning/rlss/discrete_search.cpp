@@ -369,6 +369,80 @@ DiscretePath assignDurations(const Points& endpoints, double desired_duration, d
   return path;
 }
 
+double polylineLength(const Points& points) {
+  double total = 0.0;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    total += (points[i] - points[i - 1]).norm();
+  }
+  return total;
+}
+
+Points reuseRoute(FreeSpace& free_space, const Vector3& p, const Points& previous,
+                  const Vector3& goal, double min_entry_length) {
+  const std::size_t n = previous.size();
+  if (n < 2) {
+    return {};
+  }
+  // rest[j]: length from previous[j] to its end when every segment after j is still free.
+  std::vector<double> rest(n, -1.0);
+  rest[n - 1] = 0.0;
+  for (std::size_t j = n - 1; j-- > 1;) {
+    if (!free_space.segmentFree(previous[j], previous[j + 1])) {
+      break;
+    }
+    rest[j] = rest[j + 1] + (previous[j + 1] - previous[j]).norm();
+  }
+  // Entry: the end of the old segment closest to p (where the robot is along the route), or
+  // the next vertex when that end is nearer than min_entry_length. No shortcut beyond it: a
+  // shortcut hugs obstacles, and a zero-clearance sweep makes a degenerate QP.
+  std::size_t entry = 0;
+  double closest = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k < n; ++k) {
+    const Vector3 a = previous[k - 1];
+    const Vector3 d = previous[k] - a;
+    const double squared = d.squaredNorm();
+    const double u = squared > 0.0 ? std::clamp((p - a).dot(d) / squared, 0.0, 1.0) : 0.0;
+    const double distance = (a + u * d - p).norm();
+    if (distance < closest) {
+      closest = distance;
+      entry = k;
+    }
+  }
+  if ((previous[entry] - p).norm() < min_entry_length) {
+    ++entry;
+  }
+  if (entry >= n || rest[entry] < 0.0 || !free_space.segmentFree(p, previous[entry])) {
+    return {};
+  }
+  // Exit: when the goal moved (progress reference), leave the old route at its first vertex
+  // from which the new goal is in free sight, so the route does not grow by a short segment
+  // per call.
+  std::size_t exit = n - 1;
+  const bool moved = (previous.back() - goal).norm() > kMinReachGoalLength;
+  if (moved) {
+    exit = n;
+    for (std::size_t b = entry; b < n; ++b) {
+      if (free_space.segmentFree(previous[b], goal)) {
+        exit = b;
+        break;
+      }
+    }
+    if (exit == n) {
+      return {};
+    }
+  }
+  Points route{p};
+  for (std::size_t j = entry; j <= exit; ++j) {
+    if ((previous[j] - route.back()).norm() > kMinReachGoalLength) {
+      route.push_back(previous[j]);
+    }
+  }
+  if (moved && (goal - route.back()).norm() > kMinReachGoalLength) {
+    route.push_back(goal);
+  }
+  return route;
+}
+
 DiscretePlanningResult planDiscretePath(FreeSpace& free_space, BestEffortAStar& astar,
                                         const DiscretePlanningInput& input,
                                         const RlssConfig& config, const core::StopCondition& stop) {
@@ -390,8 +464,18 @@ DiscretePlanningResult planDiscretePath(FreeSpace& free_space, BestEffortAStar& 
   if (out.stopped()) {
     return out;
   }
-  Points endpoints =
-      extractSegments(input.position, input.goal, config.search_step, out.search.actions);
+  out.route = extractSegments(input.position, input.goal, config.search_step, out.search.actions);
+  if (config.path_hysteresis > 0.0 && input.previous_route != nullptr &&
+      out.search.status == SearchStatus::kReachedGoal) {
+    Points kept = reuseRoute(free_space, input.position, *input.previous_route, input.goal,
+                             0.5 * config.search_step);
+    if (kept.size() >= 2 &&
+        polylineLength(kept) <= (1.0 + config.path_hysteresis) * polylineLength(out.route)) {
+      out.route = std::move(kept);
+      out.reused = true;
+    }
+  }
+  Points endpoints = out.route;
   splitLongSegments(endpoints, config.max_segment_length);
   out.path = assignDurations(endpoints, input.goal_time - input.time, input.max_speed,
                              config.safety_duration, config.prepend);

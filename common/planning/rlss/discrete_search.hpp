@@ -136,13 +136,27 @@ struct DiscretePath {
 [[nodiscard]] DiscretePath assignDurations(const Points& endpoints, double desired_duration,
                                            double max_speed, double safety_duration, bool prepend);
 
+/// Path hysteresis: the previous route `previous` (its first point is the old position) entered
+/// from p by a free segment to the end of the old segment closest to p (the next vertex when
+/// that end is nearer than `min_entry_length`: a shorter first piece would get a tiny duration),
+/// every later segment still free; when its end is not g, it is left at the first vertex b at or
+/// after the entry with a free segment to g, which is appended. Returns an empty polyline when
+/// no such route exists. `free_space` must be reset for p.
+[[nodiscard]] Points reuseRoute(FreeSpace& free_space, const Vector3& p, const Points& previous,
+                                const Vector3& goal, double min_entry_length);
+
+/// Length of a polyline [m].
+[[nodiscard]] double polylineLength(const Points& points);
+
 /// Inputs of Alg. 2 besides the free space.
 struct DiscretePlanningInput {
   Vector3 goal{Vector3::Zero()};      ///< g from goal selection
-  double goal_time{0.0};              ///< T' [s]
+  double goal_time{0.0};              ///< T': absolute time g should be reached by [s]
   Vector3 position{Vector3::Zero()};  ///< p
   double time{0.0};                   ///< current timestamp T~ [s]
   double max_speed{1.0};              ///< gamma_1 [m/s]
+  /// The previous call's route (DiscretePlanningResult::route), or null / empty: no hysteresis.
+  const Points* previous_route{nullptr};
 };
 
 struct DiscretePlanningResult {
@@ -151,6 +165,10 @@ struct DiscretePlanningResult {
   /// The first search spent its budget without leaving p, and `search` is the second one with
   /// max_search_expansions * stuck_search_factor.
   bool widened{false};
+  /// The route the path was built from, p first, before splitting and prepend: the search's
+  /// segments, or the previous route when path hysteresis kept it (`reused`).
+  Points route;
+  bool reused{false};
   [[nodiscard]] bool stopped() const { return search.status == SearchStatus::kStopped; }
 };
 
@@ -158,7 +176,8 @@ struct DiscretePlanningResult {
 /// segment extraction, optional splitting of long segments (max_segment_length), prepend and
 /// durations, with sigma, s, the budget and prepend from `config`. When the budget is spent and
 /// the best state found is p itself (within sigma / 2), searches once more with the budget
-/// multiplied by stuck_search_factor.
+/// multiplied by stuck_search_factor. When the search reaches g and `previous_route` is set,
+/// path hysteresis (RlssConfig::path_hysteresis, reuseRoute()) may keep the previous route.
 [[nodiscard]] DiscretePlanningResult planDiscretePath(FreeSpace& free_space, BestEffortAStar& astar,
                                                       const DiscretePlanningInput& input,
                                                       const RlssConfig& config,

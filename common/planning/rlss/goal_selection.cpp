@@ -1,10 +1,18 @@
 #include "planning/rlss/goal_selection.hpp"
 
+#include "planning/rlss/collision_queries.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace mrnav::planning::rlss {
+
+namespace {
+/// Longest piece of a sight segment queried at once [m].
+constexpr double kSightChunk = 1.0;
+}  // namespace
 
 using geometry::AlignedBox;
 
@@ -48,7 +56,9 @@ GoalSelectionResult selectGoal(const GoalSelectionInput& input, const RlssConfig
     throw std::invalid_argument("selectGoal: desired trajectory must be set and non-empty");
   }
   const double horizon_end = input.desired->duration();
-  const double target = input.time + config.planning_horizon;
+  const double origin =
+      input.progress_time ? std::min(*input.progress_time, input.time) : input.time;
+  const double target = origin + config.planning_horizon;
   const double first = std::clamp(target, 0.0, horizon_end);
   const double step = config.goal_search_time_step;
   GoalSelectionResult result;
@@ -59,6 +69,7 @@ GoalSelectionResult selectGoal(const GoalSelectionInput& input, const RlssConfig
     if (clearOfObjects(input, x, config.safety_distance, scratch)) {
       result.goal = x;
       result.goal_time = t;
+      result.reach_time = input.time + (t - origin);
       result.on_desired = true;
       return true;
     }
@@ -97,8 +108,70 @@ GoalSelectionResult selectGoal(const GoalSelectionInput& input, const RlssConfig
   }
   result.goal = input.position;
   result.goal_time = input.time;
+  result.reach_time = input.time;
   result.on_desired = false;
   return result;
+}
+
+bool inSight(const map::ObstacleMap* obstacles, const Vector3& a, const Vector3& b,
+             std::vector<map::ObstacleBox>& scratch) {
+  if (obstacles == nullptr) {
+    return true;
+  }
+  const double length = (b - a).norm();
+  const int chunks = std::max(1, static_cast<int>(std::ceil(length / kSightChunk)));
+  for (int c = 0; c < chunks; ++c) {
+    const Vector3 from = a + (b - a) * (static_cast<double>(c) / chunks);
+    const Vector3 to = a + (b - a) * (static_cast<double>(c + 1) / chunks);
+    scratch.clear();
+    obstacles->boxesIntersecting(AlignedBox(from.cwiseMin(to), from.cwiseMax(to)), scratch);
+    for (const map::ObstacleBox& o : scratch) {
+      if (segmentIntersectsBox(from, to, o.box.min(), o.box.max())) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+double trackProgress(const splines::PiecewiseBezier& desired, double from, double window,
+                     double step, const Vector3& p, const map::ObstacleMap* obstacles,
+                     std::vector<map::ObstacleBox>& scratch) {
+  if (desired.empty()) {
+    throw std::invalid_argument("trackProgress: desired trajectory must be non-empty");
+  }
+  if (!(step > 0.0)) {
+    throw std::invalid_argument("trackProgress: step must be > 0");
+  }
+  const double end = desired.duration();
+  const double first = std::clamp(from, 0.0, end);
+  const double last = std::clamp(from + std::max(window, 0.0), first, end);
+  // (squared distance, t) of every sample; the earliest wins ties through the stable sort.
+  std::vector<std::pair<double, double>> candidates;
+  for (long k = 0;; ++k) {
+    const double t = std::min(first + static_cast<double>(k) * step, last);
+    candidates.emplace_back((desired.eval(t) - p).squaredNorm(), t);
+    if (t >= last) {
+      break;
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Closest first; a hidden sample rules out its neighbours within kProgressSightSpacing, so at
+  // most (window / spacing + 1) sight tests run.
+  std::vector<double> hidden;
+  for (const auto& [distance, t] : candidates) {
+    (void)distance;
+    if (std::any_of(hidden.begin(), hidden.end(),
+                    [t = t](double h) { return std::abs(t - h) < kProgressSightSpacing; })) {
+      continue;
+    }
+    if (inSight(obstacles, p, desired.eval(t), scratch)) {
+      return std::max(t, first);
+    }
+    hidden.push_back(t);
+  }
+  return first;
 }
 
 }  // namespace mrnav::planning::rlss

@@ -7,6 +7,7 @@
 #include "planning/rlss/rlss_config.hpp"
 #include "splines/piecewise_bezier.hpp"
 
+#include <optional>
 #include <vector>
 
 namespace mrnav::planning::rlss {
@@ -21,11 +22,17 @@ struct GoalSelectionInput {
   const map::ObstacleMap* obstacles{nullptr};                ///< O (may be null)
   Vector3 position{Vector3::Zero()};                         ///< p
   double time{0.0};                                          ///< T~ [s]
+  /// The robot's progress time along d(t) (GoalTimeReference::kProgress, see trackProgress());
+  /// empty = the text: the horizon is measured from T~.
+  std::optional<double> progress_time;
 };
 
 struct GoalSelectionResult {
   Vector3 goal{Vector3::Zero()};  ///< g
-  double goal_time{0.0};          ///< T' [s]
+  double goal_time{0.0};          ///< T' [s], the timestamp of g on d(t)
+  /// Absolute time by which g should be reached (Alg. 2's T'): T' itself when the horizon is
+  /// measured from T~, T~ + (T' - origin) when it is measured from a progress time `origin`.
+  double reach_time{0.0};
   bool on_desired{false};         ///< false when (4.9) is infeasible and (p, T~) is returned
   int evaluations{0};             ///< candidate timestamps tested
 };
@@ -41,11 +48,33 @@ inline constexpr double kThinAxis = 1e-6;
 [[nodiscard]] bool clearOfObjects(const GoalSelectionInput& input, const Vector3& x,
                                   double distance, std::vector<map::ObstacleBox>& scratch);
 
-/// Alg. 1: solves eq. 4.9 by linear search over t in [0, T] outward from clamp(T~ + tau, 0, T)
+/// Alg. 1: solves eq. 4.9 by linear search over t in [0, T] outward from clamp(target, 0, T)
 /// with steps of goal_search_time_step (later times first on ties), and returns (d(T'), T'), or
-/// (p, T~) when no timestamp is safe. Throws std::invalid_argument when `desired` is null/empty.
+/// (p, T~) when no timestamp is safe. target is T~ + tau (the text) or, when progress_time is
+/// set, origin + tau with origin = min(progress_time, T~). Throws std::invalid_argument when
+/// `desired` is null/empty.
 [[nodiscard]] GoalSelectionResult selectGoal(const GoalSelectionInput& input,
                                              const RlssConfig& config,
                                              std::vector<map::ObstacleBox>& scratch);
+
+/// A sample of d(t) hidden from p also rules out the samples this close in time [s]
+/// (trackProgress()).
+inline constexpr double kProgressSightSpacing = 0.25;
+
+/// True when the segment a -> b meets no box of `obstacles` (null: no obstacles); queried in
+/// chunks of at most 1 m so the broadphase stays small.
+[[nodiscard]] bool inSight(const map::ObstacleMap* obstacles, const Vector3& a, const Vector3& b,
+                           std::vector<map::ObstacleBox>& scratch);
+
+/// Progress time of a robot at p along d(t) (GoalTimeReference::kProgress): the t in
+/// [from, min(T, from + window)], sampled every `step` with both ends included, whose d(t) is
+/// closest to p (the earliest on ties) among the points p sees past `obstacles` (so progress
+/// does not jump to a later stretch of d(t) behind a wall); `from` when none is in sight. A
+/// hidden sample rules out its neighbours within kProgressSightSpacing. Monotone when fed its previous result. Throws
+/// std::invalid_argument for an empty `desired` or a non-positive step.
+[[nodiscard]] double trackProgress(const splines::PiecewiseBezier& desired, double from,
+                                   double window, double step, const Vector3& p,
+                                   const map::ObstacleMap* obstacles,
+                                   std::vector<map::ObstacleBox>& scratch);
 
 }  // namespace mrnav::planning::rlss

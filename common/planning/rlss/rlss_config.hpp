@@ -28,6 +28,16 @@ enum class PreferredDistanceMode {
 [[nodiscard]] const char* toString(PreferredDistanceMode m);
 [[nodiscard]] bool parseEnum(const std::string& text, PreferredDistanceMode& m);
 
+/// What the goal of Alg. 1 is one planning horizon ahead of (eq. 4.9's T~ + tau).
+enum class GoalTimeReference {
+  kClock,     ///< the current timestamp T~ (the text): a late robot's goal runs ahead of it
+  kProgress,  ///< the robot's progress along d(t), capped at T~ (see RlssConfig::goal_time_reference)
+  /// T~, and when the search cannot reach that goal, select and search again from progress
+  kProgressWhenUnreached,
+};
+[[nodiscard]] const char* toString(GoalTimeReference m);
+[[nodiscard]] bool parseEnum(const std::string& text, GoalTimeReference& m);
+
 /// Every parameter of Sec. 4.6 (l. 2516-2560, 4.6.2, 4.6.3) with the dissertation's value as the
 /// default, plus the few implementation parameters the text leaves open (marked "not in the text").
 struct RlssConfig {
@@ -38,6 +48,14 @@ struct RlssConfig {
   double safety_distance{0.2};
   /// Time increment of the linear search of eq. 4.9 [s], > 0 (not in the text: "small increments").
   double goal_search_time_step{0.01};
+  /// What the goal is one planning horizon ahead of (not in the text, which uses T~: kClock).
+  /// kProgress measures the horizon from the robot's progress time: the timestamp of the point
+  /// of d(t) closest to p within [previous progress, previous progress + tau] (monotone, kept
+  /// between calls), capped at T~. A robot that fell behind its desired trajectory then gets a
+  /// goal tau ahead of where it is along d(t) instead of one far down a maze corridor, beyond
+  /// the reach of the search budget. kProgressWhenUnreached (default) keeps the text's goal
+  /// whenever the search reaches it (docs/rlss.md "Goal time reference").
+  GoalTimeReference goal_time_reference{GoalTimeReference::kProgressWhenUnreached};
 
   // Discrete planning (Alg. 2).
   /// Step size sigma of the search grid [m], > 0 (Sec. 4.6.2/4.6.3: 0.77 m).
@@ -54,6 +72,13 @@ struct RlssConfig {
   /// a pocket), search once more with max_search_expansions times this, >= 1, 1 = never (not in
   /// the text, whose A* is unbounded; docs/rlss.md "Best effort").
   int stuck_search_factor{8};
+  /// Path hysteresis h, >= 0, 0 = off (default; not in the text). When the search reaches the goal, the
+  /// previous call's discrete path (entered by the shortest free shortcut from p, extended to a
+  /// moved goal by a free segment) replaces the new one if it is at most (1 + h) times as long
+  /// and every segment is still free. Without it a robot between two near-equal routes around an
+  /// obstacle can flip between them at every call (the grid is aligned to p, so route costs
+  /// change as it moves) and oscillate in place (docs/rlss.md "Path hysteresis").
+  double path_hysteresis{0.0};
   /// Segments longer than this are split into equal collinear parts before durations are
   /// assigned [m], >= 0, 0 = never (not in the text; the public code splits segments to reach
   /// a piece count). Without it a long REACHGOAL piece through a forest corridor forbids any
@@ -161,6 +186,8 @@ void RlssConfig::visitFields(V& v) {
     "goal selection safety distance D [m], >= 0 (Sec. 4.6: 0.2)");
   v("goal_search_time_step", goal_search_time_step,
     "time step of the eq. 4.9 linear search [s], > 0");
+  v("goal_time_reference", goal_time_reference,
+    "goal tau ahead of: clock (T~, the text), progress, progress_when_unreached");
   v("search_step", search_step, "search grid step sigma [m], > 0 (Sec. 4.6.2: 0.77)");
   v("safety_duration", safety_duration,
     "safety duration s [s], >= replanning_period (Sec. 4.6: 0.11)");
@@ -168,6 +195,8 @@ void RlssConfig::visitFields(V& v) {
   v("max_search_expansions", max_search_expansions, "best-effort A* expansion budget, > 0");
   v("stuck_search_factor", stuck_search_factor,
     "budget multiplier of the one retry when the search cannot leave p, >= 1");
+  v("path_hysteresis", path_hysteresis,
+    "keep the previous route while at most (1 + h) x the new one, >= 0, 0 = off");
   v("max_segment_length", max_segment_length,
     "split longer segments into equal parts [m], >= 0, 0 = off");
   v("prepend", prepend, "prepend e0 = e1 with duration s (Alg. 2 line 4; ablation Sec. 4.6.2)");

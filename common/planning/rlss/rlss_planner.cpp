@@ -52,6 +52,24 @@ bool parseEnum(const std::string& text, PreferredDistanceMode& m) {
       text, m, {PreferredDistanceMode::kTwoSided, PreferredDistanceMode::kOneSided});
 }
 
+const char* toString(GoalTimeReference m) {
+  switch (m) {
+    case GoalTimeReference::kClock:
+      return "clock";
+    case GoalTimeReference::kProgress:
+      return "progress";
+    case GoalTimeReference::kProgressWhenUnreached:
+      return "progress_when_unreached";
+  }
+  return "unknown";
+}
+
+bool parseEnum(const std::string& text, GoalTimeReference& m) {
+  return core::parseEnumByName(text, m,
+                               {GoalTimeReference::kClock, GoalTimeReference::kProgress,
+                                GoalTimeReference::kProgressWhenUnreached});
+}
+
 void RlssConfig::validate(core::Violations& out, const std::string& path) const {
   const auto at = [&path](const char* key) { return joinPath(path, key); };
   out.require(finitePositive(planning_horizon), at("planning_horizon"), "finite and > 0",
@@ -68,6 +86,8 @@ void RlssConfig::validate(core::Violations& out, const std::string& path) const 
               ">= replanning_period (" + std::to_string(replanning_period) + ")", safety_duration);
   out.require(max_search_expansions > 0, at("max_search_expansions"), "> 0", max_search_expansions);
   out.require(stuck_search_factor >= 1, at("stuck_search_factor"), ">= 1", stuck_search_factor);
+  out.require(finiteNonNegative(path_hysteresis), at("path_hysteresis"), "finite and >= 0",
+              path_hysteresis);
   out.require(bezier_degree >= 1 && bezier_degree <= 30, at("bezier_degree"), "in [1, 30]",
               bezier_degree);
   out.require(finitePositive(obstacle_check_distance), at("obstacle_check_distance"),
@@ -118,6 +138,11 @@ struct RlssPlanner::Impl {
   std::vector<map::ObstacleBox> scratch;
   std::vector<geometry::AlignedBox> robot_boxes;
   RlssDiagnostics diagnostics;
+  /// Progress time along d(t) (GoalTimeReference::kProgress), monotone over calls.
+  double progress{0.0};
+  /// Route of the last nominal plan (path hysteresis) and the one of the call in progress.
+  Points route;
+  Points candidate_route;
 };
 
 RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config)
@@ -178,6 +203,14 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   goal_input.obstacles = snapshot.obstacles;
   goal_input.position = p;
   goal_input.time = snapshot.time;
+  if (config_.goal_time_reference != GoalTimeReference::kClock) {
+    impl_->progress =
+        trackProgress(task.desired, impl_->progress, config_.planning_horizon,
+                      config_.goal_search_time_step, p, snapshot.obstacles, impl_->scratch);
+  }
+  if (config_.goal_time_reference == GoalTimeReference::kProgress) {
+    goal_input.progress_time = impl_->progress;
+  }
   diag.goal = selectGoal(goal_input, config_, impl_->scratch);
   result.stages.push_back({"goal_selection", watch.elapsedS()});
   if (stop.stopRequested()) {
@@ -192,15 +225,34 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
       config_.search_step);
   DiscretePlanningInput discrete_input;
   discrete_input.goal = diag.goal.goal;
-  discrete_input.goal_time = diag.goal.goal_time;
+  discrete_input.goal_time = diag.goal.reach_time;
   discrete_input.position = p;
   discrete_input.time = snapshot.time;
   discrete_input.max_speed = task.max_derivative.front();
+  if (!impl_->route.empty()) {
+    discrete_input.previous_route = &impl_->route;
+  }
   DiscretePlanningResult discrete =
       planDiscretePath(impl_->free_space, impl_->astar, discrete_input, config_, stop);
+  diag.goal_from_progress = config_.goal_time_reference == GoalTimeReference::kProgress;
+  if (config_.goal_time_reference == GoalTimeReference::kProgressWhenUnreached &&
+      !discrete.stopped() && discrete.search.status == SearchStatus::kBestEffort) {
+    // The clock's goal is out of reach: select and search again a horizon ahead of progress.
+    goal_input.progress_time = impl_->progress;
+    const GoalSelectionResult near = selectGoal(goal_input, config_, impl_->scratch);
+    if ((near.goal - diag.goal.goal).norm() > kMinReachGoalLength) {
+      diag.goal = near;
+      diag.goal_from_progress = true;
+      discrete_input.goal = near.goal;
+      discrete_input.goal_time = near.reach_time;
+      discrete = planDiscretePath(impl_->free_space, impl_->astar, discrete_input, config_, stop);
+    }
+  }
   result.stages.push_back({"discrete_search", watch.elapsedS()});
   diag.search = discrete.search;
   diag.search_widened = discrete.widened;
+  diag.path_reused = discrete.reused;
+  impl_->candidate_route = std::move(discrete.route);
   diag.path = discrete.path;
   if (discrete.stopped()) {
     return fail(PlanStatus::kTimeLimit, "stop requested during discrete search");
@@ -267,6 +319,7 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   }
   result.status = PlanStatus::kSuccess;
   result.trajectory = std::move(rescaled.trajectory);
+  impl_->route.swap(impl_->candidate_route);
   return result;
 }
 

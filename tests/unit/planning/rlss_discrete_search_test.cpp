@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <random>
 
@@ -351,6 +352,109 @@ TEST(RlssDiscretePlanning, WidensTheBudgetOnceWhenTheSearchCannotLeaveThePositio
   EXPECT_TRUE(r.widened);
   EXPECT_EQ(r.search.status, SearchStatus::kReachedGoal);
   EXPECT_GT(r.search.expansions, once.max_search_expansions);
+}
+
+
+// Path hysteresis (RlssConfig::path_hysteresis): a wall across y in [-1, 1] at x = 2 between p
+// and g leaves two routes of equal length, around y > 1 and around y < -1.
+struct TwoRoutes {
+  SearchWorld w;
+  DiscretePlanningInput in;
+  TwoRoutes() {
+    w.wall(2.0, -1.0, 1.0);
+    in.position = Vector3(0, 0, 1);
+    in.goal = Vector3(5, 0, 1);
+    in.goal_time = 5.0;
+    in.max_speed = 3.67;
+  }
+  static RlssConfig withHysteresis() {
+    RlssConfig c;
+    c.path_hysteresis = 0.1;
+    return c;
+  }
+  DiscretePlanningResult plan(const Points* previous, const RlssConfig& config = withHysteresis()) {
+    in.previous_route = previous;
+    return planDiscretePath(w.freeSpace(in.position), w.astar, in, config, core::StopCondition());
+  }
+};
+
+bool passesSide(const Points& route, double sign) {
+  return std::any_of(route.begin(), route.end(),
+                     [sign](const Vector3& e) { return sign * e.y() > 1.0; });
+}
+
+/// The route mirrored across y = 0, with its inner vertices' y scaled by `stretch`.
+Points mirrored(const Points& route, double stretch = 1.0) {
+  Points out = route;
+  for (std::size_t i = 1; i + 1 < out.size(); ++i) {
+    out[i].y() *= -stretch;
+  }
+  return out;
+}
+
+TEST(RlssPathHysteresis, KeepsThePreviousRouteWhenItIsNotMuchLonger) {
+  TwoRoutes t;
+  const DiscretePlanningResult fresh = t.plan(nullptr);
+  ASSERT_EQ(fresh.search.status, SearchStatus::kReachedGoal);
+  EXPECT_FALSE(fresh.reused);
+  ASSERT_EQ(fresh.route.front(), t.in.position);
+  // Whichever side the search picks, the mirror route on the other side is kept.
+  const double side = passesSide(fresh.route, 1.0) ? 1.0 : -1.0;
+  ASSERT_TRUE(passesSide(fresh.route, side));
+  const Points other = mirrored(fresh.route);
+  const DiscretePlanningResult kept = t.plan(&other);
+  EXPECT_TRUE(kept.reused);
+  EXPECT_TRUE(passesSide(kept.route, -side));
+  EXPECT_EQ(kept.route.front(), t.in.position);
+  EXPECT_EQ(kept.route.back(), t.in.goal);
+  EXPECT_EQ(kept.path.endpoints.front(), kept.path.endpoints[1]);  // prepend still applies
+  // Off: the search's route.
+  const RlssConfig off;  // default: off
+  EXPECT_DOUBLE_EQ(off.path_hysteresis, 0.0);
+  const DiscretePlanningResult plain = t.plan(&other, off);
+  EXPECT_FALSE(plain.reused);
+  EXPECT_EQ(plain.route, fresh.route);
+}
+
+TEST(RlssPathHysteresis, DropsThePreviousRouteWhenBlockedOrTooLong) {
+  TwoRoutes t;
+  const DiscretePlanningResult fresh = t.plan(nullptr);
+  ASSERT_GE(fresh.route.size(), 3U);
+  const Points other = mirrored(fresh.route);
+  ASSERT_TRUE(t.plan(&other).reused);
+  // A detour twice as far out is more than 10 % longer.
+  const Points far = mirrored(fresh.route, 2.0);
+  EXPECT_FALSE(t.plan(&far).reused);
+  // A robot in the middle of the mirror route's longest segment blocks it.
+  std::size_t longest = 1;
+  for (std::size_t i = 1; i < other.size(); ++i) {
+    if ((other[i] - other[i - 1]).norm() > (other[longest] - other[longest - 1]).norm()) {
+      longest = i;
+    }
+  }
+  const Vector3 blocker = 0.5 * (other[longest] + other[longest - 1]);
+  t.w.robots.push_back(AlignedBox::fromCenterSize(blocker, Vector3::Constant(0.2)));
+  EXPECT_FALSE(t.plan(&other).reused);
+}
+
+TEST(RlssPathHysteresis, EntersAtTheRobotsPlaceAlongTheRouteAndFollowsAMovedGoal) {
+  SearchWorld w;
+  const Points previous{Vector3(0, 0, 1), Vector3(0, 2, 1), Vector3(4, 2, 1), Vector3(4, 0, 1)};
+  // The robot is on the second segment: the route is entered at its end (4, 2), not at (0, 2)
+  // and without a shortcut to (4, 0).
+  const Vector3 p(1, 2.1, 1);
+  Points route = reuseRoute(w.freeSpace(p), p, previous, previous.back(), 0.385);
+  EXPECT_EQ(route, (Points{p, Vector3(4, 2, 1), Vector3(4, 0, 1)}));
+  // Right at the end of that segment the next vertex is the entry.
+  const Vector3 q(3.9, 2, 1);
+  route = reuseRoute(w.freeSpace(q), q, previous, previous.back(), 0.385);
+  EXPECT_EQ(route, (Points{q, Vector3(4, 0, 1)}));
+  // A goal that moved on is joined from the first vertex in free sight of it.
+  const Vector3 moved(4, -3, 1);
+  route = reuseRoute(w.freeSpace(p), p, previous, moved, 0.385);
+  EXPECT_EQ(route, (Points{p, Vector3(4, 2, 1), moved}));
+  // Nothing to reuse.
+  EXPECT_TRUE(reuseRoute(w.freeSpace(p), p, Points{p}, moved, 0.385).empty());
 }
 
 }  // namespace

@@ -37,6 +37,74 @@ TEST(RlssGoalSelection, PicksTheHorizonPointWhenItIsFree) {
   EXPECT_EQ(r.evaluations, 1);
 }
 
+TEST(RlssGoalSelection, ClockReferenceReachesTheGoalAtItsDesiredTimestamp) {
+  GoalWorld w;
+  const GoalSelectionResult r = selectGoal(w.input(1.0), RlssConfig{}, w.scratch);
+  EXPECT_DOUBLE_EQ(r.reach_time, r.goal_time);
+}
+
+TEST(RlssGoalSelection, ProgressReferenceMeasuresTheHorizonFromTheRobotsProgress) {
+  GoalWorld w;
+  // At T~ = 7 the robot is only at x = 4 (progress t = 2): the goal is tau = 5 s ahead of
+  // progress, d(7) = (14, 0, 1), not d(10); it should be reached tau after T~.
+  GoalSelectionInput in = w.input(7.0, Vector3(4, 0, 1));
+  in.progress_time = 2.0;
+  const GoalSelectionResult r = selectGoal(in, RlssConfig{}, w.scratch);
+  ASSERT_TRUE(r.on_desired);
+  EXPECT_DOUBLE_EQ(r.goal_time, 7.0);
+  EXPECT_TRUE(r.goal.isApprox(Vector3(14, 0, 1)));
+  EXPECT_DOUBLE_EQ(r.reach_time, 12.0);
+  // Progress ahead of the clock is capped at T~: the text's goal.
+  in = w.input(1.0, Vector3(8, 0, 1));
+  in.progress_time = 4.0;
+  const GoalSelectionResult capped = selectGoal(in, RlssConfig{}, w.scratch);
+  EXPECT_DOUBLE_EQ(capped.goal_time, 6.0);
+  EXPECT_DOUBLE_EQ(capped.reach_time, 6.0);
+}
+
+TEST(RlssGoalSelection, TrackProgressFindsTheClosestPointInItsWindowAndNeverGoesBack) {
+  GoalWorld w;
+  const double step = 0.01;
+  std::vector<map::ObstacleBox>& s = w.scratch;
+  // Beside x = 6 (t = 3), searched from 0 with a 5 s window.
+  EXPECT_NEAR(trackProgress(w.desired, 0.0, 5.0, step, Vector3(6, 1, 1), nullptr, s), 3.0, 1e-9);
+  // Beyond the window: the window's end.
+  EXPECT_NEAR(trackProgress(w.desired, 0.0, 5.0, step, Vector3(18, 0, 1), nullptr, s), 5.0, 1e-9);
+  // Behind the previous progress: progress stays.
+  EXPECT_NEAR(trackProgress(w.desired, 4.0, 5.0, step, Vector3(0, 0, 1), nullptr, s), 4.0, 1e-9);
+  // Clamped to [0, T].
+  EXPECT_NEAR(trackProgress(w.desired, 9.0, 5.0, step, Vector3(30, 0, 1), nullptr, s), 10.0,
+              1e-9);
+  EXPECT_THROW((void)trackProgress(w.desired, 0.0, 5.0, 0.0, Vector3::Zero(), nullptr, s),
+               std::invalid_argument);
+  EXPECT_THROW((void)trackProgress(splines::PiecewiseBezier{}, 0.0, 5.0, step, Vector3::Zero(),
+                                   nullptr, s),
+               std::invalid_argument);
+}
+
+TEST(RlssGoalSelection, TrackProgressDoesNotJumpBehindAWall) {
+  // d(t) runs along y = 0 to x = 6 (2 m/s), up to y = 2.5 and back along y = 2.5; a wall at
+  // y in [1.5, 2] separates the legs. A robot at (2, 1.4) is 1.1 m from the return leg (through
+  // the wall) and 1.4 m from the first leg (in sight).
+  GoalWorld w;
+  w.desired = splines::PiecewiseBezier(
+      {splines::Bezier(Points{Vector3(0, 0, 1), Vector3(6, 0, 1)}, 3.0),
+       splines::Bezier(Points{Vector3(6, 0, 1), Vector3(6, 2.5, 1)}, 1.5),
+       splines::Bezier(Points{Vector3(6, 2.5, 1), Vector3(0, 2.5, 1)}, 3.0)});
+  w.map.addBox(AlignedBox(Vector3(-1, 1.5, 0), Vector3(5, 2, 3)));
+  const Vector3 p(2, 1.4, 1);
+  const double step = 0.01;
+  EXPECT_NEAR(trackProgress(w.desired, 0.0, 10.0, step, p, nullptr, w.scratch), 6.5, 1e-9);
+  EXPECT_NEAR(trackProgress(w.desired, 0.0, 10.0, step, p, &w.map, w.scratch), 1.0, 1e-9);
+  EXPECT_FALSE(inSight(&w.map, p, Vector3(2, 2.5, 1), w.scratch));
+  EXPECT_TRUE(inSight(&w.map, p, Vector3(2, 0, 1), w.scratch));
+  EXPECT_TRUE(inSight(nullptr, p, Vector3(2, 2.5, 1), w.scratch));
+  // A long segment (several 1 m chunks) along the wall is in sight, one that crosses the wall
+  // far from its start is not.
+  EXPECT_TRUE(inSight(&w.map, Vector3(-3, 1.0, 1), Vector3(5.5, 1.2, 1), w.scratch));
+  EXPECT_FALSE(inSight(&w.map, Vector3(-3, 1.0, 1), Vector3(4, 2.5, 1), w.scratch));
+}
+
 TEST(RlssGoalSelection, ClampsToTheEndOfTheDesiredTrajectory) {
   GoalWorld w;
   const GoalSelectionResult r = selectGoal(w.input(8.0), RlssConfig{}, w.scratch);

@@ -114,6 +114,53 @@ TEST(RlssPlanner, ReportsTheFourStagesAndDiagnostics) {
   EXPECT_EQ(d.durations.size(), r.trajectory.size());
 }
 
+TEST(RlssPlanner, ALateRobotsGoalIsAHorizonAheadOfItsProgressNotOfTheClock) {
+  // d(t) from (-20,0,2) to (20,0,2) at 3.67 m/s (T ~ 10.9 s). At T~ = 8 the robot is still at
+  // x = -19: with the progress reference the goal is tau = 5 s of d(t) ahead of it, with the
+  // clock reference (the text) it is the end of d(t).
+  const Vector3 start(-20, 0, 2);
+  const Vector3 goal(20, 0, 2);
+  const Vector3 late(-19, 0, 2);
+  RlssConfig clock;
+  clock.goal_time_reference = GoalTimeReference::kClock;
+  RlssPlanner text(makeTask(start, goal), clock);
+  (void)text.plan(atRest(late, 2, 8.0));
+  EXPECT_DOUBLE_EQ(text.lastDiagnostics().goal.goal_time, text.task().desired.duration());
+
+  RlssConfig progress_config;
+  progress_config.goal_time_reference = GoalTimeReference::kProgress;
+  RlssPlanner progress(makeTask(start, goal), progress_config);
+  const PlanResult r = progress.plan(atRest(late, 2, 8.0));
+  ASSERT_TRUE(r.ok()) << r.message;
+  const GoalSelectionResult& g = progress.lastDiagnostics().goal;
+  EXPECT_TRUE(progress.lastDiagnostics().goal_from_progress);
+  EXPECT_NEAR(g.goal_time, 1.0 / 3.67 + 5.0, 0.02);
+  EXPECT_NEAR(g.goal.x(), -19.0 + 5.0 * 3.67, 0.1);
+  EXPECT_NEAR(g.reach_time, 13.0, 0.02);
+
+  // Default (progress_when_unreached): the text's goal while the search reaches it ...
+  RlssPlanner reached(makeTask(start, goal), RlssConfig{});
+  ASSERT_TRUE(reached.plan(atRest(late, 2, 8.0)).ok());
+  EXPECT_FALSE(reached.lastDiagnostics().goal_from_progress);
+  EXPECT_DOUBLE_EQ(reached.lastDiagnostics().goal.goal_time, reached.task().desired.duration());
+  // ... and the progress goal when it does not (a wall across the line and a budget too small
+  // to get around it: best effort).
+  map::ObstacleMap wall(0.5);
+  wall.addBox(geometry::AlignedBox(Vector3(-10, -4, 0), Vector3(-9.5, 4, 5)));
+  RlssConfig small;
+  small.max_search_expansions = 20;
+  small.stuck_search_factor = 1;
+  RlssPlanner unreached(makeTask(start, goal), small);
+  Snapshot s = atRest(late, 2, 8.0);
+  s.obstacles = &wall;
+  (void)unreached.plan(s);
+  const RlssDiagnostics& u = unreached.lastDiagnostics();
+  EXPECT_EQ(u.search.status, SearchStatus::kBestEffort);
+  EXPECT_TRUE(u.goal_from_progress);
+  EXPECT_NEAR(u.goal.goal_time, 1.0 / 3.67 + 5.0, 0.02);
+  EXPECT_NEAR(u.goal.reach_time, 13.0, 0.02);
+}
+
 TEST(RlssPlanner, AblationSwitchesStillPlanInFreeSpace) {
   const Vector3 start(0, 0, 2);
   for (bool prepend : {true, false}) {
