@@ -9,8 +9,10 @@
 #   --jobs J             worker threads per experiment (default 2)
 #   --only LIST          comma-separated subset of: exp1..exp10, ebvc, ablation (default all)
 #
-# Needs build/bin/mrnav-experiment (./tests/run.sh or ./deploy/demo.sh builds it). A full run
-# takes about an hour on a 2-core machine; every experiment prints its own progress lines.
+# Needs build/bin/mrnav-experiment (./tests/run.sh or ./deploy/demo.sh builds it). Table 4.3
+# (RLSS and eBVC) takes about an hour on a 2-core machine; the ablation's maze runs take 5-15
+# min each, so its default 40 runs take hours (--ablation-runs 2 for a short version). Every
+# experiment prints its own progress lines.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 
@@ -24,7 +26,7 @@ while [ $# -gt 0 ]; do
     --ablation-runs) ablation_runs="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
-    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,15p "$0"; exit 0 ;;
     *) echo "reproduce_rlss.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
