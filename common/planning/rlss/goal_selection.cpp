@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -146,10 +147,32 @@ double trackProgress(const splines::PiecewiseBezier& desired, double from, doubl
   const double end = desired.duration();
   const double first = std::clamp(from, 0.0, end);
   const double last = std::clamp(from + std::max(window, 0.0), first, end);
-  // (squared distance, t) of every sample; the earliest wins ties through the stable sort.
+  const auto sampleTime = [&](long k) {
+    return std::min(first + static_cast<double>(k) * step, last);
+  };
+  // Common case without allocation: the closest sample (the earliest on ties) is in sight.
+  double closest_time = first;
+  double closest = std::numeric_limits<double>::infinity();
+  for (long k = 0;; ++k) {
+    const double t = sampleTime(k);
+    const double d = (desired.eval(t) - p).squaredNorm();
+    if (d < closest) {
+      closest = d;
+      closest_time = t;
+    }
+    if (t >= last) {
+      break;
+    }
+  }
+  if (inSight(obstacles, p, desired.eval(closest_time), scratch)) {
+    return closest_time;
+  }
+  // Otherwise closest first over all samples (stable: the earliest wins ties); a hidden sample
+  // rules out its neighbours within kProgressSightSpacing, so at most (window / spacing + 1)
+  // sight tests run.
   std::vector<std::pair<double, double>> candidates;
   for (long k = 0;; ++k) {
-    const double t = std::min(first + static_cast<double>(k) * step, last);
+    const double t = sampleTime(k);
     candidates.emplace_back((desired.eval(t) - p).squaredNorm(), t);
     if (t >= last) {
       break;
@@ -157,9 +180,7 @@ double trackProgress(const splines::PiecewiseBezier& desired, double from, doubl
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
-  // Closest first; a hidden sample rules out its neighbours within kProgressSightSpacing, so at
-  // most (window / spacing + 1) sight tests run.
-  std::vector<double> hidden;
+  std::vector<double> hidden{closest_time};
   for (const auto& [distance, t] : candidates) {
     (void)distance;
     if (std::any_of(hidden.begin(), hidden.end(),
@@ -167,7 +188,7 @@ double trackProgress(const splines::PiecewiseBezier& desired, double from, doubl
       continue;
     }
     if (inSight(obstacles, p, desired.eval(t), scratch)) {
-      return std::max(t, first);
+      return t;
     }
     hidden.push_back(t);
   }
