@@ -162,6 +162,12 @@ void MazeConfig::validate(core::Violations& out, const std::string& path) const 
               extra_opening_probability);
   out.require(entrances_per_side >= 0 && entrances_per_side <= cell_count,
               core::joinPath(path, "entrances_per_side"), "in [0, cell_count]", entrances_per_side);
+  out.require(low_wall_probability >= 0.0 && low_wall_probability <= 1.0,
+              core::joinPath(path, "low_wall_probability"), "in [0, 1]", low_wall_probability);
+  out.require(low_wall_probability == 0.0 || (std::isfinite(low_wall_height) &&
+                                               low_wall_height > 0.0 &&
+                                               low_wall_height < wall_height),
+              core::joinPath(path, "low_wall_height"), "in (0, wall_height)", low_wall_height);
   if (!(std::isfinite(resolution) && resolution > 0.0)) {
     return;  // the multiples below are meaningless
   }
@@ -334,6 +340,12 @@ ObstacleMap generateMaze(const MazeConfig& config, std::uint64_t seed) {
   if (layers.count() == 0) {
     throw std::invalid_argument("generateMaze: walls are thinner than one voxel layer");
   }
+  const IndexRange low_layers = centresIn(
+      config.workspace_min.z(),
+      std::min(config.workspace_max.z(), config.workspace_min.z() + config.low_wall_height), r);
+  if (config.low_wall_probability > 0.0 && low_layers.count() == 0) {
+    throw std::invalid_argument("generateMaze: low walls are thinner than one voxel layer");
+  }
 
   // Wall segments: vertical[i][j] lies on x-line i (0..n) next to cell row j; horizontal[j][i]
   // lies on y-line j next to cell column i. true = has a door.
@@ -412,7 +424,10 @@ ObstacleMap generateMaze(const MazeConfig& config, std::uint64_t seed) {
     }
   }
 
-  // Rasterise in footprint-local voxel coordinates (u along x, v along y).
+  // Rasterise in footprint-local voxel coordinates (u along x, v along y): 0 free, kFull a
+  // full-height wall, kLow a low wall.
+  constexpr char kFull = 1;
+  constexpr char kLow = 2;
   const auto side = static_cast<std::size_t>(span);
   std::vector<char> solid(side * side, 0);
   const auto fill = [&](int u0, int u1, int v0, int v1, char value) {
@@ -423,8 +438,24 @@ ObstacleMap generateMaze(const MazeConfig& config, std::uint64_t seed) {
     }
   };
   for (int line = 0; line <= n; ++line) {
-    fill(line * pitch, line * pitch + wall, 0, span, 1);
-    fill(0, span, line * pitch, line * pitch + wall, 1);
+    fill(line * pitch, line * pitch + wall, 0, span, kFull);
+    fill(0, span, line * pitch, line * pitch + wall, kFull);
+  }
+  if (config.low_wall_probability > 0.0) {
+    // Own stream (seed mixed with a constant), so corridors and doors do not depend on it.
+    std::mt19937_64 low_rng(seed ^ 0x9e3779b97f4a7c15ULL);
+    for (std::size_t line = 0; line < lines; ++line) {
+      for (std::size_t cell = 0; cell < cells; ++cell) {
+        const int across = static_cast<int>(line) * pitch;
+        const int along = static_cast<int>(cell) * pitch + wall;
+        if (detail::uniform01(low_rng) < config.low_wall_probability) {
+          fill(across, across + wall, along, along + pitch - wall, kLow);
+        }
+        if (detail::uniform01(low_rng) < config.low_wall_probability) {
+          fill(along, along + pitch - wall, across, across + wall, kLow);
+        }
+      }
+    }
   }
   const int slack = pitch - wall - door;  // door offsets along the corridor: 0..slack
   for (std::size_t line = 0; line < lines; ++line) {
@@ -448,22 +479,28 @@ ObstacleMap generateMaze(const MazeConfig& config, std::uint64_t seed) {
   for (int u = 0; u < span; ++u) {
     int v = 0;
     while (v < span) {
-      const auto solidAt = [&](int vv) {
-        if (solid[static_cast<std::size_t>(u) * side + static_cast<std::size_t>(vv)] == 0) {
-          return false;
+      // The wall kind at (u, vv), 0 where there is none or a keep-out region carves it.
+      const auto kindAt = [&](int vv) -> char {
+        const char kind = solid[static_cast<std::size_t>(u) * side + static_cast<std::size_t>(vv)];
+        if (kind == 0 ||
+            violatesKeepOut(columnBox(x0 + u, x0 + u, y0 + vv, y0 + vv,
+                                      kind == kLow ? low_layers : layers, r),
+                            config.keep_out)) {
+          return 0;
         }
-        return !violatesKeepOut(columnBox(x0 + u, x0 + u, y0 + vv, y0 + vv, layers, r),
-                                config.keep_out);
+        return kind;
       };
-      if (!solidAt(v)) {
+      const char kind = kindAt(v);
+      if (kind == 0) {
         ++v;
         continue;
       }
       const int start = v;
-      while (v < span && solidAt(v)) {
+      while (v < span && kindAt(v) == kind) {
         ++v;
       }
-      walls.push_back(ObstacleBox{columnBox(x0 + u, x0 + u, y0 + start, y0 + v - 1, layers, r),
+      walls.push_back(ObstacleBox{columnBox(x0 + u, x0 + u, y0 + start, y0 + v - 1,
+                                            kind == kLow ? low_layers : layers, r),
                                   config.existence_probability});
     }
   }

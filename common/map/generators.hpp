@@ -120,6 +120,14 @@ struct MazeConfig : GeneratorCommon {
   double extra_opening_probability{0.15};
   /// Doors in each side of the outer wall, in [0, cell_count].
   int entrances_per_side{2};
+  /// Probability that a wall segment (one cell side, between the corner posts) is low, in
+  /// [0, 1]: a 3D maze whose routes can climb over low walls (Sec. 4.6.3.3 uses "3D maze like
+  /// environments"; docs/map.md "3D mazes"). Drawn from a stream of its own, so the same seed
+  /// gives the same corridors and doors whatever this value.
+  double low_wall_probability{0.0};
+  /// Height of a low wall above the workspace floor [m], in (0, wall_height) when
+  /// low_wall_probability > 0.
+  double low_wall_height{3.5};
 
   template <class V>
   void visitFields(V& v) {
@@ -134,6 +142,9 @@ struct MazeConfig : GeneratorCommon {
       "probability of a door in an inner wall off the spanning tree, [0, 1]");
     v("entrances_per_side", entrances_per_side,
       "doors per side of the outer wall, [0, cell_count]");
+    v("low_wall_probability", low_wall_probability,
+      "probability that a wall segment is low (3D maze), [0, 1]");
+    v("low_wall_height", low_wall_height, "height of a low wall [m], in (0, wall_height)");
   }
   void validate(core::Violations& out, const std::string& path) const;
 };

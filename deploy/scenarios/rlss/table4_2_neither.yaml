@@ -14,6 +14,11 @@ obstacles:
     cell_size: 3.0
     wall_thickness: 0.5
     door_width: 1.0
+    # 3D maze ("3D maze like environments", Sec. 4.6.2): half the wall segments are 3.5 m
+    # high and can be flown over; shortest paths average 45.5 m against 40 m straight
+    # (docs/map.md "3D mazes"). low_wall_probability: 0 gives the harder 2D maze.
+    low_wall_probability: 0.5
+    low_wall_height: 3.5
     resolution: 0.5
 prior_map:
   kind: empty

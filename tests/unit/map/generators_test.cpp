@@ -288,6 +288,47 @@ TEST(MazeGenerator, WallsSpanTheConfiguredHeight) {
   EXPECT_EQ(map.size() % 4, 0U);
 }
 
+TEST(MazeGenerator, LowWallsKeepTheCorridorsAndDoorsOfTheSeed) {
+  // A 3D maze is the same seed's 2D maze with some wall segments lowered.
+  MazeConfig flat = smallMaze();
+  MazeConfig low = flat;
+  low.low_wall_probability = 0.5;
+  for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    EXPECT_EQ(solidColumns(generateMaze(flat, seed)), solidColumns(generateMaze(low, seed)))
+        << "seed " << seed;
+  }
+}
+
+TEST(MazeGenerator, LowWallsHaveTheConfiguredHeightAndPostsStayFull) {
+  // Top of every solid column (the map stores voxels).
+  const auto columnTops = [](const ObstacleMap& map) {
+    std::map<std::pair<int, int>, double> top;
+    map.forEachBox([&](const ObstacleBox& b) {
+      const Vector3 c = b.box.center() / map.resolution();
+      double& t = top[{static_cast<int>(std::floor(c.x())), static_cast<int>(std::floor(c.y()))}];
+      t = std::max(t, b.box.max().z());
+    });
+    std::map<double, std::size_t> count;
+    for (const auto& [column, t] : top) {
+      ++count[t];
+    }
+    return count;
+  };
+  MazeConfig config = smallMaze();
+  config.low_wall_probability = 1.0;
+  config.low_wall_height = 3.5;
+  const std::map<double, std::size_t> tops = columnTops(generateMaze(config, 2));
+  ASSERT_EQ(tops.size(), 2U);
+  ASSERT_EQ(tops.count(3.5), 1U);
+  ASSERT_EQ(tops.count(5.0), 1U);
+  // Every segment is low, only the 7 x 7 corner posts (1 x 1 voxel each) are full height.
+  EXPECT_EQ(tops.at(5.0), 49U);
+  config.low_wall_probability = 0.0;
+  const std::map<double, std::size_t> flat = columnTops(generateMaze(config, 2));
+  ASSERT_EQ(flat.size(), 1U);
+  EXPECT_EQ(flat.begin()->first, 5.0);
+}
+
 TEST(MazeGenerator, KeepOutRegionsStayFree) {
   MazeConfig config;
   config.keep_out = circleKeepOut(20.0, 1.0);
@@ -309,6 +350,15 @@ TEST(MazeGenerator, InvalidConfigIsRejected) {
   config = MazeConfig{};
   config.entrances_per_side = 11;
   EXPECT_THROW((void)generateMaze(config, 1), core::ConfigError);
+  config = MazeConfig{};
+  config.low_wall_probability = 1.5;
+  EXPECT_THROW((void)generateMaze(config, 1), core::ConfigError);
+  config = MazeConfig{};
+  config.low_wall_probability = 0.5;
+  config.low_wall_height = 5.0;  // not below wall_height
+  EXPECT_THROW((void)generateMaze(config, 1), core::ConfigError);
+  config.low_wall_probability = 0.0;  // the height does not matter without low walls
+  EXPECT_NO_THROW((void)generateMaze(config, 1));
 }
 
 }  // namespace
