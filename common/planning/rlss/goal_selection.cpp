@@ -195,4 +195,26 @@ double trackProgress(const splines::PiecewiseBezier& desired, double from, doubl
   return first;
 }
 
+bool desiredStretchFree(const splines::PiecewiseBezier& desired, double from, double to,
+                        const map::ObstacleMap* obstacles, std::vector<map::ObstacleBox>& scratch) {
+  if (desired.empty()) {
+    throw std::invalid_argument("desiredStretchFree: desired trajectory must be non-empty");
+  }
+  const double end = desired.duration();
+  const double first = std::clamp(std::min(from, to), 0.0, end);
+  const double last = std::clamp(std::max(from, to), 0.0, end);
+  Vector3 previous = desired.eval(first);
+  for (long k = 1;; ++k) {
+    const double t = std::min(first + static_cast<double>(k) * kProgressSightSpacing, last);
+    const Vector3 next = desired.eval(t);
+    if (!inSight(obstacles, previous, next, scratch)) {
+      return false;
+    }
+    if (t >= last) {
+      return true;
+    }
+    previous = next;
+  }
+}
+
 }  // namespace mrnav::planning::rlss

@@ -70,11 +70,20 @@ inline constexpr double kProgressSightSpacing = 0.25;
 /// [from, min(T, from + window)], sampled every `step` with both ends included, whose d(t) is
 /// closest to p (the earliest on ties) among the points p sees past `obstacles` (so progress
 /// does not jump to a later stretch of d(t) behind a wall); `from` when none is in sight. A
-/// hidden sample rules out its neighbours within kProgressSightSpacing. Monotone when fed its previous result. Throws
-/// std::invalid_argument for an empty `desired` or a non-positive step.
+/// hidden sample rules out its neighbours within kProgressSightSpacing. Monotone when fed its
+/// previous result. Throws std::invalid_argument for an empty `desired` or a non-positive step.
 [[nodiscard]] double trackProgress(const splines::PiecewiseBezier& desired, double from,
                                    double window, double step, const Vector3& p,
                                    const map::ObstacleMap* obstacles,
                                    std::vector<map::ObstacleBox>& scratch);
+
+/// True when d(t) for t in [from, to] (clamped to [0, T]) meets no box of `obstacles`, tested as
+/// the polyline through samples kProgressSightSpacing apart (both ends included) with inSight().
+/// RLSS uses it to take the progress goal only where d(t) ahead of the robot is open, i.e. where
+/// following d(t) is a route (docs/rlss.md "Goal time reference"). Throws std::invalid_argument
+/// for an empty `desired`.
+[[nodiscard]] bool desiredStretchFree(const splines::PiecewiseBezier& desired, double from,
+                                      double to, const map::ObstacleMap* obstacles,
+                                      std::vector<map::ObstacleBox>& scratch);
 
 }  // namespace mrnav::planning::rlss

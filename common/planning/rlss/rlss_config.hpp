@@ -94,6 +94,16 @@ struct RlssConfig {
   /// Obstacle check distance o~ [m], > 0: obstacles farther from a piece's sweep are not
   /// constrained against (Sec. 4.6.2/4.6.3: 1.0 m).
   double obstacle_check_distance{1.0};
+  /// Extend o~ for the pieces whose sweep is R(p) (piece 1 after the prepend, and both pieces of
+  /// the stop-in-cell fallback) to the braking distance |v|^2 / (2 gamma_2) + |v| delta-t, so
+  /// that a piece that has to brake from speed cannot leave the region its planes cover and
+  /// reach an unconstrained obstacle (not in the text; docs/rlss.md "Braking reach").
+  bool obstacle_braking_reach{true};
+  /// After each QP solve, check that every piece's control-point hull (grown by the shape)
+  /// reaches no map obstacle without a plane on that piece; add the missing planes and solve
+  /// again (not in the text: Alg. 3 constrains a piece only against obstacles within o~ of its
+  /// sweep, while the piece itself may leave that region; docs/rlss.md "Obstacle cover").
+  bool obstacle_cover_check{true};
   /// Robot check distance r~ [m], > 0: robots farther from R(p) are not constrained against
   /// (Sec. 4.6.2/4.6.3: 2.0 m).
   double robot_check_distance{2.0};
@@ -203,6 +213,10 @@ void RlssConfig::visitFields(V& v) {
   v("bezier_degree", bezier_degree, "Bezier piece degree h, >= 2c + 1 (Sec. 4.6.2: 12)");
   v("obstacle_check_distance", obstacle_check_distance,
     "obstacle check distance o~ [m], > 0 (1.0)");
+  v("obstacle_braking_reach", obstacle_braking_reach,
+    "extend o~ to the braking distance for the pieces whose sweep is R(p) (not in the text)");
+  v("obstacle_cover_check", obstacle_cover_check,
+    "re-solve with the planes of obstacles a piece's hull reaches outside o~ (not in the text)");
   v("robot_check_distance", robot_check_distance, "robot check distance r~ [m], > 0 (2.0)");
   v("energy_weights", energy_weights, "lambda_k for derivative k = 1.. (Sec. 4.6: [2.0, 2.8])");
   v("endpoint_weights", endpoint_weights,

@@ -240,7 +240,9 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     // The clock's goal is out of reach: select and search again a horizon ahead of progress.
     goal_input.progress_time = impl_->progress;
     const GoalSelectionResult near = selectGoal(goal_input, config_, impl_->scratch);
-    if ((near.goal - diag.goal.goal).norm() > kMinReachGoalLength) {
+    if ((near.goal - diag.goal.goal).norm() > kMinReachGoalLength && near.on_desired &&
+        desiredStretchFree(task.desired, impl_->progress, near.goal_time, snapshot.obstacles,
+                           impl_->scratch)) {
       diag.goal = near;
       diag.goal_from_progress = true;
       discrete_input.goal = near.goal;
@@ -302,6 +304,7 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
       impl_->optimizer, solved.trajectory, diag.path.durations, task.max_derivative, config_, stop);
   result.stages.push_back({"rescaling", watch.elapsedS()});
   diag.rescalings = rescaled.rescalings;
+  diag.cover_planes = impl_->optimizer.coverPlanes();
   diag.durations = rescaled.durations;
   if (rescaled.rescalings > 0) {
     diag.solver_status = rescaled.last_solve.solver_status;

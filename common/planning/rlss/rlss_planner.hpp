@@ -31,6 +31,8 @@ struct RlssDiagnostics {
   int qp_rows{0};
   int qp_iterations{0};  ///< of the first solve plus the last re-solve
   int rescalings{0};
+  /// Obstacle planes the cover check added (obstacle_cover_check, docs/rlss.md).
+  int cover_planes{0};
   std::vector<double> durations;  ///< piece durations of the returned trajectory
   /// The nominal plan failed and the stop-in-cell fallback was returned (docs/rlss.md).
   bool fallback{false};

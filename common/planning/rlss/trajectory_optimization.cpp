@@ -122,6 +122,10 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
 
   const std::size_t pieces = endpoints_.size() - 1;
   planes_.assign(pieces, {});
+  covered_.assign(pieces, {});
+  obstacles_ = input.obstacles;
+  shape_ = input.shape;
+  cover_planes_ = 0;
 
   // Robot-robot BSVMs on the first piece (Alg. 3 lines 5-7).
   const geometry::AlignedBox body = input.shape.translated(p);
@@ -147,14 +151,24 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
     }
   }
 
-  // Robot-obstacle BSVMs per piece (Alg. 3 lines 8-13).
+  // Robot-obstacle BSVMs per piece (Alg. 3 lines 8-13). Pieces whose sweep is R(p) look out to
+  // the braking distance when obstacle_braking_reach is set (docs/rlss.md "Obstacle reach").
+  const double speed = continuity_ >= 1 ? state_[1].norm() : 0.0;
+  const double braking_reach =
+      config_.obstacle_braking_reach && braking_deceleration_ > 0.0
+          ? std::max(config_.obstacle_check_distance,
+                     speed * speed / (2.0 * braking_deceleration_) +
+                         speed * config_.replanning_period)
+          : config_.obstacle_check_distance;
+  report.first_piece_obstacle_reach = braking_reach;
   if (input.obstacles != nullptr) {
     for (std::size_t i = 0; i < pieces; ++i) {
       const geometry::ConvexPolytope zeta =
           geometry::sweep(input.shape, endpoints_[i], endpoints_[i + 1]);
+      const bool at_p = endpoints_[i] == p && endpoints_[i + 1] == p;
+      const double reach = at_p || i == 0 ? braking_reach : config_.obstacle_check_distance;
       query_.clear();
-      input.obstacles->boxesIntersecting(
-          zeta.boundingBox().inflated(config_.obstacle_check_distance), query_);
+      input.obstacles->boxesIntersecting(zeta.boundingBox().inflated(reach), query_);
       report.candidate_boxes += static_cast<int>(query_.size());
       boxes_.clear();
       for (const map::ObstacleBox& o : query_) {
@@ -175,12 +189,13 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
                            collision::toString(sep.status) + ")";
           return report;
         }
-        if (sep.margin > config_.obstacle_check_distance) {
+        if (sep.margin > reach) {
           continue;
         }
         const double slack = std::max(sep.margin, 0.0);
         planes_[i].push_back(
             {collision::shiftByShape(sep.plane, input.shape), std::min(eps, 0.25 * slack), false});
+        covered_[i].push_back(box);
         ++report.obstacle_planes;
       }
     }
@@ -192,6 +207,68 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
 
 OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& durations,
                                               const core::StopCondition& stop) {
+  int added = 0;
+  for (int round = 0;; ++round) {
+    OptimizationResult result = solveOnce(durations, stop);
+    result.solves = round + 1;
+    result.added_obstacle_planes = added;
+    if (!result.ok() || !config_.obstacle_cover_check || obstacles_ == nullptr) {
+      return result;
+    }
+    const int more = coverEscapes(result.trajectory);
+    if (more == 0) {
+      return result;
+    }
+    if (more < 0 || round + 1 >= kMaxCoverRounds) {
+      result.status = OptimizationStatus::kVerificationFailed;
+      result.message = more < 0 ? "a sweep overlaps an obstacle its piece reaches"
+                                : "a piece still reaches obstacles without planes after " +
+                                      std::to_string(kMaxCoverRounds) + " cover rounds";
+      result.trajectory = splines::PiecewiseBezier();
+      return result;
+    }
+    added += more;
+  }
+}
+
+int TrajectoryOptimizer::coverEscapes(const splines::PiecewiseBezier& trajectory) {
+  const double eps = config_.constraint_tightening;
+  int added = 0;
+  for (std::size_t i = 0; i < planes_.size() && i < trajectory.size(); ++i) {
+    const Points& cp = trajectory.piece(i).controlPoints();
+    Vector3 lo = cp.front();
+    Vector3 hi = cp.front();
+    for (const Vector3& q : cp) {
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+    const geometry::AlignedBox reach(lo + shape_.min(), hi + shape_.max());
+    query_.clear();
+    obstacles_->boxesIntersecting(reach, query_);
+    std::vector<geometry::AlignedBox>& covered = covered_[i];
+    for (const map::ObstacleBox& o : query_) {
+      if (std::any_of(covered.begin(), covered.end(),
+                      [&o](const geometry::AlignedBox& c) { return c.contains(o.box); })) {
+        continue;
+      }
+      const collision::Separation sep =
+          collision::svm(geometry::sweep(shape_, endpoints_[i], endpoints_[i + 1]), o.box);
+      if (sep.status == collision::SeparationStatus::kOverlapping ||
+          sep.status == collision::SeparationStatus::kInvalidInput) {
+        return -1;
+      }
+      planes_[i].push_back({collision::shiftByShape(sep.plane, shape_),
+                            std::min(eps, 0.25 * std::max(sep.margin, 0.0)), false});
+      covered.push_back(o.box);
+      ++added;
+      ++cover_planes_;
+    }
+  }
+  return added;
+}
+
+OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& durations,
+                                                  const core::StopCondition& stop) {
   OptimizationResult result;
   if (!ready_) {
     result.message = "setConstraints() has not succeeded";

@@ -56,6 +56,9 @@ struct ConstraintReport {
   int obstacle_planes{0};  ///< obstacle planes over all pieces
   int candidate_boxes{0};  ///< map boxes returned by the broadphase
   int merged_boxes{0};     ///< boxes after merging, i.e. SVMs computed
+  /// Obstacle reach used for the pieces whose sweep is R(p) [m]: o~, or the braking distance
+  /// when obstacle_braking_reach is set and larger.
+  double first_piece_obstacle_reach{0.0};
   std::string message;
   [[nodiscard]] bool ok() const { return status == ConstraintStatus::kReady; }
 };
@@ -83,6 +86,11 @@ struct OptimizationResult {
   double max_violation{0.0};
   /// With soft robot planes: the largest intrusion of piece 1 beyond a teammate BSVM [m].
   double robot_plane_intrusion{0.0};
+  /// Obstacle planes added by this solve because a piece's control-point hull reached an
+  /// obstacle outside the planes' cover (obstacle_cover_check, docs/rlss.md "Obstacle cover").
+  int added_obstacle_planes{0};
+  /// QP solves this call took (1 + the re-solves after added planes).
+  int solves{0};
   std::string message;
   [[nodiscard]] bool ok() const { return status == OptimizationStatus::kSolved; }
 };
@@ -105,9 +113,14 @@ class TrajectoryOptimizer {
   /// BSVMs between each sweep zeta_i and each obstacle within o~ for piece i.
   [[nodiscard]] ConstraintReport setConstraints(const OptimizationInput& input);
   /// Alg. 3 lines 14-21 for `durations` (one per piece, > 0): continuity, energy, deviation and
-  /// preferred distance costs, solve, and exact continuity restoration (docs/rlss.md).
+  /// preferred distance costs, solve, and exact continuity restoration (docs/rlss.md). With
+  /// obstacle_cover_check, a solution whose piece i (hull of its control points, grown by the
+  /// shape) reaches a map obstacle that has no plane on piece i gets that obstacle's BSVM for
+  /// zeta_i and is solved again, up to kMaxCoverRounds times (the planes stay for later solves).
+  /// The obstacle map of setConstraints() must outlive these calls.
   [[nodiscard]] OptimizationResult solve(const std::vector<double>& durations,
                                          const core::StopCondition& stop = core::StopCondition());
+  static constexpr int kMaxCoverRounds = 3;
   /// Soft robot-robot planes for the following solves (until the next setConstraints()): each
   /// robot BSVM of piece 1 gets one slack sigma >= 0 on its rows, paid sigma^2 *
   /// kSoftPlaneWeight, and, when `max_acceleration` > 0, every acceleration control point of
@@ -127,8 +140,15 @@ class TrajectoryOptimizer {
   /// Control-point position bounds from the buffered workspace (world frame).
   [[nodiscard]] const geometry::AlignedBox& positionBounds() const { return bounds_; }
   [[nodiscard]] std::size_t pieces() const { return planes_.size(); }
+  /// Planes the cover check added since the last setConstraints() (over all solves).
+  [[nodiscard]] int coverPlanes() const { return cover_planes_; }
 
  private:
+  OptimizationResult solveOnce(const std::vector<double>& durations,
+                               const core::StopCondition& stop);
+  /// Adds the BSVM of every map obstacle that piece i of `trajectory` may reach but that has no
+  /// plane on piece i; returns how many were added, or -1 when a sweep overlaps one.
+  int coverEscapes(const splines::PiecewiseBezier& trajectory);
   void restoreContinuity(const std::vector<double>& durations, std::vector<Points>& pieces) const;
 
   RlssConfig config_;
@@ -144,6 +164,11 @@ class TrajectoryOptimizer {
   std::vector<Vector3> state_;
   geometry::AlignedBox bounds_;
   std::vector<std::vector<PieceConstraint>> planes_;
+  /// Obstacle boxes (after merging) that have a plane on piece i, for the cover check.
+  std::vector<std::vector<geometry::AlignedBox>> covered_;
+  const map::ObstacleMap* obstacles_{nullptr};
+  int cover_planes_{0};
+  geometry::AlignedBox shape_;
   // Scratch reused between calls.
   std::vector<geometry::AlignedBox> boxes_;
   std::vector<map::ObstacleBox> query_;

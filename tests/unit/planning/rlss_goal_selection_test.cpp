@@ -105,6 +105,26 @@ TEST(RlssGoalSelection, TrackProgressDoesNotJumpBehindAWall) {
   EXPECT_FALSE(inSight(&w.map, Vector3(-3, 1.0, 1), Vector3(4, 2.5, 1), w.scratch));
 }
 
+TEST(RlssGoalSelection, DesiredStretchFreeFollowsDOfTAroundAWall) {
+  // Same d(t) and wall as above: the legs run beside the wall, a straight shortcut through it.
+  GoalWorld w;
+  w.desired = splines::PiecewiseBezier(
+      {splines::Bezier(Points{Vector3(0, 0, 1), Vector3(6, 0, 1)}, 3.0),
+       splines::Bezier(Points{Vector3(6, 0, 1), Vector3(6, 2.5, 1)}, 1.5),
+       splines::Bezier(Points{Vector3(6, 2.5, 1), Vector3(0, 2.5, 1)}, 3.0)});
+  w.map.addBox(AlignedBox(Vector3(-1, 1.5, 0), Vector3(5, 2, 3)));
+  EXPECT_TRUE(desiredStretchFree(w.desired, 0.0, 7.5, &w.map, w.scratch));
+  EXPECT_TRUE(desiredStretchFree(w.desired, 7.5, 0.0, &w.map, w.scratch));    // order-free
+  EXPECT_TRUE(desiredStretchFree(w.desired, -3.0, 99.0, &w.map, w.scratch));  // clamped
+  const splines::PiecewiseBezier through(
+      {splines::Bezier(Points{Vector3(2, 0, 1), Vector3(2, 4, 1)}, 2.0)});
+  EXPECT_FALSE(desiredStretchFree(through, 0.0, 2.0, &w.map, w.scratch));
+  EXPECT_TRUE(desiredStretchFree(through, 0.0, 0.7, &w.map, w.scratch));  // stops short of it
+  EXPECT_TRUE(desiredStretchFree(through, 0.0, 2.0, nullptr, w.scratch));
+  EXPECT_THROW((void)desiredStretchFree(splines::PiecewiseBezier(), 0.0, 1.0, &w.map, w.scratch),
+               std::invalid_argument);
+}
+
 TEST(RlssGoalSelection, ClampsToTheEndOfTheDesiredTrajectory) {
   GoalWorld w;
   const GoalSelectionResult r = selectGoal(w.input(8.0), RlssConfig{}, w.scratch);

@@ -143,22 +143,31 @@ TEST(RlssPlanner, ALateRobotsGoalIsAHorizonAheadOfItsProgressNotOfTheClock) {
   ASSERT_TRUE(reached.plan(atRest(late, 2, 8.0)).ok());
   EXPECT_FALSE(reached.lastDiagnostics().goal_from_progress);
   EXPECT_DOUBLE_EQ(reached.lastDiagnostics().goal.goal_time, reached.task().desired.duration());
-  // ... and the progress goal when it does not (a wall across the line and a budget too small
-  // to get around it: best effort).
-  map::ObstacleMap wall(0.5);
-  wall.addBox(geometry::AlignedBox(Vector3(-10, -4, 0), Vector3(-9.5, 4, 5)));
+  // ... and the progress goal when it does not and d(t) up to that goal is open (a wall across
+  // the line beyond it, and a budget too small to get around the wall: best effort) ...
   RlssConfig small;
   small.max_search_expansions = 20;
   small.stuck_search_factor = 1;
-  RlssPlanner unreached(makeTask(start, goal), small);
-  Snapshot s = atRest(late, 2, 8.0);
-  s.obstacles = &wall;
-  (void)unreached.plan(s);
-  const RlssDiagnostics& u = unreached.lastDiagnostics();
-  EXPECT_EQ(u.search.status, SearchStatus::kBestEffort);
+  const auto planBehind = [&](double wall_x) {
+    map::ObstacleMap wall(0.5);
+    wall.addBox(geometry::AlignedBox(Vector3(wall_x, -4, 0), Vector3(wall_x + 0.5, 4, 5)));
+    RlssPlanner unreached(makeTask(start, goal), small);
+    Snapshot s = atRest(late, 2, 8.0);
+    s.obstacles = &wall;
+    (void)unreached.plan(s);
+    return unreached.lastDiagnostics();
+  };
+  const RlssDiagnostics u = planBehind(5.0);
   EXPECT_TRUE(u.goal_from_progress);
+  EXPECT_EQ(u.search.status, SearchStatus::kReachedGoal);  // the search for the nearer goal
   EXPECT_NEAR(u.goal.goal_time, 1.0 / 3.67 + 5.0, 0.02);
   EXPECT_NEAR(u.goal.reach_time, 13.0, 0.02);
+  // ... but not when d(t) runs through the wall before that goal: following d(t) is no route
+  // there, and the text's goal stays.
+  const RlssDiagnostics through = planBehind(-10.0);
+  EXPECT_EQ(through.search.status, SearchStatus::kBestEffort);
+  EXPECT_FALSE(through.goal_from_progress);
+  EXPECT_DOUBLE_EQ(through.goal.goal_time, reached.task().desired.duration());
 }
 
 TEST(RlssPlanner, AblationSwitchesStillPlanInFreeSpace) {

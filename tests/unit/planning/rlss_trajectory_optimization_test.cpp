@@ -107,6 +107,74 @@ TEST(RlssTrajectoryOptimization, ObstaclePlanesCoverExactlyTheObstaclesWithinChe
   }
 }
 
+/// A robot at 3.67 m/s heading for a wall 1.4 m ahead (beyond o~ = 1 m), on the stop-in-cell
+/// hold path p, p, p.
+struct WallAhead {
+  map::ObstacleMap map{0.5};
+  DiscretePath hold;
+  OptimizationInput in;
+  WallAhead() {
+    map.addBox(AlignedBox(Vector3(1.5, -2, 0), Vector3(2.0, 2, 5)));
+    const Vector3 p(0, 0, 2);
+    hold.endpoints = {p, p, p};
+    hold.durations = {1.0, 2.0};
+    in.path = &hold;
+    in.obstacles = &map;
+    in.state = {p, Vector3(3.67, 0, 0), Vector3::Zero()};
+    in.shape = kShape;
+    in.workspace = kWorkspace;
+    in.end_at_rest = true;
+  }
+  static double farthestX(const splines::PiecewiseBezier& f) {
+    double x = -1e9;
+    for (double t = 0.0; t <= f.duration(); t += 0.01) {
+      x = std::max(x, f.eval(t).x());
+    }
+    return x;
+  }
+};
+
+TEST(RlssTrajectoryOptimization, PiecesAtRestLookOutToTheBrakingDistance) {
+  // Braking distance 3.67^2 / (2 * 4.88) + 3.67 * 0.1 = 1.75 m > 1.4 m: both hold pieces get
+  // the wall's plane up front.
+  const WallAhead w;
+  for (bool extend : {false, true}) {
+    RlssConfig config;
+    config.obstacle_braking_reach = extend;
+    TrajectoryOptimizer opt(config, 2, 4.88);
+    const ConstraintReport report = opt.setConstraints(w.in);
+    ASSERT_TRUE(report.ok()) << report.message;
+    EXPECT_EQ(report.obstacle_planes, extend ? 2 : 0);
+    EXPECT_NEAR(report.first_piece_obstacle_reach, extend ? 3.67 * 3.67 / 9.76 + 0.367 : 1.0,
+                1e-9);
+  }
+}
+
+TEST(RlssTrajectoryOptimization, CoverCheckAddsThePlanesOfObstaclesAPieceReaches) {
+  // Without the braking reach no plane covers the wall. Without the cover check the stop runs
+  // into it; with it the wall's planes are added, the QP is solved again and the stop is short.
+  const WallAhead w;
+  for (bool cover : {false, true}) {
+    RlssConfig config;
+    config.obstacle_braking_reach = false;
+    config.obstacle_cover_check = cover;
+    TrajectoryOptimizer opt(config, 2, 4.88);
+    ASSERT_TRUE(opt.setConstraints(w.in).ok());
+    const OptimizationResult solved = opt.solve(w.hold.durations);
+    ASSERT_TRUE(solved.ok()) << solved.message;
+    const double front = WallAhead::farthestX(solved.trajectory) + 0.1;
+    if (cover) {
+      EXPECT_GE(solved.added_obstacle_planes, 1);
+      EXPECT_GE(solved.solves, 2);
+      EXPECT_LT(front, 1.5);
+    } else {
+      EXPECT_EQ(solved.added_obstacle_planes, 0);
+      EXPECT_EQ(solved.solves, 1);
+      EXPECT_GT(front, 1.5) << "the scenario must reach the wall without the check";
+    }
+  }
+}
+
 TEST(RlssTrajectoryOptimization, TheDiscretePathSatisfiesEveryConstraint) {
   // Remark 2: the segments themselves are feasible for the kinematic constraints.
   OptimizationWorld w(2);
