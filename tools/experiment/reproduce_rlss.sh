@@ -3,11 +3,14 @@
 # docs/results/rlss.md (our rows beside the dissertation's) to OUT/tables.md.
 #
 #   tools/experiment/reproduce_rlss.sh [--out DIR] [--ablation-runs N] [--jobs J] [--only LIST]
+#                                      [--bin PATH]
 #
 #   --out DIR            output root (default out/rlss); one sub-directory per experiment
 #   --ablation-runs N    maze seeds per Table 4.2 variant (default 10, as in the dissertation)
 #   --jobs J             worker threads per experiment (default 2)
 #   --only LIST          comma-separated subset of: exp1..exp10, ebvc, ablation (default all)
+#   --bin PATH           mrnav-experiment to run (default build/bin/mrnav-experiment; a copy
+#                        lets you rebuild while a long reproduction runs)
 #
 # Needs build/bin/mrnav-experiment (./tests/run.sh or ./deploy/demo.sh builds it). Table 4.3
 # (RLSS and eBVC) takes about an hour on a 2-core machine; the ablation's maze runs take 5-15
@@ -17,6 +20,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 
 out="out/rlss"
+bin=build/bin/mrnav-experiment
 ablation_runs=10
 jobs=2
 only="exp1,exp2,exp3,exp4,exp5,exp6,exp7,exp8,exp9,exp10,ebvc,ablation"
@@ -26,12 +30,12 @@ while [ $# -gt 0 ]; do
     --ablation-runs) ablation_runs="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
-    -h|--help) sed -n 2,15p "$0"; exit 0 ;;
+    --bin) bin="$2"; shift 2 ;;
+    -h|--help) sed -n 2,18p "$0"; exit 0 ;;
     *) echo "reproduce_rlss.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 case "$ablation_runs" in ''|*[!0-9]*|0) echo "reproduce_rlss.sh: --ablation-runs must be a positive integer" >&2; exit 2 ;; esac
-bin=build/bin/mrnav-experiment
 if [ ! -x "$bin" ]; then
   echo "reproduce_rlss.sh: $bin not found; build first (./tests/run.sh or ./deploy/demo.sh)" >&2
   exit 2

@@ -164,6 +164,12 @@ struct RlssConfig {
   /// When rescaling fails, retry it from the first solution keeping T1 = s (all_but_first).
   /// Not in the text: the two modes fail in different situations (docs/rlss.md).
   bool retry_keeping_first_piece{true};
+  /// Warm start of the rescaling (not in the text; docs/rlss.md "Rescaling warm start"): with
+  /// rescaling_mode all_pieces, start from the Alg. 2 durations already stretched by
+  /// rescaling_factor^(k - 1), k being the rescalings the last nominal plan needed, with the
+  /// budget reduced by as much; when that attempt fails, the text's rescaling runs from Alg. 2's
+  /// durations. Saves re-solves when every call needs about the same stretch.
+  bool rescaling_warm_start{true};
   /// When the optimisation or the rescaling fails, plan a stop inside the current cell instead
   /// (path p, p, p: piece 1 of duration s under the teammate BSVMs, piece 2 ending at rest, both
   /// under the obstacle planes of R(p)); returned as a successful plan flagged `fallback`.
@@ -248,6 +254,8 @@ void RlssConfig::visitFields(V& v) {
   v("rescaling_mode", rescaling_mode,
     "pieces a rescaling stretches: all_pieces, all_but_first, violating_pieces, "
     "first_when_violating");
+  v("rescaling_warm_start", rescaling_warm_start,
+    "start rescaling one step below the last plan's stretch (all_pieces; not in the text)");
   v("retry_keeping_first_piece", retry_keeping_first_piece,
     "on rescaling failure retry with T1 = s kept");
   v("stop_in_cell_fallback", stop_in_cell_fallback,

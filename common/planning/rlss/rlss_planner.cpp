@@ -1,7 +1,9 @@
 #include "planning/rlss/rlss_planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "planning/rlss/collision_queries.hpp"
 
@@ -143,6 +145,10 @@ struct RlssPlanner::Impl {
   /// Route of the last nominal plan (path hysteresis) and the one of the call in progress.
   Points route;
   Points candidate_route;
+  /// Rescalings the last nominal plan needed (rescaling_warm_start), 0 after a failed call.
+  int last_rescalings{0};
+  /// config with the warm start's budget and without the T1 = s retry.
+  RlssConfig warm_config;
 };
 
 RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config)
@@ -160,6 +166,8 @@ RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config)
   (void)geometry::shrinkWorkspace(t.workspace, t.shape);
   impl_ = std::make_unique<Impl>(config_, t.continuity,
                                  t.max_derivative.size() >= 2 ? t.max_derivative[1] : 0.0);
+  impl_->warm_config = config_;
+  impl_->warm_config.retry_keeping_first_piece = false;
 }
 
 RlssPlanner::~RlssPlanner() = default;
@@ -273,6 +281,7 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
                           diag.goal.goal_time >= task.desired.duration() &&
                           diag.search.status == SearchStatus::kReachedGoal;
   diag.end_at_rest = opt_input.end_at_rest;
+  const int previous_rescalings = std::exchange(impl_->last_rescalings, 0);
   diag.constraints = impl_->optimizer.setConstraints(opt_input);
   if (!diag.constraints.ok()) {
     result.stages.push_back({"optimization", watch.elapsedS()});
@@ -281,35 +290,92 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
                                   : PlanStatus::kInvalidInput;
     return fail(status, "constraint generation: " + diag.constraints.message);
   }
-  OptimizationResult solved = impl_->optimizer.solve(diag.path.durations, stop);
-  result.stages.push_back({"optimization", watch.elapsedS()});
-  diag.optimization = solved.status;
-  diag.solver_status = solved.solver_status;
-  diag.qp_variables = solved.variables;
-  diag.qp_rows = solved.rows;
-  diag.qp_iterations = solved.iterations;
-  if (!solved.ok()) {
-    if (solved.status == OptimizationStatus::kStopped) {
-      return fail(PlanStatus::kTimeLimit, "trajectory optimization stopped: " + solved.message);
+  // Warm start (rescaling_warm_start): one rescaling step below the last nominal plan's stretch.
+  const int warm = config_.rescaling_warm_start &&
+                           config_.rescaling_mode == RescalingMode::kAllPieces
+                       ? std::clamp(previous_rescalings - 1, 0, config_.max_rescalings)
+                       : 0;
+  RescalingResult rescaled;
+  bool warm_ok = false;
+  double warm_solve_s = 0.0;    // first warm solve
+  double warm_rescale_s = 0.0;  // its rescalings
+  if (warm > 0) {
+    // Multiplied step by step as rescaleUntilFeasible() does, so that the durations equal the
+    // text's after `warm` rescalings bit for bit.
+    std::vector<double> stretched = diag.path.durations;
+    for (int k = 0; k < warm; ++k) {
+      for (double& d : stretched) {
+        d *= config_.rescaling_factor;
+      }
     }
-    return stopInCell(
-        snapshot, stop,
-        fail(PlanStatus::kOptimizationFailed, std::string("trajectory optimization ") +
-                                                  toString(solved.status) + ": " + solved.message));
+    const OptimizationResult first = impl_->optimizer.solve(stretched, stop);
+    warm_solve_s = watch.elapsedS();
+    watch.restart();
+    if (first.status == OptimizationStatus::kStopped) {
+      result.stages.push_back({"optimization", warm_solve_s});
+      return fail(PlanStatus::kTimeLimit, "trajectory optimization stopped: " + first.message);
+    }
+    if (first.ok()) {
+      impl_->warm_config.max_rescalings = config_.max_rescalings - warm;
+      rescaled = rescaleUntilFeasible(impl_->optimizer, first.trajectory, stretched,
+                                      task.max_derivative, impl_->warm_config, stop);
+      warm_rescale_s = watch.elapsedS();
+      watch.restart();
+      if (rescaled.status == RescalingStatus::kStopped) {
+        result.stages.push_back({"optimization", warm_solve_s});
+        result.stages.push_back({"rescaling", warm_rescale_s});
+        return fail(PlanStatus::kTimeLimit, rescaled.message);
+      }
+      warm_ok = rescaled.ok();
+      if (warm_ok) {
+        diag.optimization = first.status;
+        diag.solver_status = rescaled.rescalings > 0 ? rescaled.last_solve.solver_status
+                                                     : first.solver_status;
+        diag.qp_variables = first.variables;
+        diag.qp_rows = first.rows;
+        diag.qp_iterations = first.iterations + (rescaled.rescalings > 0
+                                                     ? rescaled.last_solve.iterations
+                                                     : 0);
+        diag.warm_rescalings = warm;
+        rescaled.rescalings += warm;
+      }
+    }
   }
+  if (warm_ok) {
+    result.stages.push_back({"optimization", warm_solve_s});
+    result.stages.push_back({"rescaling", warm_rescale_s});
+  } else {
+    // A failed warm attempt counts as optimisation time.
+    OptimizationResult solved = impl_->optimizer.solve(diag.path.durations, stop);
+    result.stages.push_back({"optimization", warm_solve_s + warm_rescale_s + watch.elapsedS()});
+    diag.optimization = solved.status;
+    diag.solver_status = solved.solver_status;
+    diag.qp_variables = solved.variables;
+    diag.qp_rows = solved.rows;
+    diag.qp_iterations = solved.iterations;
+    if (!solved.ok()) {
+      if (solved.status == OptimizationStatus::kStopped) {
+        return fail(PlanStatus::kTimeLimit, "trajectory optimization stopped: " + solved.message);
+      }
+      return stopInCell(snapshot, stop,
+                        fail(PlanStatus::kOptimizationFailed,
+                             std::string("trajectory optimization ") + toString(solved.status) +
+                                 ": " + solved.message));
+    }
 
-  // 4) Temporal rescaling (Sec. 4.5.4).
-  watch.restart();
-  RescalingResult rescaled = rescaleUntilFeasible(
-      impl_->optimizer, solved.trajectory, diag.path.durations, task.max_derivative, config_, stop);
-  result.stages.push_back({"rescaling", watch.elapsedS()});
+    // 4) Temporal rescaling (Sec. 4.5.4).
+    watch.restart();
+    rescaled = rescaleUntilFeasible(impl_->optimizer, solved.trajectory, diag.path.durations,
+                                    task.max_derivative, config_, stop);
+    result.stages.push_back({"rescaling", watch.elapsedS()});
+    if (rescaled.rescalings > 0) {
+      diag.solver_status = rescaled.last_solve.solver_status;
+      diag.qp_iterations += rescaled.last_solve.iterations;
+    }
+  }
   diag.rescalings = rescaled.rescalings;
   diag.cover_planes = impl_->optimizer.coverPlanes();
   diag.durations = rescaled.durations;
-  if (rescaled.rescalings > 0) {
-    diag.solver_status = rescaled.last_solve.solver_status;
-    diag.qp_iterations += rescaled.last_solve.iterations;
-  }
   switch (rescaled.status) {
     case RescalingStatus::kFeasible:
       break;
@@ -323,6 +389,8 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   result.status = PlanStatus::kSuccess;
   result.trajectory = std::move(rescaled.trajectory);
   impl_->route.swap(impl_->candidate_route);
+  // A retry keeping T1 = s counts the first attempt's rescalings too: cap at the budget.
+  impl_->last_rescalings = std::min(rescaled.rescalings, config_.max_rescalings);
   return result;
 }
 

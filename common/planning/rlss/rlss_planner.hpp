@@ -30,7 +30,9 @@ struct RlssDiagnostics {
   int qp_variables{0};
   int qp_rows{0};
   int qp_iterations{0};  ///< of the first solve plus the last re-solve
-  int rescalings{0};
+  int rescalings{0};  ///< including the warm start's rescaling_factor^warm_rescalings
+  /// Rescalings the warm start applied before the first solve (rescaling_warm_start).
+  int warm_rescalings{0};
   /// Obstacle planes the cover check added (obstacle_cover_check, docs/rlss.md).
   int cover_planes{0};
   std::vector<double> durations;  ///< piece durations of the returned trajectory

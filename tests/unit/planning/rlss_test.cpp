@@ -170,6 +170,39 @@ TEST(RlssPlanner, ALateRobotsGoalIsAHorizonAheadOfItsProgressNotOfTheClock) {
   EXPECT_DOUBLE_EQ(through.goal.goal_time, reached.task().desired.duration());
 }
 
+TEST(RlssPlanner, RescalingWarmStartBeginsOneStepBelowTheLastStretch) {
+  const Vector3 start(-20, 0, 2);
+  const Vector3 goal(20, 0, 2);
+  RlssConfig config;
+  config.rescaling_warm_start = true;
+  RlssPlanner warm(makeTask(start, goal), config);
+  RlssConfig text = config;
+  text.rescaling_warm_start = false;
+  RlssPlanner cold(makeTask(start, goal), text);
+  const Snapshot s = atRest(start, 2, 0.0);
+  ASSERT_TRUE(warm.plan(s).ok());
+  ASSERT_TRUE(cold.plan(s).ok());
+  const int k = warm.lastDiagnostics().rescalings;
+  ASSERT_GE(k, 2) << "the scenario must need rescaling from rest";
+  EXPECT_EQ(warm.lastDiagnostics().warm_rescalings, 0);  // nothing to start from yet
+  EXPECT_EQ(cold.lastDiagnostics().rescalings, k);
+  // Same snapshot again: the warm planner starts at k - 1 rescalings and ends at k, the same
+  // stretch the text's rescaling reaches from Alg. 2's durations.
+  const PlanResult r = warm.plan(s);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(warm.lastDiagnostics().warm_rescalings, k - 1);
+  EXPECT_EQ(warm.lastDiagnostics().rescalings, k);
+  ASSERT_TRUE(cold.plan(s).ok());
+  EXPECT_EQ(cold.lastDiagnostics().warm_rescalings, 0);
+  EXPECT_NEAR(r.trajectory.duration(), cold.plan(s).trajectory.duration(), 1e-6);
+  // Off in the other rescaling modes.
+  config.rescaling_mode = RescalingMode::kViolatingPieces;
+  RlssPlanner other(makeTask(start, goal), config);
+  ASSERT_TRUE(other.plan(s).ok());
+  ASSERT_TRUE(other.plan(s).ok());
+  EXPECT_EQ(other.lastDiagnostics().warm_rescalings, 0);
+}
+
 TEST(RlssPlanner, AblationSwitchesStillPlanInFreeSpace) {
   const Vector3 start(0, 0, 2);
   for (bool prepend : {true, false}) {
