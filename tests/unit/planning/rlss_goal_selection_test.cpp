@@ -28,6 +28,18 @@ struct GoalWorld {
   }
 };
 
+/// d(t) runs along y = 0 to x = 6 (2 m/s), up to y = 2.5 and back along y = 2.5; a wall at
+/// y in [1.5, 2] separates the legs.
+GoalWorld uTurnAroundAWall() {
+  GoalWorld w;
+  w.desired = splines::PiecewiseBezier(
+      {splines::Bezier(Points{Vector3(0, 0, 1), Vector3(6, 0, 1)}, 3.0),
+       splines::Bezier(Points{Vector3(6, 0, 1), Vector3(6, 2.5, 1)}, 1.5),
+       splines::Bezier(Points{Vector3(6, 2.5, 1), Vector3(0, 2.5, 1)}, 3.0)});
+  w.map.addBox(AlignedBox(Vector3(-1, 1.5, 0), Vector3(5, 2, 3)));
+  return w;
+}
+
 TEST(RlssGoalSelection, PicksTheHorizonPointWhenItIsFree) {
   GoalWorld w;
   const GoalSelectionResult r = selectGoal(w.input(1.0), RlssConfig{}, w.scratch);
@@ -83,15 +95,9 @@ TEST(RlssGoalSelection, TrackProgressFindsTheClosestPointInItsWindowAndNeverGoes
 }
 
 TEST(RlssGoalSelection, TrackProgressDoesNotJumpBehindAWall) {
-  // d(t) runs along y = 0 to x = 6 (2 m/s), up to y = 2.5 and back along y = 2.5; a wall at
-  // y in [1.5, 2] separates the legs. A robot at (2, 1.4) is 1.1 m from the return leg (through
-  // the wall) and 1.4 m from the first leg (in sight).
-  GoalWorld w;
-  w.desired = splines::PiecewiseBezier(
-      {splines::Bezier(Points{Vector3(0, 0, 1), Vector3(6, 0, 1)}, 3.0),
-       splines::Bezier(Points{Vector3(6, 0, 1), Vector3(6, 2.5, 1)}, 1.5),
-       splines::Bezier(Points{Vector3(6, 2.5, 1), Vector3(0, 2.5, 1)}, 3.0)});
-  w.map.addBox(AlignedBox(Vector3(-1, 1.5, 0), Vector3(5, 2, 3)));
+  // A robot at (2, 1.4) is 1.1 m from the return leg (through the wall) and 1.4 m from the
+  // first leg (in sight).
+  GoalWorld w = uTurnAroundAWall();
   const Vector3 p(2, 1.4, 1);
   const double step = 0.01;
   EXPECT_NEAR(trackProgress(w.desired, 0.0, 10.0, step, p, nullptr, w.scratch), 6.5, 1e-9);
@@ -106,13 +112,8 @@ TEST(RlssGoalSelection, TrackProgressDoesNotJumpBehindAWall) {
 }
 
 TEST(RlssGoalSelection, DesiredStretchFreeFollowsDOfTAroundAWall) {
-  // Same d(t) and wall as above: the legs run beside the wall, a straight shortcut through it.
-  GoalWorld w;
-  w.desired = splines::PiecewiseBezier(
-      {splines::Bezier(Points{Vector3(0, 0, 1), Vector3(6, 0, 1)}, 3.0),
-       splines::Bezier(Points{Vector3(6, 0, 1), Vector3(6, 2.5, 1)}, 1.5),
-       splines::Bezier(Points{Vector3(6, 2.5, 1), Vector3(0, 2.5, 1)}, 3.0)});
-  w.map.addBox(AlignedBox(Vector3(-1, 1.5, 0), Vector3(5, 2, 3)));
+  // The legs run beside the wall, a straight shortcut through it.
+  GoalWorld w = uTurnAroundAWall();
   EXPECT_TRUE(desiredStretchFree(w.desired, 0.0, 7.5, &w.map, w.scratch));
   EXPECT_TRUE(desiredStretchFree(w.desired, 7.5, 0.0, &w.map, w.scratch));    // order-free
   EXPECT_TRUE(desiredStretchFree(w.desired, -3.0, 99.0, &w.map, w.scratch));  // clamped
