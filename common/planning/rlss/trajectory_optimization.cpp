@@ -5,6 +5,8 @@
 #include "planning/rlss/collision_queries.hpp"
 #include "splines/bezier.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -35,6 +37,24 @@ double fallingFactorial(int n, int k) {
 }
 
 }  // namespace
+
+Matrix3 brakingFrame(const Vector3& velocity) {
+  const double speed = velocity.norm();
+  const Vector3 u = speed > 1e-9 ? Vector3(velocity / speed) : Vector3::UnitX();
+  // The world axis least aligned with u gives a well-conditioned first normal.
+  int least = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs(u[k]) < std::abs(u[least])) {
+      least = k;
+    }
+  }
+  const Vector3 v = u.cross(Vector3::Unit(least)).normalized();
+  Matrix3 frame;
+  frame.col(0) = u;
+  frame.col(1) = v;
+  frame.col(2) = u.cross(v);
+  return frame;
+}
 
 const char* toString(ConstraintStatus s) {
   switch (s) {
@@ -533,26 +553,34 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
     }
   }
 
-  // Fallback only: acceleration control points boxed per axis (|f''| <= gamma_2 by the hull).
+  // Fallback only: acceleration control points boxed in a frame aligned with the start
+  // velocity, +-0.9 gamma_2 along it and +-0.3 gamma_2 across (0.81 + 2 * 0.09 < 1, so the box
+  // lies in the gamma_2 ball and the hull bounds |f''|): braking may use 90 % of gamma_2, where
+  // an axis-aligned box inscribed in the ball gave 58 % along an axis.
   if (soft_acceleration_box_ > 0.0 && h >= 2) {
-    Vector3 limit = Vector3::Constant(soft_acceleration_box_ / std::sqrt(3.0));
+    const Matrix3 frame = brakingFrame(continuity_ >= 1 ? state_[1] : Vector3::Zero());
+    Vector3 limit = soft_acceleration_box_ * Vector3(kSoftBrakingShare, kSoftLateralShare,
+                                                     kSoftLateralShare);
     if (continuity_ >= 2) {
-      limit = limit.cwiseMax(state_[2].cwiseAbs());
+      limit = limit.cwiseMax((frame.transpose() * state_[2]).cwiseAbs());
     }
     for (std::size_t i = 0; i < pieces; ++i) {
       const MatrixX d = splines::linear_maps::derivativeControlPoints(h, 2, durations[i]);
       for (int r = 0; r < d.rows(); ++r) {
         const double scale = 1.0 / d.row(r).cwiseAbs().maxCoeff();  // O(1) coefficients
-        for (int a = 0; a < 3; ++a) {
+        for (int e = 0; e < 3; ++e) {
+          const Vector3 axis = frame.col(e);
           row_index_.clear();
           row_coeff_.clear();
           for (int j = 0; j < ncp; ++j) {
-            if (d(r, j) != 0.0) {
-              row_index_.push_back(var(i, j, a));
-              row_coeff_.push_back(d(r, j) * scale);
+            for (int k = 0; k < 3; ++k) {
+              if (d(r, j) != 0.0 && axis[k] != 0.0) {
+                row_index_.push_back(var(i, j, k));
+                row_coeff_.push_back(d(r, j) * axis[k] * scale);
+              }
             }
           }
-          builder.addRow(row_index_, row_coeff_, -limit[a] * scale, limit[a] * scale);
+          builder.addRow(row_index_, row_coeff_, -limit[e] * scale, limit[e] * scale);
         }
       }
     }

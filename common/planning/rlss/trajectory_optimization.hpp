@@ -95,6 +95,10 @@ struct OptimizationResult {
   [[nodiscard]] bool ok() const { return status == OptimizationStatus::kSolved; }
 };
 
+/// Orthonormal frame whose first column is the direction of `velocity` (x when it is zero):
+/// the soft stop's acceleration box is aligned with it (docs/rlss.md "Fallbacks").
+[[nodiscard]] Matrix3 brakingFrame(const Vector3& velocity);
+
 /// Alg. 3 as a reusable object: setConstraints() computes the separating hyperplanes once, and
 /// solve() builds and solves the QP for given durations, so that temporal rescaling re-solves
 /// with cached hyperplanes (they do not depend on durations). Identity type.
@@ -124,7 +128,8 @@ class TrajectoryOptimizer {
   /// Soft robot-robot planes for the following solves (until the next setConstraints()): each
   /// robot BSVM of piece 1 gets one slack sigma >= 0 on its rows, paid sigma^2 *
   /// kSoftPlaneWeight, and, when `max_acceleration` > 0, every acceleration control point of
-  /// every piece is boxed per axis by max(max_acceleration / sqrt(3), |start acceleration|) so
+  /// every piece is boxed in brakingFrame(start velocity) by kSoftBrakingShare (along) and
+  /// kSoftLateralShare (across) times max_acceleration, widened to the start acceleration, so
   /// that the QP itself respects gamma_2 (convex hull). Only RLSS's last-resort fallback uses
   /// this (docs/rlss.md).
   void setSoftRobotPlanes(bool soft, double max_acceleration = 0.0) {
@@ -132,6 +137,10 @@ class TrajectoryOptimizer {
     soft_acceleration_box_ = soft ? max_acceleration : 0.0;
   }
   static constexpr double kSoftPlaneWeight = 1e6;
+  /// Shares of max_acceleration of the soft stop's acceleration box along the start velocity
+  /// and across it (their squares sum to <= 1).
+  static constexpr double kSoftBrakingShare = 0.9;
+  static constexpr double kSoftLateralShare = 0.3;
 
   /// Buffered constraints per piece of the last setConstraints().
   [[nodiscard]] const std::vector<std::vector<PieceConstraint>>& constraints() const {

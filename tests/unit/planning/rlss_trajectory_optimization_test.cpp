@@ -2,6 +2,7 @@
 #include "geometry/convex_polytope.hpp"
 #include "planning/rlss/trajectory_optimization.hpp"
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -368,6 +369,38 @@ TEST(RlssTrajectoryOptimization, SoftRobotPlanesTradeIntrusionForFeasibility) {
   // setConstraints() makes the planes hard again.
   ASSERT_TRUE(opt.setConstraints(w.input()).ok());
   EXPECT_FALSE(opt.solve(w.path.durations).ok());
+}
+
+TEST(RlssTrajectoryOptimization, BrakingFrameIsOrthonormalAlongTheVelocity) {
+  for (const Vector3& v : {Vector3(3, 0, 0), Vector3(-1, 2, 0.5), Vector3(0, 0, -2),
+                           Vector3(0, 0, 0)}) {
+    const Matrix3 f = brakingFrame(v);
+    EXPECT_TRUE((f.transpose() * f).isApprox(Matrix3::Identity(), 1e-12)) << v.transpose();
+    EXPECT_NEAR(f.determinant(), 1.0, 1e-12);
+    const Vector3 u = v.isZero() ? Vector3::UnitX() : Vector3(v.normalized());
+    EXPECT_TRUE(f.col(0).isApprox(u, 1e-12)) << v.transpose();
+  }
+}
+
+TEST(RlssTrajectoryOptimization, SoftStopBrakesWithMostOfGammaTwoWithinTheLimit) {
+  // 3 m/s head-on towards a teammate 0.5 m away on the stop-in-cell path: the soft stop brakes
+  // along x harder than an axis box inscribed in the gamma_2 ball allows (gamma_2 / sqrt(3)),
+  // and the acceleration stays within gamma_2.
+  HeadOn w(0.5, 3.0);
+  w.path.endpoints = {w.state[0], w.state[0], w.state[0]};
+  w.path.durations = {0.11, 2.0 * 3.0 / 4.88};
+  TrajectoryOptimizer opt(RlssConfig{}, 1, 4.88);
+  ASSERT_TRUE(opt.setConstraints(w.input()).ok());
+  opt.setSoftRobotPlanes(true, 4.88);
+  const OptimizationResult soft = opt.solve(w.path.durations);
+  ASSERT_TRUE(soft.ok()) << soft.message;
+  double hardest = 0.0;
+  for (double t = 0.0; t <= soft.trajectory.duration(); t += 0.005) {
+    const Vector3 a = soft.trajectory.derivative(t, 2);
+    EXPECT_LE(a.norm(), 4.88 * (1.0 + 1e-9)) << "t = " << t;
+    hardest = std::max(hardest, -a.x());
+  }
+  EXPECT_GT(hardest, 4.88 / std::sqrt(3.0) + 0.5);
 }
 
 TEST(RlssTrajectoryOptimization, ReportsOverlapsAndMisuse) {
