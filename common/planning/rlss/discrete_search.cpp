@@ -465,12 +465,12 @@ DiscretePlanningResult planDiscretePath(FreeSpace& free_space, BestEffortAStar& 
     return out;
   }
   out.route = extractSegments(input.position, input.goal, config.search_step, out.search.actions);
-  if (config.path_hysteresis > 0.0 && input.previous_route != nullptr &&
+  if (input.hysteresis > 0.0 && input.previous_route != nullptr &&
       out.search.status == SearchStatus::kReachedGoal) {
     Points kept = reuseRoute(free_space, input.position, *input.previous_route, input.goal,
                              0.5 * config.search_step);
     if (kept.size() >= 2 &&
-        polylineLength(kept) <= (1.0 + config.path_hysteresis) * polylineLength(out.route)) {
+        polylineLength(kept) <= (1.0 + input.hysteresis) * polylineLength(out.route)) {
       out.route = std::move(kept);
       out.reused = true;
     }

@@ -157,6 +157,9 @@ struct DiscretePlanningInput {
   double max_speed{1.0};              ///< gamma_1 [m/s]
   /// The previous call's route (DiscretePlanningResult::route), or null / empty: no hysteresis.
   const Points* previous_route{nullptr};
+  /// Path hysteresis h for this call, >= 0, 0 = off (RlssConfig::path_hysteresis, or
+  /// stall_path_hysteresis while the robot is stalled).
+  double hysteresis{0.0};
 };
 
 struct DiscretePlanningResult {
@@ -177,7 +180,7 @@ struct DiscretePlanningResult {
 /// durations, with sigma, s, the budget and prepend from `config`. When the budget is spent and
 /// the best state found is p itself (within sigma / 2), searches once more with the budget
 /// multiplied by stuck_search_factor. When the search reaches g and `previous_route` is set,
-/// path hysteresis (RlssConfig::path_hysteresis, reuseRoute()) may keep the previous route.
+/// path hysteresis (`input.hysteresis`, reuseRoute()) may keep the previous route.
 [[nodiscard]] DiscretePlanningResult planDiscretePath(FreeSpace& free_space, BestEffortAStar& astar,
                                                       const DiscretePlanningInput& input,
                                                       const RlssConfig& config,

@@ -79,6 +79,14 @@ struct RlssConfig {
   /// obstacle can flip between them at every call (the grid is aligned to p, so route costs
   /// change as it moves) and oscillate in place (docs/rlss.md "Path hysteresis").
   double path_hysteresis{0.0};
+  /// Path hysteresis used instead while the robot is stalled, >= 0, 0 = never (not in the
+  /// text; docs/rlss.md "Path hysteresis"): every position of the last stall_window seconds lies
+  /// within stall_distance of p and p is farther than stall_distance from the end of d(t).
+  double stall_path_hysteresis{0.1};
+  /// Window of the stall test [s], > 0.
+  double stall_window{3.0};
+  /// Radius of the stall test [m], > 0.
+  double stall_distance{1.0};
   /// Segments longer than this are split into equal collinear parts before durations are
   /// assigned [m], >= 0, 0 = never (not in the text; the public code splits segments to reach
   /// a piece count). Without it a long REACHGOAL piece through a forest corridor forbids any
@@ -213,6 +221,10 @@ void RlssConfig::visitFields(V& v) {
     "budget multiplier of the one retry when the search cannot leave p, >= 1");
   v("path_hysteresis", path_hysteresis,
     "keep the previous route while at most (1 + h) x the new one, >= 0, 0 = off");
+  v("stall_path_hysteresis", stall_path_hysteresis,
+    "path hysteresis while stalled, >= 0, 0 = never (not in the text)");
+  v("stall_window", stall_window, "stall test window [s], > 0");
+  v("stall_distance", stall_distance, "stall test radius [m], > 0");
   v("max_segment_length", max_segment_length,
     "split longer segments into equal parts [m], >= 0, 0 = off");
   v("prepend", prepend, "prepend e0 = e1 with duration s (Alg. 2 line 4; ablation Sec. 4.6.2)");

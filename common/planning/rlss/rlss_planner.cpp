@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <stdexcept>
 #include <utility>
 
@@ -90,6 +91,11 @@ void RlssConfig::validate(core::Violations& out, const std::string& path) const 
   out.require(stuck_search_factor >= 1, at("stuck_search_factor"), ">= 1", stuck_search_factor);
   out.require(finiteNonNegative(path_hysteresis), at("path_hysteresis"), "finite and >= 0",
               path_hysteresis);
+  out.require(finiteNonNegative(stall_path_hysteresis), at("stall_path_hysteresis"),
+              "finite and >= 0", stall_path_hysteresis);
+  out.require(finitePositive(stall_window), at("stall_window"), "finite and > 0", stall_window);
+  out.require(finitePositive(stall_distance), at("stall_distance"), "finite and > 0",
+              stall_distance);
   out.require(bezier_degree >= 1 && bezier_degree <= 30, at("bezier_degree"), "in [1, 30]",
               bezier_degree);
   out.require(finitePositive(obstacle_check_distance), at("obstacle_check_distance"),
@@ -147,6 +153,8 @@ struct RlssPlanner::Impl {
   Points candidate_route;
   /// Rescalings the last nominal plan needed (rescaling_warm_start), 0 after a failed call.
   int last_rescalings{0};
+  /// (time, position) of the calls of the last stall_window seconds (stall test).
+  std::deque<std::pair<double, Vector3>> recent;
   /// config with the warm start's budget and without the T1 = s retry.
   RlssConfig warm_config;
 };
@@ -240,6 +248,10 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   if (!impl_->route.empty()) {
     discrete_input.previous_route = &impl_->route;
   }
+  diag.stalled = updateStall(snapshot.time, p);
+  discrete_input.hysteresis =
+      diag.stalled ? std::max(config_.path_hysteresis, config_.stall_path_hysteresis)
+                   : config_.path_hysteresis;
   DiscretePlanningResult discrete =
       planDiscretePath(impl_->free_space, impl_->astar, discrete_input, config_, stop);
   diag.goal_from_progress = config_.goal_time_reference == GoalTimeReference::kProgress;
@@ -392,6 +404,30 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   // A retry keeping T1 = s counts the first attempt's rescalings too: cap at the budget.
   impl_->last_rescalings = std::min(rescaled.rescalings, config_.max_rescalings);
   return result;
+}
+
+bool RlssPlanner::updateStall(double time, const Vector3& p) {
+  std::deque<std::pair<double, Vector3>>& recent = impl_->recent;
+  if (!recent.empty() && time < recent.back().first) {
+    recent.clear();  // time went back: a new run
+  }
+  recent.emplace_back(time, p);
+  const double window = config_.stall_window;
+  // Keep the newest sample at least `window` old, so the front tells whether the history
+  // covers the window.
+  while (recent.size() >= 2 && recent[1].first <= time - window) {
+    recent.pop_front();
+  }
+  if (recent.front().first > time - window) {
+    return false;
+  }
+  const double r = config_.stall_distance;
+  const splines::PiecewiseBezier& desired = task().desired;
+  if ((desired.eval(desired.duration()) - p).norm() <= r) {
+    return false;
+  }
+  return std::all_of(recent.begin(), recent.end(),
+                     [&](const auto& sample) { return (sample.second - p).norm() <= r; });
 }
 
 PlanResult RlssPlanner::stopInCell(const Snapshot& snapshot, const core::StopCondition& stop,

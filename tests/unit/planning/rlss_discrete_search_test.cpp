@@ -355,7 +355,7 @@ TEST(RlssDiscretePlanning, WidensTheBudgetOnceWhenTheSearchCannotLeaveThePositio
 }
 
 
-// Path hysteresis (RlssConfig::path_hysteresis): a wall across y in [-1, 1] at x = 2 between p
+// Path hysteresis (DiscretePlanningInput::hysteresis): a wall across y in [-1, 1] at x = 2 between p
 // and g leaves two routes of equal length, around y > 1 and around y < -1.
 struct TwoRoutes {
   SearchWorld w;
@@ -374,6 +374,7 @@ struct TwoRoutes {
   }
   DiscretePlanningResult plan(const Points* previous, const RlssConfig& config = withHysteresis()) {
     in.previous_route = previous;
+    in.hysteresis = config.path_hysteresis;  // what RlssPlanner passes while not stalled
     return planDiscretePath(w.freeSpace(in.position), w.astar, in, config, core::StopCondition());
   }
 };

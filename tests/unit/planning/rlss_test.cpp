@@ -203,6 +203,32 @@ TEST(RlssPlanner, RescalingWarmStartBeginsOneStepBelowTheLastStretch) {
   EXPECT_EQ(other.lastDiagnostics().warm_rescalings, 0);
 }
 
+TEST(RlssPlanner, StallTestNeedsAFullWindowInPlaceAwayFromTheEnd) {
+  const Vector3 start(-10, 0, 2);
+  const Vector3 goal(10, 0, 2);
+  RlssPlanner planner(makeTask(start, goal), RlssConfig{});  // window 3 s, radius 1 m
+  const auto stalledAt = [&](const Vector3& p, double t) {
+    (void)planner.plan(atRest(p, 2, t));
+    return planner.lastDiagnostics().stalled;
+  };
+  // In place: stalled once the calls cover the 3 s window.
+  for (int k = 0; k < 30; ++k) {
+    EXPECT_FALSE(stalledAt(start, 0.1 * k)) << "t = " << 0.1 * k;
+  }
+  EXPECT_TRUE(stalledAt(start, 3.0));
+  EXPECT_TRUE(stalledAt(start + Vector3(0, 0.5, 0), 3.1));  // swaying within 1 m
+  // Moving on: the old samples are more than 1 m away.
+  EXPECT_FALSE(stalledAt(start + Vector3(1.5, 0, 0), 3.2));
+  // Time going back (a new run) clears the history.
+  EXPECT_FALSE(stalledAt(start, 0.0));
+  // At the end of d(t) a robot at rest is not stalled.
+  RlssPlanner arrived(makeTask(start, goal), RlssConfig{});
+  for (int k = 0; k <= 40; ++k) {
+    (void)arrived.plan(atRest(goal, 2, 0.1 * k));
+    EXPECT_FALSE(arrived.lastDiagnostics().stalled);
+  }
+}
+
 TEST(RlssPlanner, AblationSwitchesStillPlanInFreeSpace) {
   const Vector3 start(0, 0, 2);
   for (bool prepend : {true, false}) {
