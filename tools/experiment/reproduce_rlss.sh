@@ -8,12 +8,14 @@
 #   --out DIR            output root (default out/rlss); one sub-directory per experiment
 #   --ablation-runs N    maze seeds per Table 4.2 variant (default 10, as in the dissertation)
 #   --jobs J             worker threads per experiment (default 2)
-#   --only LIST          comma-separated subset of: exp1..exp10, ebvc, ablation (default all)
+#   --only LIST          comma-separated subset of: exp1..exp10, ebvc (all ten eBVC rows) or
+#                        exp1_ebvc..exp10_ebvc, ablation (all four variants) or ablation_full,
+#                        ablation_no_pref, ablation_no_prepend, ablation_neither (default all)
 #   --bin PATH           mrnav-experiment to run (default build/bin/mrnav-experiment; a copy
 #                        lets you rebuild while a long reproduction runs)
 #
 # Needs build/bin/mrnav-experiment (./tests/run.sh or ./deploy/demo.sh builds it). Table 4.3
-# (RLSS and eBVC) takes about an hour on a 2-core machine; the ablation's maze runs take 5-15
+# (RLSS and eBVC) takes about 35 min on a 2-core machine; the ablation's maze runs take 4-12
 # min each, so its default 40 runs take hours (--ablation-runs 2 for a short version). Every
 # experiment prints its own progress lines.
 set -euo pipefail
@@ -31,7 +33,7 @@ while [ $# -gt 0 ]; do
     --jobs) jobs="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
     --bin) bin="$2"; shift 2 ;;
-    -h|--help) sed -n 2,18p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,20p "$0"; exit 0 ;;
     *) echo "reproduce_rlss.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -56,15 +58,15 @@ for k in 1 2 3 4 5 6 7 8 9 10; do
   if wanted "exp$k"; then
     run "exp$k" "deploy/scenarios/rlss/table4_3_exp$k.yaml"
   fi
-  if wanted ebvc; then
+  if wanted ebvc || wanted "exp${k}_ebvc"; then
     run "exp${k}_ebvc" "deploy/scenarios/rlss/table4_3_exp$k.yaml" --planner ebvc
   fi
 done
-if wanted ablation; then
-  for v in full no_pref no_prepend neither; do
+for v in full no_pref no_prepend neither; do
+  if wanted ablation || wanted "ablation_$v"; then
     run "ablation_$v" "deploy/scenarios/rlss/table4_2_$v.yaml" --runs "$ablation_runs"
-  done
-fi
+  fi
+done
 python="${MRNAV_PYTHON:-/usr/bin/python3}"
 [ -x "$python" ] || python=python3
 "$python" tools/experiment/rlss_tables.py "$out" >"$out/tables.md"
