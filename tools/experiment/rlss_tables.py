@@ -99,7 +99,8 @@ def table42(out):
             return f"{fmt(v.get('mean'), digits)} ({fmt(v.get('std'), digits)})"
 
         ours_fail = f"{ms('planning_failures')} / {ms('planning_iterations', 0)}"
-        lines.append(f"| {label} | {fail} | {ours_fail} ({s['runs']} runs) | {coll} |"
+        runs = f"{s['runs']} run" + ("" if s["runs"] == 1 else "s")
+        lines.append(f"| {label} | {fail} | {ours_fail} ({runs}) | {coll} |"
                      f" {ms('colliding_robots')} | {nav} | {ms('avg_navigation_duration_reached_s')} |")
     return "\n".join(lines)
 
