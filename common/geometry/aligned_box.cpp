@@ -88,6 +88,19 @@ AlignedBox AlignedBox::inflated(double margin) const {
   return AlignedBox(lo.cwiseMin(hi), hi.cwiseMax(lo));
 }
 
+AlignedBox AlignedBox::around(const Points& points) {
+  if (points.empty()) {
+    return AlignedBox();
+  }
+  Vector3 lo = points.front();
+  Vector3 hi = points.front();
+  for (const Vector3& q : points) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  return AlignedBox(lo, hi);
+}
+
 AlignedBox AlignedBox::merged(const AlignedBox& other) const {
   return AlignedBox(min_.cwiseMin(other.min_), max_.cwiseMax(other.max_));
 }

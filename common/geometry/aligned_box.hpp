@@ -39,6 +39,8 @@ class AlignedBox {
   [[nodiscard]] AlignedBox inflated(double margin) const;
   /// Smallest box containing both.
   [[nodiscard]] AlignedBox merged(const AlignedBox& other) const;
+  /// Smallest box containing `points` (an empty box at the origin when there are none).
+  [[nodiscard]] static AlignedBox around(const Points& points);
 
   friend bool operator==(const AlignedBox& a, const AlignedBox& b) {
     return a.min_ == b.min_ && a.max_ == b.max_;

@@ -24,18 +24,7 @@ ConvexPolytope::ConvexPolytope(const AlignedBox& box) {
   vertices_.assign(corners.begin(), corners.end());
 }
 
-AlignedBox ConvexPolytope::boundingBox() const {
-  if (vertices_.empty()) {
-    return AlignedBox();
-  }
-  Vector3 lo = vertices_.front();
-  Vector3 hi = vertices_.front();
-  for (const Vector3& v : vertices_) {
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
-  }
-  return AlignedBox(lo, hi);
-}
+AlignedBox ConvexPolytope::boundingBox() const { return AlignedBox::around(vertices_); }
 
 double ConvexPolytope::support(const Vector3& direction) const {
   double best = -std::numeric_limits<double>::infinity();

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace mrnav::planning::rlss {
@@ -212,10 +213,7 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
         if (sep.margin > reach) {
           continue;
         }
-        const double slack = std::max(sep.margin, 0.0);
-        planes_[i].push_back(
-            {collision::shiftByShape(sep.plane, input.shape), std::min(eps, 0.25 * slack), false});
-        covered_[i].push_back(box);
+        addObstaclePlane(i, sep.plane, sep.margin, box);
         ++report.obstacle_planes;
       }
     }
@@ -251,35 +249,38 @@ OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& duratio
   }
 }
 
+void TrajectoryOptimizer::addObstaclePlane(std::size_t piece, const geometry::Hyperplane& plane,
+                                           double margin, const geometry::AlignedBox& box) {
+  const double slack = std::max(margin, 0.0);
+  planes_[piece].push_back({collision::shiftByShape(plane, shape_),
+                            std::min(config_.constraint_tightening, 0.25 * slack), false});
+  covered_[piece].push_back(box);
+}
+
 int TrajectoryOptimizer::coverEscapes(const splines::PiecewiseBezier& trajectory) {
-  const double eps = config_.constraint_tightening;
   int added = 0;
   for (std::size_t i = 0; i < planes_.size() && i < trajectory.size(); ++i) {
-    const Points& cp = trajectory.piece(i).controlPoints();
-    Vector3 lo = cp.front();
-    Vector3 hi = cp.front();
-    for (const Vector3& q : cp) {
-      lo = lo.cwiseMin(q);
-      hi = hi.cwiseMax(q);
-    }
-    const geometry::AlignedBox reach(lo + shape_.min(), hi + shape_.max());
+    const geometry::AlignedBox hull =
+        geometry::AlignedBox::around(trajectory.piece(i).controlPoints());
     query_.clear();
-    obstacles_->boxesIntersecting(reach, query_);
-    std::vector<geometry::AlignedBox>& covered = covered_[i];
+    obstacles_->boxesIntersecting(
+        geometry::AlignedBox(hull.min() + shape_.min(), hull.max() + shape_.max()), query_);
+    std::optional<geometry::ConvexPolytope> zeta;  // built once, when a box needs a plane
     for (const map::ObstacleBox& o : query_) {
+      const std::vector<geometry::AlignedBox>& covered = covered_[i];
       if (std::any_of(covered.begin(), covered.end(),
                       [&o](const geometry::AlignedBox& c) { return c.contains(o.box); })) {
         continue;
       }
-      const collision::Separation sep =
-          collision::svm(geometry::sweep(shape_, endpoints_[i], endpoints_[i + 1]), o.box);
+      if (!zeta) {
+        zeta = geometry::sweep(shape_, endpoints_[i], endpoints_[i + 1]);
+      }
+      const collision::Separation sep = collision::svm(*zeta, o.box);
       if (sep.status == collision::SeparationStatus::kOverlapping ||
           sep.status == collision::SeparationStatus::kInvalidInput) {
         return -1;
       }
-      planes_[i].push_back({collision::shiftByShape(sep.plane, shape_),
-                            std::min(eps, 0.25 * std::max(sep.margin, 0.0)), false});
-      covered.push_back(o.box);
+      addObstaclePlane(i, sep.plane, sep.margin, o.box);
       ++added;
       ++cover_planes_;
     }
@@ -559,8 +560,8 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
   // an axis-aligned box inscribed in the ball gave 58 % along an axis.
   if (soft_acceleration_box_ > 0.0 && h >= 2) {
     const Matrix3 frame = brakingFrame(continuity_ >= 1 ? state_[1] : Vector3::Zero());
-    Vector3 limit = soft_acceleration_box_ * Vector3(kSoftBrakingShare, kSoftLateralShare,
-                                                     kSoftLateralShare);
+    Vector3 limit =
+        soft_acceleration_box_ * Vector3(kSoftBrakingShare, kSoftLateralShare, kSoftLateralShare);
     if (continuity_ >= 2) {
       limit = limit.cwiseMax((frame.transpose() * state_[2]).cwiseAbs());
     }

@@ -158,6 +158,10 @@ class TrajectoryOptimizer {
   /// Adds the BSVM of every map obstacle that piece i of `trajectory` may reach but that has no
   /// plane on piece i; returns how many were added, or -1 when a sweep overlaps one.
   int coverEscapes(const splines::PiecewiseBezier& trajectory);
+  /// Appends the SVM `plane` (margin `margin` to obstacle `box`) to piece `piece`, shifted by
+  /// the shape and tightened by min(tightening, margin / 4), and records the box as covered.
+  void addObstaclePlane(std::size_t piece, const geometry::Hyperplane& plane, double margin,
+                        const geometry::AlignedBox& box);
   void restoreContinuity(const std::vector<double>& durations, std::vector<Points>& pieces) const;
 
   RlssConfig config_;

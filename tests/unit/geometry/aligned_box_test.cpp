@@ -17,6 +17,18 @@ TEST(AlignedBox, DefaultIsDegeneratePointAtOrigin) {
   EXPECT_DOUBLE_EQ(box.volume(), 0.0);
 }
 
+TEST(AlignedBox, AroundIsTheSmallestBoxContainingThePoints) {
+  const Points points{Vector3(1, -2, 0.5), Vector3(-1, 3, 0), Vector3(0, 0, 2)};
+  const AlignedBox box = AlignedBox::around(points);
+  EXPECT_EQ(box, AlignedBox(Vector3(-1, -2, 0), Vector3(1, 3, 2)));
+  for (const Vector3& q : points) {
+    EXPECT_TRUE(box.contains(q));
+  }
+  EXPECT_EQ(AlignedBox::around(Points{}), AlignedBox());
+  EXPECT_EQ(AlignedBox::around(Points{Vector3(4, 5, 6)}),
+            AlignedBox(Vector3(4, 5, 6), Vector3(4, 5, 6)));
+}
+
 TEST(AlignedBox, RejectsInvertedBox) {
   EXPECT_THROW(AlignedBox(Vector3(0, 0, 1), Vector3(1, 1, 0)), std::invalid_argument);
 }
