@@ -307,6 +307,19 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
                            config_.rescaling_mode == RescalingMode::kAllPieces
                        ? std::clamp(previous_rescalings - 1, 0, config_.max_rescalings)
                        : 0;
+  // QP diagnostics: the first solve, then the last rescaling re-solve on top of it.
+  const auto recordSolves = [&diag](const OptimizationResult& first,
+                                    const RescalingResult* rescaling) {
+    diag.optimization = first.status;
+    diag.solver_status = first.solver_status;
+    diag.qp_variables = first.variables;
+    diag.qp_rows = first.rows;
+    diag.qp_iterations = first.iterations;
+    if (rescaling != nullptr && rescaling->rescalings > 0) {
+      diag.solver_status = rescaling->last_solve.solver_status;
+      diag.qp_iterations += rescaling->last_solve.iterations;
+    }
+  };
   RescalingResult rescaled;
   bool warm_ok = false;
   double warm_solve_s = 0.0;    // first warm solve
@@ -340,14 +353,7 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
       }
       warm_ok = rescaled.ok();
       if (warm_ok) {
-        diag.optimization = first.status;
-        diag.solver_status = rescaled.rescalings > 0 ? rescaled.last_solve.solver_status
-                                                     : first.solver_status;
-        diag.qp_variables = first.variables;
-        diag.qp_rows = first.rows;
-        diag.qp_iterations = first.iterations + (rescaled.rescalings > 0
-                                                     ? rescaled.last_solve.iterations
-                                                     : 0);
+        recordSolves(first, &rescaled);
         diag.warm_rescalings = warm;
         rescaled.rescalings += warm;
       }
@@ -360,11 +366,7 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     // A failed warm attempt counts as optimisation time.
     OptimizationResult solved = impl_->optimizer.solve(diag.path.durations, stop);
     result.stages.push_back({"optimization", warm_solve_s + warm_rescale_s + watch.elapsedS()});
-    diag.optimization = solved.status;
-    diag.solver_status = solved.solver_status;
-    diag.qp_variables = solved.variables;
-    diag.qp_rows = solved.rows;
-    diag.qp_iterations = solved.iterations;
+    recordSolves(solved, nullptr);
     if (!solved.ok()) {
       if (solved.status == OptimizationStatus::kStopped) {
         return fail(PlanStatus::kTimeLimit, "trajectory optimization stopped: " + solved.message);
@@ -380,10 +382,7 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     rescaled = rescaleUntilFeasible(impl_->optimizer, solved.trajectory, diag.path.durations,
                                     task.max_derivative, config_, stop);
     result.stages.push_back({"rescaling", watch.elapsedS()});
-    if (rescaled.rescalings > 0) {
-      diag.solver_status = rescaled.last_solve.solver_status;
-      diag.qp_iterations += rescaled.last_solve.iterations;
-    }
+    recordSolves(solved, &rescaled);
   }
   diag.rescalings = rescaled.rescalings;
   diag.cover_planes = impl_->optimizer.coverPlanes();
