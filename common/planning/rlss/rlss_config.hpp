@@ -20,6 +20,16 @@ enum class RescalingMode {
 [[nodiscard]] const char* toString(RescalingMode m);
 [[nodiscard]] bool parseEnum(const std::string& text, RescalingMode& m);
 
+/// When piece 1's acceleration is bounded inside the QP (not in the text; docs/rlss.md
+/// "First-piece acceleration bound").
+enum class FirstPieceBound {
+  kOff,     ///< never: the text's QP, limits only through temporal rescaling
+  kRetry,   ///< only when the text's rescaling fails with piece 1 violating or infeasible
+  kAlways,  ///< in every solve; an infeasible solve is stretched like a limit violation
+};
+[[nodiscard]] const char* toString(FirstPieceBound m);
+[[nodiscard]] bool parseEnum(const std::string& text, FirstPieceBound& m);
+
 /// Shape of the preferred distance cost J_pref (Alg. 3 line 19).
 enum class PreferredDistanceMode {
   kTwoSided,  ///< alpha sum (n.f(dt) + a + p~)^2, the text: also pulls far robots towards p~
@@ -150,6 +160,11 @@ struct RlssConfig {
   bool braking_reserve{true};
   /// Also apply the braking reserve to the obstacle planes of the first piece (those of R(p)).
   bool braking_reserve_obstacles{true};
+  /// For the pieces whose sweep is R(p), replace an obstacle SVM that asks more braking than
+  /// braking_fraction * gamma_2 by the separating plane (snapped SVM or axis-aligned face
+  /// plane) that asks least: near an obstacle's corner the SVM turns towards the velocity.
+  /// Not in the text (docs/rlss.md "Velocity-aware obstacle planes").
+  bool velocity_aware_obstacle_planes{true};
   /// Fraction of gamma_2 the braking reserve assumes, in (0, 1] (margin for turning).
   double braking_fraction{0.3};
   /// Weight of the squared speed excess of the braking reserve [1/(m/s)^2 cost units], >= 0.
@@ -178,6 +193,11 @@ struct RlssConfig {
   /// budget reduced by as much; when that attempt fails, the text's rescaling runs from Alg. 2's
   /// durations. Saves re-solves when every call needs about the same stretch.
   bool rescaling_warm_start{true};
+  /// Bound piece 1's acceleration inside the QP by a polytope within the gamma_2 ball (see
+  /// FirstPieceBound). The soft terms acting at delta-t (preferred distance, braking reserve)
+  /// otherwise ask piece 1 for more than gamma_2, which no stretch of the durations removes.
+  /// Not in the text (docs/rlss.md "First-piece acceleration bound").
+  FirstPieceBound first_piece_bound{FirstPieceBound::kRetry};
   /// When the optimisation or the rescaling fails, plan a stop inside the current cell instead
   /// (path p, p, p: piece 1 of duration s under the teammate BSVMs, piece 2 ending at rest, both
   /// under the obstacle planes of R(p)); returned as a successful plan flagged `fallback`.
@@ -256,6 +276,9 @@ void RlssConfig::visitFields(V& v) {
     "penalise approach speeds to robot BSVMs above sqrt(2 a g) (not in the text)");
   v("braking_reserve_obstacles", braking_reserve_obstacles,
     "also apply the braking reserve to the obstacle planes of the first piece");
+  v("velocity_aware_obstacle_planes", velocity_aware_obstacle_planes,
+    "on pieces at R(p), use the separating obstacle plane that asks least braking when the SVM "
+    "asks more than braking_fraction * gamma_2 (not in the text)");
   v("braking_fraction", braking_fraction, "a = braking_fraction * gamma_2, in (0, 1]");
   v("braking_weight", braking_weight, "weight of the braking-reserve slack, >= 0");
   v("merge_obstacle_boxes", merge_obstacle_boxes,
@@ -270,6 +293,9 @@ void RlssConfig::visitFields(V& v) {
     "start rescaling one step below the last plan's stretch (all_pieces; not in the text)");
   v("retry_keeping_first_piece", retry_keeping_first_piece,
     "on rescaling failure retry with T1 = s kept");
+  v("first_piece_bound", first_piece_bound,
+    "bound piece 1's acceleration in the QP: off, retry (after a failed rescaling), always "
+    "(not in the text)");
   v("stop_in_cell_fallback", stop_in_cell_fallback,
     "on optimisation/rescaling failure plan a stop inside the current cell (not in the text)");
   v("soft_stop_fallback", soft_stop_fallback,

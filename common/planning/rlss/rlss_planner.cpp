@@ -40,6 +40,23 @@ bool parseEnum(const std::string& text, RescalingMode& m) {
        RescalingMode::kFirstWhenViolating});
 }
 
+const char* toString(FirstPieceBound m) {
+  switch (m) {
+    case FirstPieceBound::kOff:
+      return "off";
+    case FirstPieceBound::kRetry:
+      return "retry";
+    case FirstPieceBound::kAlways:
+      return "always";
+  }
+  return "unknown";
+}
+
+bool parseEnum(const std::string& text, FirstPieceBound& m) {
+  return core::parseEnumByName(
+      text, m, {FirstPieceBound::kOff, FirstPieceBound::kRetry, FirstPieceBound::kAlways});
+}
+
 const char* toString(PreferredDistanceMode m) {
   switch (m) {
     case PreferredDistanceMode::kTwoSided:
@@ -324,7 +341,30 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   bool warm_ok = false;
   double warm_solve_s = 0.0;    // first warm solve
   double warm_rescale_s = 0.0;  // its rescalings
-  if (warm > 0) {
+  const bool bound_always =
+      config_.first_piece_bound == FirstPieceBound::kAlways && task.max_derivative.size() >= 2;
+  if (bound_always) {
+    // First-piece acceleration bound in every solve (docs/rlss.md): the warm start is the
+    // bounded rescaling's first stretch.
+    rescaled = rescaleWithFirstPieceBound(impl_->optimizer, diag.path.durations,
+                                          task.max_derivative, config_, stop, warm);
+    const double total = watch.elapsedS();
+    const double first = std::min(rescaled.first_solve_seconds, total);
+    result.stages.push_back({"optimization", first});
+    result.stages.push_back({"rescaling", total - first});
+    if (rescaled.status == RescalingStatus::kStopped) {
+      return fail(PlanStatus::kTimeLimit, rescaled.message);
+    }
+    diag.optimization = rescaled.last_solve.status;
+    diag.solver_status = rescaled.last_solve.solver_status;
+    diag.qp_variables = rescaled.last_solve.variables;
+    diag.qp_rows = rescaled.last_solve.rows;
+    diag.qp_iterations = rescaled.last_solve.iterations;
+    diag.first_piece_bound = true;
+    if (rescaled.ok() && rescaled.rescalings >= warm) {
+      diag.warm_rescalings = warm;
+    }
+  } else if (warm > 0) {
     // Multiplied step by step as rescaleUntilFeasible() does, so that the durations equal the
     // text's after `warm` rescalings bit for bit.
     std::vector<double> stretched = diag.path.durations;
@@ -359,7 +399,9 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
       }
     }
   }
-  if (warm_ok) {
+  if (bound_always) {
+    // done above
+  } else if (warm_ok) {
     result.stages.push_back({"optimization", warm_solve_s});
     result.stages.push_back({"rescaling", warm_rescale_s});
   } else {
@@ -383,6 +425,29 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
                                     task.max_derivative, config_, stop);
     result.stages.push_back({"rescaling", watch.elapsedS()});
     recordSolves(solved, &rescaled);
+  }
+  // First-piece retry (docs/rlss.md): when piece 1 cannot be brought within the limits by
+  // stretching, solve again with its acceleration bounded in the QP.
+  const bool piece_one_failed =
+      rescaled.status == RescalingStatus::kOptimizationFailed ||
+      (rescaled.status == RescalingStatus::kBudgetSpent && !rescaled.check.piece_violates.empty() &&
+       rescaled.check.piece_violates.front());
+  if (config_.first_piece_bound == FirstPieceBound::kRetry && piece_one_failed &&
+      task.max_derivative.size() >= 2) {
+    watch.restart();
+    RescalingResult retry = rescaleWithFirstPieceBound(impl_->optimizer, diag.path.durations,
+                                                       task.max_derivative, config_, stop);
+    result.stages.back().seconds += watch.elapsedS();  // counted as rescaling time
+    if (retry.status == RescalingStatus::kStopped) {
+      return fail(PlanStatus::kTimeLimit, retry.message);
+    }
+    if (retry.ok()) {
+      diag.first_piece_bound = true;
+      diag.solver_status = retry.last_solve.solver_status;
+      rescaled = std::move(retry);
+    } else {
+      rescaled.message += "; " + retry.message;
+    }
   }
   diag.rescalings = rescaled.rescalings;
   diag.cover_planes = impl_->optimizer.coverPlanes();
@@ -470,6 +535,15 @@ PlanResult RlssPlanner::stopInCell(const Snapshot& snapshot, const core::StopCon
       break;
     }
     impl_->optimizer.setSoftRobotPlanes(soft, decel);
+    if (!soft && config_.first_piece_bound == FirstPieceBound::kAlways && decel > 0.0) {
+      rescaled = rescaleWithFirstPieceBound(impl_->optimizer, hold.durations, task.max_derivative,
+                                            config_, stop);
+      if (rescaled.ok()) {
+        break;
+      }
+      out.message += "; stop-in-cell fallback: " + rescaled.message;
+      continue;
+    }
     const OptimizationResult solved = impl_->optimizer.solve(hold.durations, stop);
     if (!solved.ok()) {
       out.message +=

@@ -37,6 +37,8 @@ struct RlssDiagnostics {
   int warm_rescalings{0};
   /// Obstacle planes the cover check added (obstacle_cover_check, docs/rlss.md).
   int cover_planes{0};
+  /// The plan was solved with piece 1's acceleration bounded in the QP (first_piece_bound).
+  bool first_piece_bound{false};
   std::vector<double> durations;  ///< piece durations of the returned trajectory
   /// The nominal plan failed and the stop-in-cell fallback was returned (docs/rlss.md).
   bool fallback{false};

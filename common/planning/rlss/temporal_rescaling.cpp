@@ -197,4 +197,85 @@ RescalingResult rescaleUntilFeasible(TrajectoryOptimizer& optimizer,
   return second;
 }
 
+RescalingResult rescaleWithFirstPieceBound(TrajectoryOptimizer& optimizer,
+                                           const std::vector<double>& durations,
+                                           const std::vector<double>& max_derivative,
+                                           const RlssConfig& config,
+                                           const core::StopCondition& stop, int first_k) {
+  RescalingResult result;
+  result.status = RescalingStatus::kBudgetSpent;
+  result.durations = durations;
+  if (max_derivative.size() < 2 || !(max_derivative[1] > 0.0)) {
+    result.status = RescalingStatus::kOptimizationFailed;
+    result.message = "first-piece bound needs an acceleration limit";
+    return result;
+  }
+  const int budget = std::max(config.max_rescalings, 0);
+  first_k = std::clamp(first_k, 0, budget);
+  optimizer.setFirstPieceAccelerationBound(max_derivative[1]);
+  int solved = 0;
+  int attempts = 0;
+  // Solves for `durations` with the pieces from `from` on multiplied k times by the factor;
+  // true when the search is over (feasible or stopped).
+  const auto attempt = [&](int k, std::size_t from) {
+    if (stop.stopRequested()) {
+      result.status = RescalingStatus::kStopped;
+      result.message = "stop requested during the first-piece bound rescaling";
+      return true;
+    }
+    result.durations = durations;
+    for (std::size_t i = from; i < result.durations.size(); ++i) {
+      for (int step = 0; step < k; ++step) {
+        result.durations[i] *= config.rescaling_factor;  // step by step, as rescaleWith()
+      }
+    }
+    result.rescalings = k;
+    const core::Stopwatch watch;
+    result.last_solve = optimizer.solve(result.durations, stop);
+    if (attempts++ == 0) {
+      result.first_solve_seconds = watch.elapsedS();
+    }
+    if (result.last_solve.status == OptimizationStatus::kStopped) {
+      result.status = RescalingStatus::kStopped;
+      result.message = "first-piece bound rescaling stopped: " + result.last_solve.message;
+      return true;
+    }
+    const std::string when = std::to_string(k) + (from > 0 ? " rescalings keeping T1" : " rescalings");
+    if (!result.last_solve.ok()) {
+      result.message = "no bounded solve within the budget (last, after " + when +
+                       ": " + result.last_solve.message + ")";
+      return false;
+    }
+    ++solved;
+    result.trajectory = result.last_solve.trajectory;
+    result.check = checkDynamicLimits(result.trajectory, max_derivative);
+    if (result.check.ok) {
+      result.status = RescalingStatus::kFeasible;
+      result.message.clear();
+      return true;
+    }
+    result.message = "dynamic limit of derivative " + std::to_string(result.check.worst_derivative) +
+                     " exceeded by a factor " + std::to_string(result.check.worst_ratio) +
+                     " with piece 1 bounded, after " + when;
+    return false;
+  };
+  bool done = false;
+  for (int k = first_k; k <= budget && !done; ++k) {
+    done = attempt(k, 0);
+  }
+  for (int k = 0; k < first_k && !done; ++k) {
+    done = attempt(k, 0);
+  }
+  if (config.retry_keeping_first_piece && durations.size() > 1) {
+    for (int k = 1; k <= budget && !done; ++k) {
+      done = attempt(k, 1);
+    }
+  }
+  if (!done && solved == 0) {
+    result.status = RescalingStatus::kOptimizationFailed;  // no bounded solve succeeded at all
+  }
+  optimizer.setFirstPieceAccelerationBound(0.0);
+  return result;
+}
+
 }  // namespace mrnav::planning::rlss

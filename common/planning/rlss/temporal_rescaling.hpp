@@ -54,6 +54,8 @@ struct RescalingResult {
   int rescalings{0};
   DynamicLimitCheck check;        ///< of `trajectory`
   OptimizationResult last_solve;  ///< diagnostics of the last re-solve (if any)
+  /// Wall time of the first solve [s] (rescaleWithFirstPieceBound only, which solves first).
+  double first_solve_seconds{0.0};
   std::string message;
   [[nodiscard]] bool ok() const { return status == RescalingStatus::kFeasible; }
 };
@@ -68,5 +70,21 @@ struct RescalingResult {
                                                    const std::vector<double>& max_derivative,
                                                    const RlssConfig& config,
                                                    const core::StopCondition& stop);
+
+/// Rescaling with piece 1's acceleration bounded in the QP (not in the text; docs/rlss.md
+/// "First-piece acceleration bound"): TrajectoryOptimizer::setFirstPieceAccelerationBound(
+/// gamma_2), then solves for `durations` x rescaling_factor^k for k = first_k..max_rescalings
+/// and then 0..first_k - 1, every piece stretched, and, with retry_keeping_first_piece, for
+/// k = 1..max_rescalings with T1 kept; returns the first solution within the limits. A solve
+/// that fails (the bound can make a piece 1 infeasible that would only break gamma_2) moves on
+/// to the next attempt. kOptimizationFailed when no solve succeeded, kBudgetSpent when solves
+/// succeeded but none met the limits. Needs gamma_2 in `max_derivative`; the bound is removed
+/// again before returning.
+[[nodiscard]] RescalingResult rescaleWithFirstPieceBound(TrajectoryOptimizer& optimizer,
+                                                         const std::vector<double>& durations,
+                                                         const std::vector<double>& max_derivative,
+                                                         const RlssConfig& config,
+                                                         const core::StopCondition& stop,
+                                                         int first_k = 0);
 
 }  // namespace mrnav::planning::rlss

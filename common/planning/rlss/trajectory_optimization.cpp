@@ -39,6 +39,46 @@ double fallingFactorial(int n, int k) {
 
 }  // namespace
 
+geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
+                                                const geometry::AlignedBox& shape,
+                                                const geometry::AlignedBox& region,
+                                                const Vector3& p, const Vector3& velocity,
+                                                const geometry::AlignedBox& obstacle,
+                                                double max_braking) {
+  const auto braking = [&](const geometry::Hyperplane& plane) {
+    const geometry::Hyperplane h = collision::shiftByShape(plane, shape);
+    const double w = h.normal().dot(velocity);
+    if (w <= 0.0) {
+      return 0.0;
+    }
+    const double g = -h.signedDistance(p);
+    return g > 0.0 ? w * w / (2.0 * g) : std::numeric_limits<double>::infinity();
+  };
+  double best_braking = braking(svm);
+  if (!(best_braking > max_braking)) {
+    return svm;
+  }
+  geometry::Hyperplane best = svm;
+  const auto consider = [&](const geometry::Hyperplane& plane) {
+    const double b = braking(plane);
+    if (b < best_braking) {
+      best_braking = b;
+      best = plane;
+    }
+  };
+  consider(collision::snapToPoints(svm, obstacle));
+  for (int a = 0; a < 3; ++a) {
+    const Vector3 axis = Vector3::Unit(a);
+    if (region.max()[a] <= obstacle.min()[a]) {
+      consider(geometry::Hyperplane(axis, -obstacle.min()[a]));  // x_a <= obstacle.min_a
+    }
+    if (region.min()[a] >= obstacle.max()[a]) {
+      consider(geometry::Hyperplane(-axis, obstacle.max()[a]));  // x_a >= obstacle.max_a
+    }
+  }
+  return best;
+}
+
 Matrix3 brakingFrame(const Vector3& velocity) {
   const double speed = velocity.norm();
   const Vector3 u = speed > 1e-9 ? Vector3(velocity / speed) : Vector3::UnitX();
@@ -114,6 +154,7 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
   ready_ = false;
   soft_robot_planes_ = false;
   soft_acceleration_box_ = 0.0;
+  first_piece_bound_ = 0.0;
   ConstraintReport report;
   if (input.path == nullptr || input.path->endpoints.size() < 2 ||
       input.path->endpoints.size() != input.path->durations.size() + 1) {
@@ -213,7 +254,8 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
         if (sep.margin > reach) {
           continue;
         }
-        addObstaclePlane(i, sep.plane, sep.margin, box);
+        addObstaclePlane(i, obstaclePlane(i, sep.plane, box, zeta.boundingBox()), sep.margin,
+                         box);
         ++report.obstacle_planes;
       }
     }
@@ -257,6 +299,19 @@ void TrajectoryOptimizer::addObstaclePlane(std::size_t piece, const geometry::Hy
   covered_[piece].push_back(box);
 }
 
+geometry::Hyperplane TrajectoryOptimizer::obstaclePlane(std::size_t piece,
+                                                       const geometry::Hyperplane& svm,
+                                                       const geometry::AlignedBox& box,
+                                                       const geometry::AlignedBox& region) const {
+  const Vector3& p = state_[0];
+  if (!config_.velocity_aware_obstacle_planes || endpoints_[piece] != p || continuity_ < 1 ||
+      !(braking_deceleration_ > 0.0)) {
+    return svm;
+  }
+  return velocityAwareObstaclePlane(svm, shape_, region, p, state_[1], box,
+                                    config_.braking_fraction * braking_deceleration_);
+}
+
 int TrajectoryOptimizer::coverEscapes(const splines::PiecewiseBezier& trajectory) {
   int added = 0;
   for (std::size_t i = 0; i < planes_.size() && i < trajectory.size(); ++i) {
@@ -280,7 +335,8 @@ int TrajectoryOptimizer::coverEscapes(const splines::PiecewiseBezier& trajectory
           sep.status == collision::SeparationStatus::kInvalidInput) {
         return -1;
       }
-      addObstaclePlane(i, sep.plane, sep.margin, o.box);
+      addObstaclePlane(i, obstaclePlane(i, sep.plane, o.box, zeta->boundingBox()), sep.margin,
+                       o.box);
       ++added;
       ++cover_planes_;
     }
@@ -583,6 +639,44 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
           }
           builder.addRow(row_index_, row_coeff_, -limit[e] * scale, limit[e] * scale);
         }
+      }
+    }
+  }
+
+  // First-piece retry only: piece 1's acceleration control points in the polytope
+  // |a_e| <= 0.9 g, sum |a_e| <= 1.335 g of the braking frame (vertices (0.9, 0.435, 0) g and
+  // permutations lie in the g ball), scaled to contain the start acceleration when c >= 2.
+  if (first_piece_bound_ > 0.0 && h >= 2) {
+    const Matrix3 frame = brakingFrame(continuity_ >= 1 ? state_[1] : Vector3::Zero());
+    std::vector<Vector3> directions{frame.col(0), frame.col(1), frame.col(2)};
+    std::vector<double> limits(3, kFirstPieceAxisShare * first_piece_bound_);
+    for (const Vector3& signs : {Vector3(1, 1, 1), Vector3(1, 1, -1), Vector3(1, -1, 1),
+                                 Vector3(-1, 1, 1)}) {
+      directions.push_back(frame * signs);
+      limits.push_back(kFirstPieceSumShare * first_piece_bound_);
+    }
+    double grow = 1.0;
+    if (continuity_ >= 2) {
+      for (std::size_t e = 0; e < directions.size(); ++e) {
+        grow = std::max(grow, std::abs(directions[e].dot(state_[2])) / limits[e]);
+      }
+    }
+    const MatrixX d = splines::linear_maps::derivativeControlPoints(h, 2, durations[0]);
+    for (int r = 0; r < d.rows(); ++r) {
+      const double scale = 1.0 / d.row(r).cwiseAbs().maxCoeff();  // O(1) coefficients
+      for (std::size_t e = 0; e < directions.size(); ++e) {
+        row_index_.clear();
+        row_coeff_.clear();
+        for (int j = 0; j < ncp; ++j) {
+          for (int k = 0; k < 3; ++k) {
+            if (d(r, j) != 0.0 && directions[e][k] != 0.0) {
+              row_index_.push_back(var(0, j, k));
+              row_coeff_.push_back(d(r, j) * directions[e][k] * scale);
+            }
+          }
+        }
+        const double limit = grow * limits[e] * scale;
+        builder.addRow(row_index_, row_coeff_, -limit, limit);
       }
     }
   }

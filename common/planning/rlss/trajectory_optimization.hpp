@@ -95,6 +95,24 @@ struct OptimizationResult {
   [[nodiscard]] bool ok() const { return status == OptimizationStatus::kSolved; }
 };
 
+/// Separating plane between a robot region that starts at p (R(p), or the sweep of a segment
+/// from p; `region` is its bounding box) and a static obstacle box (not in the text;
+/// docs/rlss.md "Velocity-aware obstacle planes"). `svm` is their SVM. Any plane separating the
+/// two is as safe as the SVM; this one asks the least braking of a robot at p with `velocity`.
+/// The braking a plane asks is w^2 / (2 g), w > 0 being the speed towards the plane shifted by
+/// `shape` and g the distance of p to it. When the SVM asks at most `max_braking` [m/s^2] it is
+/// kept (Alg. 3); otherwise the candidate asking least among the SVM, the SVM snapped to the
+/// obstacle (Sec. 6.3.4.1) and the axis-aligned planes through the obstacle faces that separate
+/// `region` from the obstacle is returned. Returns the unshifted plane (obstacle on its
+/// positive side).
+[[nodiscard]] geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
+                                                              const geometry::AlignedBox& shape,
+                                                              const geometry::AlignedBox& region,
+                                                              const Vector3& p,
+                                                              const Vector3& velocity,
+                                                              const geometry::AlignedBox& obstacle,
+                                                              double max_braking);
+
 /// Orthonormal frame whose first column is the direction of `velocity` (x when it is zero):
 /// the soft stop's acceleration box is aligned with it (docs/rlss.md "Fallbacks").
 [[nodiscard]] Matrix3 brakingFrame(const Vector3& velocity);
@@ -137,6 +155,17 @@ class TrajectoryOptimizer {
     soft_acceleration_box_ = soft ? max_acceleration : 0.0;
   }
   static constexpr double kSoftPlaneWeight = 1e6;
+  /// Hard bound on piece 1's acceleration for the following solves (until the next
+  /// setConstraints(); 0 = none): every acceleration control point of piece 1 lies in the
+  /// polytope |a_e| <= kFirstPieceAxisShare g, |a_1| + |a_2| + |a_3| <= kFirstPieceSumShare g in
+  /// brakingFrame(start velocity), g = max_acceleration, whose vertices lie in the g ball, so
+  /// |f''| <= g on piece 1 (convex hull). With c >= 2 the polytope is scaled up to contain the
+  /// start acceleration. RLSS's first-piece retry uses it (docs/rlss.md).
+  void setFirstPieceAccelerationBound(double max_acceleration) {
+    first_piece_bound_ = max_acceleration;
+  }
+  static constexpr double kFirstPieceAxisShare = 0.9;
+  static constexpr double kFirstPieceSumShare = 1.335;  // 0.9^2 + 0.435^2 < 1
   /// Shares of max_acceleration of the soft stop's acceleration box along the start velocity
   /// and across it (their squares sum to <= 1).
   static constexpr double kSoftBrakingShare = 0.9;
@@ -162,6 +191,12 @@ class TrajectoryOptimizer {
   /// the shape and tightened by min(tightening, margin / 4), and records the box as covered.
   void addObstaclePlane(std::size_t piece, const geometry::Hyperplane& plane, double margin,
                         const geometry::AlignedBox& box);
+  /// The plane of Alg. 3 for obstacle `box` on piece `piece` (whose sweep has the bounding box
+  /// `region`): `svm`, or for a piece starting at p with velocity_aware_obstacle_planes,
+  /// velocityAwareObstaclePlane().
+  geometry::Hyperplane obstaclePlane(std::size_t piece, const geometry::Hyperplane& svm,
+                                     const geometry::AlignedBox& box,
+                                     const geometry::AlignedBox& region) const;
   void restoreContinuity(const std::vector<double>& durations, std::vector<Points>& pieces) const;
 
   RlssConfig config_;
@@ -173,6 +208,7 @@ class TrajectoryOptimizer {
   bool end_at_rest_{false};
   bool soft_robot_planes_{false};
   double soft_acceleration_box_{0.0};
+  double first_piece_bound_{0.0};
   Points endpoints_;
   std::vector<Vector3> state_;
   geometry::AlignedBox bounds_;

@@ -177,6 +177,77 @@ TEST(RlssTemporalRescaling, RetriesKeepingTheFirstPieceWhenStretchingItCannotWor
   }
 }
 
+TEST(RlssTemporalRescaling, FirstPieceBoundKeepsTheSoftTermsWithinGammaTwo) {
+  // 3 m/s towards a teammate whose buffered plane is 0.3 m ahead, turning onto a path along +y:
+  // piece 1 can only stay in the cell for T1 = s, and the preferred-distance and braking terms
+  // at delta-t ask it for more than gamma_2. Stretching every piece never helps (the text's
+  // rescaling spends its budget; the T1 = s retry succeeds after 9 more rescalings). With
+  // piece 1's acceleration bounded in the QP those terms are met as far as gamma_2 allows, and a
+  // third of the stretch suffices.
+  DiscretePath path;
+  const Vector3 p(0, 0, 2);
+  path.endpoints = {p, p, p + Vector3(0.8, 2.0, 0)};
+  path.durations = {0.11, 2.2 / 3.67};
+  std::vector<SensedRobot> robots{
+      {RobotId{1}, AlignedBox::fromCenterSize(Vector3(1.0, 0, 2), Vector3::Constant(0.2)),
+       Vector3(1.0, 0, 2)}};
+  OptimizationInput in;
+  in.path = &path;
+  in.robots = &robots;
+  in.state = {p, Vector3(3.0, 0, 0), Vector3::Zero()};
+  in.shape = kShape;
+  in.workspace = kWorkspace;
+  RlssConfig config;
+  TrajectoryOptimizer opt(config, 2, kLimits[1]);
+  ASSERT_TRUE(opt.setConstraints(in).ok());
+  const OptimizationResult first = opt.solve(path.durations);
+  ASSERT_TRUE(first.ok()) << first.message;
+  RlssConfig all_pieces = config;
+  all_pieces.retry_keeping_first_piece = false;
+  const RescalingResult plain = rescaleUntilFeasible(opt, first.trajectory, path.durations,
+                                                     kLimits, all_pieces, core::StopCondition());
+  EXPECT_EQ(plain.status, RescalingStatus::kBudgetSpent);
+  ASSERT_FALSE(plain.check.piece_violates.empty());
+  EXPECT_TRUE(plain.check.piece_violates[0]);
+  const RescalingResult text = rescaleUntilFeasible(opt, first.trajectory, path.durations,
+                                                    kLimits, config, core::StopCondition());
+  ASSERT_TRUE(text.ok()) << text.message;
+  const RescalingResult r =
+      rescaleWithFirstPieceBound(opt, path.durations, kLimits, config, core::StopCondition());
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_DOUBLE_EQ(r.durations[0], path.durations[0]);
+  EXPECT_LT(3 * r.rescalings, text.rescalings + 1) << r.rescalings << " vs " << text.rescalings;
+  EXPECT_TRUE(checkDynamicLimits(r.trajectory, kLimits).ok);
+  double hardest = 0.0;
+  for (double t = 0.0; t <= r.durations[0]; t += 0.002) {
+    const Vector3 a = r.trajectory.derivative(t, 2);
+    EXPECT_LE(a.norm(), kLimits[1] * (1.0 + 1e-9)) << "t = " << t;
+    hardest = std::max(hardest, -a.x());
+  }
+  // It brakes with more than an axis box inside the ball would allow (gamma_2 / sqrt(3)).
+  EXPECT_GT(hardest, kLimits[1] / std::sqrt(3.0));
+  // The bound is removed again: the next solve is the text's QP.
+  const OptimizationResult again = opt.solve(path.durations);
+  ASSERT_TRUE(again.ok()) << again.message;
+  EXPECT_EQ(again.rows, first.rows);
+  // Warm: starting at the stretch found gives the same plan in one solve.
+  const RescalingResult warm = rescaleWithFirstPieceBound(opt, path.durations, kLimits, config,
+                                                          core::StopCondition(), r.rescalings);
+  ASSERT_TRUE(warm.ok()) << warm.message;
+  EXPECT_EQ(warm.rescalings, r.rescalings);
+  EXPECT_EQ(warm.durations, r.durations);
+  // Without an acceleration limit there is nothing to bound.
+  EXPECT_EQ(rescaleWithFirstPieceBound(opt, path.durations, {3.67}, config, core::StopCondition())
+                .status,
+            RescalingStatus::kOptimizationFailed);
+  // The config key's values.
+  FirstPieceBound mode = FirstPieceBound::kOff;
+  EXPECT_TRUE(parseEnum("always", mode));
+  EXPECT_EQ(mode, FirstPieceBound::kAlways);
+  EXPECT_FALSE(parseEnum("sometimes", mode));
+  EXPECT_STREQ(toString(RlssConfig{}.first_piece_bound), "retry");
+}
+
 TEST(RlssTemporalRescaling, FailsWhenTheBudgetIsSpent) {
   FastPath f(0.5);
   RlssConfig config;

@@ -371,6 +371,49 @@ TEST(RlssTrajectoryOptimization, SoftRobotPlanesTradeIntrusionForFeasibility) {
   EXPECT_FALSE(opt.solve(w.path.durations).ok());
 }
 
+TEST(RlssTrajectoryOptimization, VelocityAwareObstaclePlanesAskLeastBraking) {
+  // 2 m/s along +x past the corner of an obstacle ahead on the left: the SVM between the robot
+  // box and the obstacle points mostly along +x (it would ask 2^2 / (2 * 0.1) = 20 m/s^2 of
+  // braking), while the plane y <= 0.15 through the obstacle's face asks none.
+  const Vector3 p = Vector3::Zero();
+  const Vector3 v(2.0, 0.0, 0.0);
+  const AlignedBox obstacle(Vector3(0.3, 0.15, -1.0), Vector3(0.8, 0.65, 1.0));
+  const AlignedBox body = kShape.translated(p);
+  const collision::Separation sep = collision::svm(body, obstacle);
+  ASSERT_EQ(sep.status, collision::SeparationStatus::kSeparated);
+  ASSERT_GT(sep.plane.normal().x(), 0.9);
+  const double limit = 0.3 * 4.88;
+  const geometry::Hyperplane chosen =
+      velocityAwareObstaclePlane(sep.plane, kShape, body, p, v, obstacle, limit);
+  EXPECT_TRUE(chosen.normal().isApprox(Vector3::UnitY(), 1e-12)) << chosen.normal().transpose();
+  EXPECT_NEAR(chosen.offset(), -0.15, 1e-12);
+  // It separates: the robot box on the negative side, the obstacle on the positive side.
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vector3 sel((corner & 1) != 0, (corner & 2) != 0, (corner & 4) != 0);
+    const Vector3 b = body.min() + sel.cwiseProduct(body.max() - body.min());
+    const Vector3 o = obstacle.min() + sel.cwiseProduct(obstacle.max() - obstacle.min());
+    EXPECT_LE(chosen.signedDistance(b), 1e-12);
+    EXPECT_GE(chosen.signedDistance(o), -1e-12);
+  }
+  // Moving away, or slowly enough for the SVM: the SVM is kept (Alg. 3).
+  EXPECT_EQ(velocityAwareObstaclePlane(sep.plane, kShape, body, p, -v, obstacle, limit), sep.plane);
+  EXPECT_EQ(velocityAwareObstaclePlane(sep.plane, kShape, body, p, Vector3(0.2, 0, 0), obstacle,
+                                       limit),
+            sep.plane);
+  // A swept region reaching past the obstacle's face along y cannot use the face plane.
+  const AlignedBox sweep(body.min(), body.max() + Vector3(0, 1, 0));
+  const geometry::Hyperplane swept =
+      velocityAwareObstaclePlane(sep.plane, kShape, sweep, p, v, obstacle, limit);
+  EXPECT_FALSE(swept.normal().isApprox(Vector3::UnitY(), 1e-6));
+  // Head-on at a wall, the face plane x <= 0.3 (snapped, the most room) is chosen.
+  const AlignedBox wall(Vector3(0.3, -1.0, -1.0), Vector3(0.5, 1.0, 1.0));
+  const collision::Separation head_on = collision::svm(body, wall);
+  const geometry::Hyperplane face =
+      velocityAwareObstaclePlane(head_on.plane, kShape, body, p, v, wall, limit);
+  EXPECT_TRUE(face.normal().isApprox(Vector3::UnitX(), 1e-12));
+  EXPECT_NEAR(face.offset(), -0.3, 1e-12);
+}
+
 TEST(RlssTrajectoryOptimization, BrakingFrameIsOrthonormalAlongTheVelocity) {
   for (const Vector3& v : {Vector3(3, 0, 0), Vector3(-1, 2, 0.5), Vector3(0, 0, -2),
                            Vector3(0, 0, 0)}) {
