@@ -142,22 +142,35 @@ TEST(RlssTemporalRescaling, AlternativeModesChooseThePiecesToStretch) {
   EXPECT_STREQ(toString(RescalingMode::kAllPieces), "all_pieces");
 }
 
+/// A robot at p = (0, 0, 2) with the prepended path p, p, p + turn (T1 = s, then at gamma_1) and a
+/// teammate at (teammate_x, 0, 2); `derivatives` are the state's derivatives 1..c.
+struct TeammateAhead {
+  DiscretePath path;
+  std::vector<SensedRobot> robots;
+  OptimizationInput input;
+  TeammateAhead(double teammate_x, const Vector3& turn, const std::vector<Vector3>& derivatives) {
+    const Vector3 p(0, 0, 2);
+    path.endpoints = {p, p, p + turn};
+    path.durations = {0.11, turn.norm() / 3.67};
+    const Vector3 q(teammate_x, 0, 2);
+    robots.push_back({RobotId{1}, AlignedBox::fromCenterSize(q, Vector3::Constant(0.2)), q});
+    input.path = &path;
+    input.robots = &robots;
+    input.state = {p};
+    input.state.insert(input.state.end(), derivatives.begin(), derivatives.end());
+    input.shape = kShape;
+    input.workspace = kWorkspace;
+  }
+  TeammateAhead(const TeammateAhead&) = delete;
+  TeammateAhead& operator=(const TeammateAhead&) = delete;
+};
+
 TEST(RlssTemporalRescaling, RetriesKeepingTheFirstPieceWhenStretchingItCannotWork) {
   // Moving at 2.3 m/s toward a teammate whose cell boundary is 0.45 m ahead, turning onto a path
   // along +y: a stretched first piece would have to stop inside the cell, a short one does not.
-  DiscretePath path;
-  const Vector3 p(0, 0, 2);
-  path.endpoints = {p, p, p + Vector3(0, 3, 0)};
-  path.durations = {0.11, 3.0 / 3.67};
-  std::vector<SensedRobot> robots{
-      {RobotId{1}, AlignedBox::fromCenterSize(Vector3(1.1, 0, 2), Vector3::Constant(0.2)),
-       Vector3(1.1, 0, 2)}};
-  OptimizationInput in;
-  in.path = &path;
-  in.robots = &robots;
-  in.state = {p, Vector3(2.3, 0, 0)};
-  in.shape = kShape;
-  in.workspace = kWorkspace;
+  const TeammateAhead w(1.1, Vector3(0, 3, 0), {Vector3(2.3, 0, 0)});
+  const DiscretePath& path = w.path;
+  const OptimizationInput& in = w.input;
   for (bool retry : {false, true}) {
     RlssConfig config;
     config.retry_keeping_first_piece = retry;
@@ -184,19 +197,9 @@ TEST(RlssTemporalRescaling, FirstPieceBoundKeepsTheSoftTermsWithinGammaTwo) {
   // rescaling spends its budget; the T1 = s retry succeeds after 9 more rescalings). With
   // piece 1's acceleration bounded in the QP those terms are met as far as gamma_2 allows, and a
   // third of the stretch suffices.
-  DiscretePath path;
-  const Vector3 p(0, 0, 2);
-  path.endpoints = {p, p, p + Vector3(0.8, 2.0, 0)};
-  path.durations = {0.11, 2.2 / 3.67};
-  std::vector<SensedRobot> robots{
-      {RobotId{1}, AlignedBox::fromCenterSize(Vector3(1.0, 0, 2), Vector3::Constant(0.2)),
-       Vector3(1.0, 0, 2)}};
-  OptimizationInput in;
-  in.path = &path;
-  in.robots = &robots;
-  in.state = {p, Vector3(3.0, 0, 0), Vector3::Zero()};
-  in.shape = kShape;
-  in.workspace = kWorkspace;
+  const TeammateAhead w(1.0, Vector3(0.8, 2.0, 0), {Vector3(3.0, 0, 0), Vector3::Zero()});
+  const DiscretePath& path = w.path;
+  const OptimizationInput& in = w.input;
   RlssConfig config;
   TrajectoryOptimizer opt(config, 2, kLimits[1]);
   ASSERT_TRUE(opt.setConstraints(in).ok());
