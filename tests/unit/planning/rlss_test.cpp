@@ -1,5 +1,6 @@
 #include "planner_conformance.hpp"
 #include "planning/rlss/rlss_planner.hpp"
+#include "planning/rlss/temporal_rescaling.hpp"
 
 #include <gtest/gtest.h>
 
@@ -281,6 +282,39 @@ TEST(RlssPlanner, FallsBackToAStopInsideItsCellWhenTheNominalPlanFails) {
     EXPECT_LT((r.trajectory.eval(t) - start).norm(), 1e-6) << t;
   }
   EXPECT_LT(r.trajectory.derivative(r.trajectory.duration(), 1).norm(), 1e-9);
+}
+
+TEST(RlssPlanner, FirstPieceBoundTurnsAFallbackIntoANominalPlan) {
+  // 3 m/s head-on towards a teammate 1.2 m ahead: the text's QP asks piece 1 for more than
+  // gamma_2 at every stretch, so without the bound only the stop in the cell is left; with it
+  // (the default, `retry`) the call returns a nominal plan within the limits.
+  const Vector3 start(0, 0, 2);
+  Snapshot s = atRest(start, 2);
+  s.state[1] = Vector3(3.0, 0, 0);
+  const Vector3 q(1.2, 0.05, 2);
+  s.robots.push_back(
+      {RobotId{1}, geometry::AlignedBox::fromCenterSize(q, Vector3::Constant(0.2)), q});
+  RlssConfig off;
+  off.first_piece_bound = FirstPieceBound::kOff;
+  RlssPlanner text(makeTask(start, Vector3(8, 0, 2)), off);
+  const PlanResult without = text.plan(s);
+  ASSERT_TRUE(without.ok()) << without.message;
+  EXPECT_TRUE(without.fallback);
+  EXPECT_FALSE(text.lastDiagnostics().first_piece_bound);
+
+  const RobotTask task = makeTask(start, Vector3(8, 0, 2));
+  RlssPlanner planner(task, RlssConfig{});
+  const PlanResult r = planner.plan(s);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_FALSE(r.fallback) << r.message;
+  EXPECT_TRUE(planner.lastDiagnostics().first_piece_bound);
+  EXPECT_TRUE(checkDynamicLimits(r.trajectory, task.max_derivative).ok);
+  const std::vector<Vector3> begin = stateAt(r.trajectory, 0.0, 2);
+  for (std::size_t k = 0; k < begin.size(); ++k) {
+    EXPECT_LT((begin[k] - s.state[k]).norm(), 1e-6) << "derivative " << k;
+  }
+  // It still moves towards the goal (the nominal route), not a stop in place.
+  EXPECT_GT(r.trajectory.eval(r.trajectory.duration()).x(), 1.0);
 }
 
 TEST(RlssPlanner, RejectsNonFiniteRobotShapesAndFailsWhenStartOverlapsARobot) {
