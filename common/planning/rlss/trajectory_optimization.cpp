@@ -610,6 +610,28 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
     }
   }
 
+  // -limits[e] <= directions[e].a <= limits[e] on every acceleration control point a of piece i.
+  const auto boundAcceleration = [&](std::size_t i, const std::vector<Vector3>& directions,
+                                     const std::vector<double>& limits) {
+    const MatrixX d = splines::linear_maps::derivativeControlPoints(h, 2, durations[i]);
+    for (int r = 0; r < d.rows(); ++r) {
+      const double scale = 1.0 / d.row(r).cwiseAbs().maxCoeff();  // O(1) coefficients
+      for (std::size_t e = 0; e < directions.size(); ++e) {
+        row_index_.clear();
+        row_coeff_.clear();
+        for (int j = 0; j < ncp; ++j) {
+          for (int k = 0; k < 3; ++k) {
+            if (d(r, j) != 0.0 && directions[e][k] != 0.0) {
+              row_index_.push_back(var(i, j, k));
+              row_coeff_.push_back(d(r, j) * directions[e][k] * scale);
+            }
+          }
+        }
+        builder.addRow(row_index_, row_coeff_, -limits[e] * scale, limits[e] * scale);
+      }
+    }
+  };
+
   // Fallback only: acceleration control points boxed in a frame aligned with the start
   // velocity, +-0.9 gamma_2 along it and +-0.3 gamma_2 across (0.81 + 2 * 0.09 < 1, so the box
   // lies in the gamma_2 ball and the hull bounds |f''|): braking may use 90 % of gamma_2, where
@@ -621,29 +643,14 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
     if (continuity_ >= 2) {
       limit = limit.cwiseMax((frame.transpose() * state_[2]).cwiseAbs());
     }
+    const std::vector<Vector3> axes{frame.col(0), frame.col(1), frame.col(2)};
+    const std::vector<double> limits{limit[0], limit[1], limit[2]};
     for (std::size_t i = 0; i < pieces; ++i) {
-      const MatrixX d = splines::linear_maps::derivativeControlPoints(h, 2, durations[i]);
-      for (int r = 0; r < d.rows(); ++r) {
-        const double scale = 1.0 / d.row(r).cwiseAbs().maxCoeff();  // O(1) coefficients
-        for (int e = 0; e < 3; ++e) {
-          const Vector3 axis = frame.col(e);
-          row_index_.clear();
-          row_coeff_.clear();
-          for (int j = 0; j < ncp; ++j) {
-            for (int k = 0; k < 3; ++k) {
-              if (d(r, j) != 0.0 && axis[k] != 0.0) {
-                row_index_.push_back(var(i, j, k));
-                row_coeff_.push_back(d(r, j) * axis[k] * scale);
-              }
-            }
-          }
-          builder.addRow(row_index_, row_coeff_, -limit[e] * scale, limit[e] * scale);
-        }
-      }
+      boundAcceleration(i, axes, limits);
     }
   }
 
-  // First-piece retry only: piece 1's acceleration control points in the polytope
+  // First-piece bound only: piece 1's acceleration control points in the polytope
   // |a_e| <= 0.9 g, sum |a_e| <= 1.335 g of the braking frame (vertices (0.9, 0.435, 0) g and
   // permutations lie in the g ball), scaled to contain the start acceleration when c >= 2.
   if (first_piece_bound_ > 0.0 && h >= 2) {
@@ -661,24 +668,10 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
         grow = std::max(grow, std::abs(directions[e].dot(state_[2])) / limits[e]);
       }
     }
-    const MatrixX d = splines::linear_maps::derivativeControlPoints(h, 2, durations[0]);
-    for (int r = 0; r < d.rows(); ++r) {
-      const double scale = 1.0 / d.row(r).cwiseAbs().maxCoeff();  // O(1) coefficients
-      for (std::size_t e = 0; e < directions.size(); ++e) {
-        row_index_.clear();
-        row_coeff_.clear();
-        for (int j = 0; j < ncp; ++j) {
-          for (int k = 0; k < 3; ++k) {
-            if (d(r, j) != 0.0 && directions[e][k] != 0.0) {
-              row_index_.push_back(var(0, j, k));
-              row_coeff_.push_back(d(r, j) * directions[e][k] * scale);
-            }
-          }
-        }
-        const double limit = grow * limits[e] * scale;
-        builder.addRow(row_index_, row_coeff_, -limit, limit);
-      }
+    for (double& l : limits) {
+      l = grow * l;
     }
+    boundAcceleration(0, directions, limits);
   }
 
   // Optional rest at the end of the last piece: derivatives 1..c of its end are zero.
