@@ -408,10 +408,23 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
     builder.addRow(row_index_, row_coeff_, -kInf, rhs);
   };
 
+  // Workspace bounds. The first c + 1 control points of piece 1 are fixed by the state; their
+  // bounds are widened to contain them, so that a robot at the buffered workspace boundary
+  // whose velocity points out by rounding (e.g. 3 mm/s up at the ceiling) is not infeasible.
+  const Points start = startControlPoints(durations[0]);
+  const auto boundsOf = [&](std::size_t i, int j) {
+    geometry::AlignedBox box = bounds_;
+    if (i == 0 && j <= continuity_) {
+      const Vector3& fixed = start[static_cast<std::size_t>(j)];
+      box = geometry::AlignedBox(box.min().cwiseMin(fixed), box.max().cwiseMax(fixed));
+    }
+    return box;
+  };
   for (std::size_t i = 0; i < pieces; ++i) {
     for (int j = 0; j < ncp; ++j) {
+      const geometry::AlignedBox box = boundsOf(i, j);
       for (int a = 0; a < 3; ++a) {
-        builder.setBounds(var(i, j, a), bounds_.min()[a] - origin[a], bounds_.max()[a] - origin[a]);
+        builder.setBounds(var(i, j, a), box.min()[a] - origin[a], box.max()[a] - origin[a]);
       }
     }
   }
@@ -719,7 +732,8 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
   double worst = 0.0;
   const Vector3 tol_box = Vector3::Constant(config_.constraint_tightening);
   for (std::size_t i = 0; i < pieces; ++i) {
-    for (const Vector3& point : control[i]) {
+    for (int j = 0; j < ncp; ++j) {
+      const Vector3& point = control[i][static_cast<std::size_t>(j)];
       for (const PieceConstraint& c : planes_[i]) {
         if (soft_robot_planes_ && c.robot) {
           result.robot_plane_intrusion =
@@ -728,8 +742,9 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
         }
         worst = std::max(worst, c.plane.signedDistance(point));
       }
-      worst = std::max({worst, (bounds_.min() - tol_box - point).maxCoeff(),
-                        (point - bounds_.max() - tol_box).maxCoeff()});
+      const geometry::AlignedBox box = boundsOf(i, j);
+      worst = std::max({worst, (box.min() - tol_box - point).maxCoeff(),
+                        (point - box.max() - tol_box).maxCoeff()});
     }
   }
   result.max_violation = worst;
@@ -748,21 +763,32 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
   return result;
 }
 
+Points TrajectoryOptimizer::startControlPoints(double first_duration) const {
+  const int h = config_.bezier_degree;
+  // Delta^k P_0 = p^(k) T^k / (h!/(h-k)!), k = 0..c.
+  Points start(static_cast<std::size_t>(continuity_) + 1);
+  start[0] = state_[0];
+  for (int k = 1; k <= continuity_; ++k) {
+    Vector3 diff = state_[static_cast<std::size_t>(k)] * std::pow(first_duration, k) /
+                   fallingFactorial(h, k);
+    for (int m = 0; m < k; ++m) {
+      diff -=
+          (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * start[static_cast<std::size_t>(m)];
+    }
+    start[static_cast<std::size_t>(k)] = diff;
+  }
+  return start;
+}
+
 void TrajectoryOptimizer::restoreContinuity(const std::vector<double>& durations,
                                             std::vector<Points>& pieces) const {
   const int h = config_.bezier_degree;
   const int c = continuity_;
-  // Start group of piece 1 from the current state: Delta^k P_0 = p^(k) T^k / (h!/(h-k)!).
+  // Start group of piece 1 from the current state.
   Points& first = pieces.front();
-  first[0] = state_[0];
-  for (int k = 1; k <= c; ++k) {
-    Vector3 diff =
-        state_[static_cast<std::size_t>(k)] * std::pow(durations[0], k) / fallingFactorial(h, k);
-    for (int m = 0; m < k; ++m) {
-      diff -=
-          (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * first[static_cast<std::size_t>(m)];
-    }
-    first[static_cast<std::size_t>(k)] = diff;
+  const Points start = startControlPoints(durations[0]);
+  for (int k = 0; k <= c; ++k) {
+    first[static_cast<std::size_t>(k)] = start[static_cast<std::size_t>(k)];
   }
   // Each boundary: the shorter piece takes the other's derivatives (the smaller correction).
   for (std::size_t i = 0; i + 1 < pieces.size(); ++i) {

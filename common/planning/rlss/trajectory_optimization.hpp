@@ -198,6 +198,8 @@ class TrajectoryOptimizer {
                                      const geometry::AlignedBox& box,
                                      const geometry::AlignedBox& region) const;
   void restoreContinuity(const std::vector<double>& durations, std::vector<Points>& pieces) const;
+  /// The control points P_0..P_c of piece 1 that the state fixes for duration T1.
+  [[nodiscard]] Points startControlPoints(double first_duration) const;
 
   RlssConfig config_;
   int continuity_;

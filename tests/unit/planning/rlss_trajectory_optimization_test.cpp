@@ -414,6 +414,34 @@ TEST(RlssTrajectoryOptimization, VelocityAwareObstaclePlanesAskLeastBraking) {
   EXPECT_NEAR(face.offset(), -0.3, 1e-12);
 }
 
+TEST(RlssTrajectoryOptimization, StateFixedControlPointsMayLeaveTheBufferedWorkspace) {
+  // At the buffered ceiling (z <= 4.9 - 1e-4) rising at 1 cm/s: P1 = p + v T1 / h lies above
+  // the bound whatever the QP does; its bound is widened to contain it, the others are not.
+  DiscretePath path;
+  const Vector3 p(0, 0, 4.89995);
+  path.endpoints = {p, p, p + Vector3(1.0, 0, 0)};
+  path.durations = {0.11, 1.0 / 3.67};
+  OptimizationInput in;
+  in.path = &path;
+  in.state = {p, Vector3(1.0, 0, 0.01), Vector3::Zero()};
+  in.shape = kShape;
+  in.workspace = kWorkspace;
+  TrajectoryOptimizer opt(RlssConfig{}, 2, 4.88);
+  ASSERT_TRUE(opt.setConstraints(in).ok());
+  const double top = opt.positionBounds().max().z();
+  ASSERT_LT(top, p.z() + 0.01 * 0.11 / 12.0);
+  const OptimizationResult r = opt.solve(path.durations);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const Points& first = r.trajectory.piece(0).controlPoints();
+  EXPECT_GT(first[1].z(), top);
+  for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+    const Points& cps = r.trajectory.piece(i).controlPoints();
+    for (std::size_t j = (i == 0 ? 3 : 0); j < cps.size(); ++j) {
+      EXPECT_LE(cps[j].z(), top + 1e-6) << "piece " << i << " point " << j;
+    }
+  }
+}
+
 TEST(RlssTrajectoryOptimization, BrakingFrameIsOrthonormalAlongTheVelocity) {
   for (const Vector3& v : {Vector3(3, 0, 0), Vector3(-1, 2, 0.5), Vector3(0, 0, -2),
                            Vector3(0, 0, 0)}) {
