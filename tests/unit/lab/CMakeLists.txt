@@ -39,5 +39,11 @@ if(MRNAV_BUILD_TESTS AND TARGET mrnav-experiment)
         -P ${CMAKE_CURRENT_SOURCE_DIR}/rlss_tables.cmake)
     set_tests_properties(lab.rlss_tables_script PROPERTIES
       DEPENDS "lab.cli_run_smoke;lab.cli_run_smoke_ebvc")
+    add_test(NAME lab.failures_after_arrival_script
+      COMMAND ${CMAKE_COMMAND}
+        -DPYTHON=${Python3_EXECUTABLE}
+        -DSCRIPT=${PROJECT_SOURCE_DIR}/tools/experiment/failures_after_arrival.py
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/failures_after_arrival
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/failures_after_arrival.cmake)
   endif()
 endif()
