@@ -1,6 +1,7 @@
 # tools/experiment/failures_after_arrival.py on a hand-made lab output: robot 0 arrives at
 # t = 20 s and fails once before and twice after, robot 1 never arrives and fails once.
 # A missing directory exits with status 2. Arguments: PYTHON, SCRIPT, OUT.
+include("${CMAKE_CURRENT_LIST_DIR}/script_checks.cmake")
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
 file(WRITE "${OUT}/robots.csv"
@@ -8,16 +9,8 @@ file(WRITE "${OUT}/robots.csv"
 file(WRITE "${OUT}/failures.csv"
   "run,robot,t,status,message\n0,0,5.0,fallback,\"a, b\"\n0,0,20.0,fallback,x\n"
   "0,0,31.5,optimization_failed,x\n0,1,40.0,fallback,x\n")
-execute_process(COMMAND "${PYTHON}" "${SCRIPT}" "${OUT}"
-  RESULT_VARIABLE status OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
-if(NOT status EQUAL 0)
-  message(FATAL_ERROR "failures_after_arrival.py exited with ${status}:\n${stderr}")
-endif()
+run_script_ok(stdout "${OUT}")
 if(NOT stdout MATCHES "4 failed calls, 2 before the robot's arrival, 2 after it")
   message(FATAL_ERROR "unexpected output:\n${stdout}")
 endif()
-execute_process(COMMAND "${PYTHON}" "${SCRIPT}" "${OUT}/does_not_exist" RESULT_VARIABLE status
-  OUTPUT_QUIET ERROR_QUIET)
-if(NOT status EQUAL 2)
-  message(FATAL_ERROR "failures_after_arrival.py on a missing directory: expected 2, got ${status}")
-endif()
+expect_missing_directory_rejected()
