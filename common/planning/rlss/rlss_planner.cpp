@@ -365,14 +365,9 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
       diag.warm_rescalings = warm;
     }
   } else if (warm > 0) {
-    // Multiplied step by step as rescaleUntilFeasible() does, so that the durations equal the
-    // text's after `warm` rescalings bit for bit.
-    std::vector<double> stretched = diag.path.durations;
-    for (int k = 0; k < warm; ++k) {
-      for (double& d : stretched) {
-        d *= config_.rescaling_factor;
-      }
-    }
+    // The durations equal the text's after `warm` rescalings bit for bit.
+    const std::vector<double> stretched =
+        stretchDurations(diag.path.durations, config_.rescaling_factor, warm);
     const OptimizationResult first = impl_->optimizer.solve(stretched, stop);
     warm_solve_s = watch.elapsedS();
     watch.restart();
@@ -400,7 +395,7 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     }
   }
   if (bound_always) {
-    // done above
+    // The bounded rescaling above is the whole of steps 3 and 4.
   } else if (warm_ok) {
     result.stages.push_back({"optimization", warm_solve_s});
     result.stages.push_back({"rescaling", warm_rescale_s});

@@ -95,6 +95,12 @@ DynamicLimitCheck checkDynamicLimits(const splines::PiecewiseBezier& trajectory,
 
 namespace {
 
+/// "dynamic limit of derivative K exceeded by a factor R" for the worst violation of `check`.
+std::string violationText(const DynamicLimitCheck& check) {
+  return "dynamic limit of derivative " + std::to_string(check.worst_derivative) +
+         " exceeded by a factor " + std::to_string(check.worst_ratio);
+}
+
 RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer,
                             const splines::PiecewiseBezier& initial,
                             const std::vector<double>& durations,
@@ -113,9 +119,7 @@ RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer,
           pieces += (pieces.empty() ? "" : " ") + std::to_string(i + 1);
         }
       }
-      result.message = "dynamic limit of derivative " +
-                       std::to_string(result.check.worst_derivative) + " exceeded by a factor " +
-                       std::to_string(result.check.worst_ratio) + " after " +
+      result.message = violationText(result.check) + " after " +
                        std::to_string(result.rescalings) + " rescalings (pieces " + pieces + " of " +
                        std::to_string(result.durations.size()) + ")";
       return result;
@@ -197,6 +201,16 @@ RescalingResult rescaleUntilFeasible(TrajectoryOptimizer& optimizer,
   return second;
 }
 
+std::vector<double> stretchDurations(std::vector<double> durations, double factor, int k,
+                                     std::size_t from) {
+  for (std::size_t i = from; i < durations.size(); ++i) {
+    for (int step = 0; step < k; ++step) {
+      durations[i] *= factor;
+    }
+  }
+  return durations;
+}
+
 RescalingResult rescaleWithFirstPieceBound(TrajectoryOptimizer& optimizer,
                                            const std::vector<double>& durations,
                                            const std::vector<double>& max_derivative,
@@ -223,12 +237,7 @@ RescalingResult rescaleWithFirstPieceBound(TrajectoryOptimizer& optimizer,
       result.message = "stop requested during the first-piece bound rescaling";
       return true;
     }
-    result.durations = durations;
-    for (std::size_t i = from; i < result.durations.size(); ++i) {
-      for (int step = 0; step < k; ++step) {
-        result.durations[i] *= config.rescaling_factor;  // step by step, as rescaleWith()
-      }
-    }
+    result.durations = stretchDurations(durations, config.rescaling_factor, k, from);
     result.rescalings = k;
     const core::Stopwatch watch;
     result.last_solve = optimizer.solve(result.durations, stop);
@@ -240,7 +249,8 @@ RescalingResult rescaleWithFirstPieceBound(TrajectoryOptimizer& optimizer,
       result.message = "first-piece bound rescaling stopped: " + result.last_solve.message;
       return true;
     }
-    const std::string when = std::to_string(k) + (from > 0 ? " rescalings keeping T1" : " rescalings");
+    const std::string when =
+        std::to_string(k) + (from > 0 ? " rescalings keeping T1" : " rescalings");
     if (!result.last_solve.ok()) {
       result.message = "no bounded solve within the budget (last, after " + when +
                        ": " + result.last_solve.message + ")";
@@ -254,9 +264,7 @@ RescalingResult rescaleWithFirstPieceBound(TrajectoryOptimizer& optimizer,
       result.message.clear();
       return true;
     }
-    result.message = "dynamic limit of derivative " + std::to_string(result.check.worst_derivative) +
-                     " exceeded by a factor " + std::to_string(result.check.worst_ratio) +
-                     " with piece 1 bounded, after " + when;
+    result.message = violationText(result.check) + " with piece 1 bounded, after " + when;
     return false;
   };
   bool done = false;

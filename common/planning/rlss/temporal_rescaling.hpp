@@ -71,6 +71,11 @@ struct RescalingResult {
                                                    const RlssConfig& config,
                                                    const core::StopCondition& stop);
 
+/// `durations` with the pieces from index `from` on multiplied by `factor` k times, step by
+/// step as the temporal rescaling does (so that the results agree bit for bit).
+[[nodiscard]] std::vector<double> stretchDurations(std::vector<double> durations, double factor,
+                                                   int k, std::size_t from = 0);
+
 /// Rescaling with piece 1's acceleration bounded in the QP (not in the text; docs/rlss.md
 /// "First-piece acceleration bound"): TrajectoryOptimizer::setFirstPieceAccelerationBound(
 /// gamma_2), then solves for `durations` x rescaling_factor^k for k = first_k..max_rescalings
