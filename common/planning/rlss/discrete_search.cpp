@@ -344,9 +344,11 @@ void splitLongSegments(Points& endpoints, double max_length) {
 }
 
 DiscretePath assignDurations(const Points& endpoints, double desired_duration, double max_speed,
-                             double safety_duration, bool prepend) {
-  MRNAV_DEMAND(!endpoints.empty() && max_speed > 0.0 && safety_duration > 0.0,
-               "assignDurations: needs endpoints and positive speed and safety duration");
+                             double safety_duration, bool prepend, double min_piece_duration) {
+  MRNAV_DEMAND(!endpoints.empty() && max_speed > 0.0 && safety_duration > 0.0 &&
+                   min_piece_duration >= 0.0,
+               "assignDurations: needs endpoints, positive speed and safety duration and a "
+               "non-negative minimum piece duration");
   DiscretePath path;
   path.endpoints.reserve(endpoints.size() + 1);
   if (prepend || endpoints.size() == 1) {
@@ -363,7 +365,7 @@ DiscretePath assignDurations(const Points& endpoints, double desired_duration, d
   for (std::size_t i = 2; i <= segments; ++i) {
     const double length = (path.endpoints[i] - path.endpoints[i - 1]).norm();
     if (length > 0.0 && total > 0.0 && duration > 0.0) {
-      path.durations[i - 1] = duration * length / total;
+      path.durations[i - 1] = std::max(min_piece_duration, duration * length / total);
     }
   }
   return path;
@@ -478,7 +480,7 @@ DiscretePlanningResult planDiscretePath(FreeSpace& free_space, BestEffortAStar& 
   Points endpoints = out.route;
   splitLongSegments(endpoints, config.max_segment_length);
   out.path = assignDurations(endpoints, input.goal_time - input.time, input.max_speed,
-                             config.safety_duration, config.prepend);
+                             config.safety_duration, config.prepend, config.min_piece_duration);
   return out;
 }
 

@@ -132,9 +132,14 @@ struct DiscretePath {
 /// Alg. 2 lines 4-10: prepends e0 = e1 (when `prepend`), sets T1 = s and distributes
 /// max(desired_duration, total length / max_speed) over the other segments in proportion to
 /// their lengths. Without prepend the first real segment gets s; a path of a single point always
-/// becomes one zero-length segment of duration s. Precondition: endpoints non-empty, speeds > 0.
+/// becomes one zero-length segment of duration s. Every other piece lasts at least
+/// `min_piece_duration` (not in the text; 0 = no floor): a robot a few millimetres from its goal
+/// would otherwise get a piece of well under 1 ms, whose QP the solver cannot converge on
+/// (docs/rlss.md "Minimum piece duration"). Precondition: endpoints non-empty, speeds > 0,
+/// min_piece_duration >= 0.
 [[nodiscard]] DiscretePath assignDurations(const Points& endpoints, double desired_duration,
-                                           double max_speed, double safety_duration, bool prepend);
+                                           double max_speed, double safety_duration, bool prepend,
+                                           double min_piece_duration = 0.0);
 
 /// Path hysteresis: the previous route `previous` (its first point is the old position) entered
 /// from p by a free segment to the end of the old segment closest to p (the next vertex when

@@ -103,6 +103,11 @@ struct RlssConfig {
   /// lateral velocity at its start (its second control point lies v * T / h away), and the
   /// 0.11 s first piece cannot absorb it: most planning failures (docs/rlss.md).
   double max_segment_length{3.0};
+  /// Lower bound of every piece duration but the first [s], >= 0, 0 = none (not in the text,
+  /// whose Alg. 2 gives a segment of length l the duration T l / total). A robot 1-3 mm from its
+  /// goal otherwise gets a REACHGOAL piece of 0.3-0.8 ms, on which the QP solver stops at its
+  /// iteration limit (docs/rlss.md "Minimum piece duration").
+  double min_piece_duration{0.05};
   /// Ablation switch of Sec. 4.6.2: prepend e0 = e1 with duration s (Alg. 2 line 4).
   bool prepend{true};
 
@@ -247,6 +252,8 @@ void RlssConfig::visitFields(V& v) {
   v("stall_distance", stall_distance, "stall test radius [m], > 0");
   v("max_segment_length", max_segment_length,
     "split longer segments into equal parts [m], >= 0, 0 = off");
+  v("min_piece_duration", min_piece_duration,
+    "lower bound of the durations of pieces 2.. [s], >= 0, 0 = none (not in the text)");
   v("prepend", prepend, "prepend e0 = e1 with duration s (Alg. 2 line 4; ablation Sec. 4.6.2)");
   v("bezier_degree", bezier_degree, "Bezier piece degree h, >= 2c + 1 (Sec. 4.6.2: 12)");
   v("obstacle_check_distance", obstacle_check_distance,

@@ -113,6 +113,10 @@ void RlssConfig::validate(core::Violations& out, const std::string& path) const 
   out.require(finitePositive(stall_window), at("stall_window"), "finite and > 0", stall_window);
   out.require(finitePositive(stall_distance), at("stall_distance"), "finite and > 0",
               stall_distance);
+  out.require(finiteNonNegative(max_segment_length), at("max_segment_length"), "finite and >= 0",
+              max_segment_length);
+  out.require(finiteNonNegative(min_piece_duration), at("min_piece_duration"), "finite and >= 0",
+              min_piece_duration);
   out.require(bezier_degree >= 1 && bezier_degree <= 30, at("bezier_degree"), "in [1, 30]",
               bezier_degree);
   out.require(finitePositive(obstacle_check_distance), at("obstacle_check_distance"),

@@ -302,6 +302,27 @@ TEST(RlssDurations, FollowAlgorithmTwo) {
   }
 }
 
+TEST(RlssDurations, MinimumPieceDurationFloorsShortPiecesButNotTheFirst) {
+  const Vector3 p(0, 0, 0);
+  // 2 mm to the goal at 3.67 m/s: Alg. 2 alone gives a 0.54 ms piece.
+  const Points e{p, Vector3(0.002, 0, 0)};
+  DiscretePath d = assignDurations(e, -1.0, 3.67, 0.11, true);
+  ASSERT_EQ(d.durations.size(), 2U);
+  EXPECT_NEAR(d.durations[1], 0.002 / 3.67, 1e-15);
+  d = assignDurations(e, -1.0, 3.67, 0.11, true, 0.05);
+  EXPECT_EQ(d.durations, (std::vector<double>{0.11, 0.05}));
+  // Pieces longer than the floor keep their Alg. 2 durations; only the short one is raised.
+  const Points mixed{p, Vector3(3, 0, 0), Vector3(3, 0.01, 0)};
+  d = assignDurations(mixed, -1.0, 2.0, 0.11, true, 0.05);
+  ASSERT_EQ(d.durations.size(), 3U);
+  EXPECT_DOUBLE_EQ(d.durations[0], 0.11);
+  EXPECT_NEAR(d.durations[1], 1.5, 1e-12);
+  EXPECT_DOUBLE_EQ(d.durations[2], 0.05);
+  // Without the prepend the first piece is s, not the floor.
+  d = assignDurations(e, -1.0, 3.67, 0.2, false, 0.05);
+  EXPECT_EQ(d.durations, (std::vector<double>{0.2}));
+}
+
 TEST(RlssDiscretePlanning, RunsSearchExtractionAndDurations) {
   SearchWorld w;
   w.wall(2.0, -2.0, 2.0);

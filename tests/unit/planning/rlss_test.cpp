@@ -50,6 +50,7 @@ TEST(RlssConfig, DefaultsAreTheDissertationValues) {
   EXPECT_DOUBLE_EQ(c.preferred_distance_weight, 0.3);
   EXPECT_TRUE(c.prepend);
   EXPECT_TRUE(c.preferred_distance_cost);
+  EXPECT_DOUBLE_EQ(c.min_piece_duration, 0.05);
   EXPECT_NO_THROW(core::validateConfig(c, "rlss"));
 }
 
@@ -64,16 +65,17 @@ TEST(RlssConfig, LoadsYamlStrictlyAndReportsEveryViolation) {
   try {
     (void)core::loadConfig<RlssConfig>(
         YAML::Load("{search_step: -1, safety_duration: 0.05, rescaling_factor: 1.0, "
-                   "energy_weights: [1, -2]}"),
+                   "energy_weights: [1, -2], min_piece_duration: -0.1}"),
         "planner.rlss");
     FAIL() << "expected ConfigError";
   } catch (const core::ConfigError& e) {
     const std::string text = e.what();
-    EXPECT_EQ(e.violations().size(), 4U) << text;
+    EXPECT_EQ(e.violations().size(), 5U) << text;
     EXPECT_NE(text.find("planner.rlss.search_step"), std::string::npos);
     EXPECT_NE(text.find("planner.rlss.safety_duration"), std::string::npos);
     EXPECT_NE(text.find("planner.rlss.rescaling_factor"), std::string::npos);
     EXPECT_NE(text.find("planner.rlss.energy_weights[1]"), std::string::npos);
+    EXPECT_NE(text.find("planner.rlss.min_piece_duration"), std::string::npos);
   }
   EXPECT_THROW((void)core::loadConfig<RlssConfig>(YAML::Load("{serach_step: 1}")),
                core::ConfigError);
