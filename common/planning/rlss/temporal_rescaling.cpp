@@ -267,17 +267,40 @@ RescalingResult rescaleWithFirstPieceBound(TrajectoryOptimizer& optimizer,
     result.message = violationText(result.check) + " with piece 1 bounded, after " + when;
     return false;
   };
-  bool done = false;
-  for (int k = first_k; k <= budget && !done; ++k) {
-    done = attempt(k, 0);
-  }
-  for (int k = 0; k < first_k && !done; ++k) {
-    done = attempt(k, 0);
-  }
-  if (config.retry_keeping_first_piece && durations.size() > 1) {
-    for (int k = 1; k <= budget && !done; ++k) {
-      done = attempt(k, 1);
+  // The stretch search (docs/rlss.md "First-piece acceleration bound"): k = first_k, then the
+  // largest stretch; when that is feasible, bisection for the smallest feasible k between them
+  // (feasibility is close to monotone in k), else the largest stretch with T1 kept.
+  const auto feasible = [&]() { return result.status == RescalingStatus::kFeasible; };
+  // Tries `high`, then bisects (low, high) when it is feasible; true when the search is over.
+  const auto search = [&](int low, int high, std::size_t from) {
+    if (!attempt(high, from)) {
+      return false;
     }
+    if (!feasible()) {
+      return true;  // stopped
+    }
+    RescalingResult best = result;
+    while (high - low > 1) {
+      const int mid = low + (high - low) / 2;
+      if (!attempt(mid, from)) {
+        low = mid;
+        continue;
+      }
+      if (!feasible()) {
+        return true;  // stopped
+      }
+      best = result;
+      high = mid;
+    }
+    result = std::move(best);
+    return true;
+  };
+  bool done = attempt(first_k, 0);
+  if (!done && first_k < budget) {
+    done = search(first_k, budget, 0);
+  }
+  if (!done && config.retry_keeping_first_piece && durations.size() > 1 && budget > 0) {
+    done = search(0, budget, 1);
   }
   if (!done && solved == 0) {
     result.status = RescalingStatus::kOptimizationFailed;  // no bounded solve succeeded at all

@@ -78,11 +78,12 @@ struct RescalingResult {
 
 /// Rescaling with piece 1's acceleration bounded in the QP (not in the text; docs/rlss.md
 /// "First-piece acceleration bound"): TrajectoryOptimizer::setFirstPieceAccelerationBound(
-/// gamma_2), then solves for `durations` x rescaling_factor^k for k = first_k..max_rescalings
-/// and then 0..first_k - 1, every piece stretched, and, with retry_keeping_first_piece, for
-/// k = 1..max_rescalings with T1 kept; returns the first solution within the limits. A solve
-/// that fails (the bound can make a piece 1 infeasible that would only break gamma_2) moves on
-/// to the next attempt. kOptimizationFailed when no solve succeeded, kBudgetSpent when solves
+/// gamma_2), then solves for `durations` x rescaling_factor^k, every piece stretched, first with
+/// k = first_k, then k = max_rescalings; when that meets the limits, bisection between the two
+/// returns the smallest k found to meet them, otherwise, with retry_keeping_first_piece, the
+/// same search over k = 1..max_rescalings with T1 kept. A solve that fails (the bound can make a
+/// piece 1 infeasible that would only break gamma_2) counts as not meeting the limits.
+/// kOptimizationFailed when no solve succeeded, kBudgetSpent when solves
 /// succeeded but none met the limits. Needs gamma_2 in `max_derivative`; the bound is removed
 /// again before returning.
 [[nodiscard]] RescalingResult rescaleWithFirstPieceBound(TrajectoryOptimizer& optimizer,

@@ -221,6 +221,14 @@ TEST(RlssTemporalRescaling, FirstPieceBoundKeepsTheSoftTermsWithinGammaTwo) {
   EXPECT_DOUBLE_EQ(r.durations[0], path.durations[0]);
   EXPECT_LT(3 * r.rescalings, text.rescalings + 1) << r.rescalings << " vs " << text.rescalings;
   EXPECT_TRUE(checkDynamicLimits(r.trajectory, kLimits).ok);
+  // The bisection returns a stretch whose predecessor does not meet the limits: with the budget
+  // one short of it, the largest stretches tried are r.rescalings - 1 and the search fails.
+  ASSERT_GT(r.rescalings, 0);
+  RlssConfig one_short = config;
+  one_short.max_rescalings = r.rescalings - 1;
+  EXPECT_FALSE(
+      rescaleWithFirstPieceBound(opt, path.durations, kLimits, one_short, core::StopCondition())
+          .ok());
   double hardest = 0.0;
   for (double t = 0.0; t <= r.durations[0]; t += 0.002) {
     const Vector3 a = r.trajectory.derivative(t, 2);
