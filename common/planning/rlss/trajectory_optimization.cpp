@@ -556,18 +556,29 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
     }
   }
 
-  // Collision avoidance (line 14): n.P_ij + a <= -tightening for every control point.
+  // Collision avoidance (line 14): n.P_ij + a <= -tightening for every control point. The rows
+  // of the c + 1 control points the state fixes are widened to contain them up to the plane
+  // itself (plus the verification tolerance): a start inside the tightening would only make the
+  // QP infeasible, while a start beyond the plane is a real intrusion and stays infeasible
+  // (docs/rlss.md "State-fixed control points").
+  const double feasibility = config_.qp.feasibility_tolerance;
   int soft_slack = soft_first;
   for (std::size_t i = 0; i < pieces; ++i) {
     for (const PieceConstraint& c : planes_[i]) {
       const Vector3& nrm = c.plane.normal();
-      const double rhs = -(c.plane.offset() + nrm.dot(origin)) - c.tightening;
+      const double at_plane = -(c.plane.offset() + nrm.dot(origin));
+      const double plane_rhs = at_plane - c.tightening;
       const bool soft = soft_robot_planes_ && c.robot;
       if (soft) {
         builder.setBounds(soft_slack, 0.0, kInf);
         builder.addHessian(soft_slack, soft_slack, 2.0 * kSoftPlaneWeight);
       }
       for (int j = 0; j < ncp; ++j) {
+        const double rhs =
+            i == 0 && j <= continuity_
+                ? std::max(plane_rhs, std::min(nrm.dot(start[static_cast<std::size_t>(j)] - origin),
+                                               at_plane + feasibility))
+                : plane_rhs;
         row_index_.clear();
         row_coeff_.clear();
         for (int a = 0; a < 3; ++a) {

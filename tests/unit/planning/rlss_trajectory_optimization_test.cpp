@@ -371,6 +371,25 @@ TEST(RlssTrajectoryOptimization, SoftRobotPlanesTradeIntrusionForFeasibility) {
   EXPECT_FALSE(opt.solve(w.path.durations).ok());
 }
 
+TEST(RlssTrajectoryOptimization, StateFixedControlPointsMayLieInTheTighteningNotBeyondThePlane) {
+  // 2 cm gap: the buffered teammate plane is x <= 0.01, tightened by 1e-4 to x <= 0.0099. With
+  // c = 1 the state fixes P1 = p + v T1 / h. At v = 0.00995 h / T1, P1 lies inside the tightening
+  // band: the row of P1 constrains nothing (the state fixes it), so the QP must not be
+  // infeasible for it. 1e-4 m beyond the plane it is a real intrusion and stays infeasible.
+  const double h = RlssConfig{}.bezier_degree;
+  const auto solveAt = [&](double p1_x) {
+    const HeadOn w(0.02, p1_x * h / 0.11);
+    TrajectoryOptimizer opt(RlssConfig{}, 1, 4.88);
+    EXPECT_TRUE(opt.setConstraints(w.input()).ok());
+    return opt.solve(w.path.durations);
+  };
+  const OptimizationResult inside = solveAt(0.00995);
+  ASSERT_TRUE(inside.ok()) << inside.message;
+  EXPECT_NEAR(inside.trajectory.pieces().front().controlPoints()[1].x(), 0.00995, 1e-12);
+  EXPECT_LE(inside.max_violation, RlssConfig{}.qp.feasibility_tolerance);
+  EXPECT_FALSE(solveAt(0.0101).ok());
+}
+
 TEST(RlssTrajectoryOptimization, VelocityAwareObstaclePlanesAskLeastBraking) {
   // 2 m/s along +x past the corner of an obstacle ahead on the left: the SVM between the robot
   // box and the obstacle points mostly along +x (it would ask 2^2 / (2 * 0.1) = 20 m/s^2 of
