@@ -80,10 +80,10 @@ class ObstacleMap {
   [[nodiscard]] bool anyIntersecting(const geometry::AlignedBox& query) const;
   /// Appends every obstacle box whose Euclidean distance to the convex hull of `shape` is
   /// <= `distance` [m] (Sec. 4.6: obstacles no more than the obstacle check distance from the
-  /// swept robot). Broadphase: the shape's bounding box inflated by `distance`; narrowphase: exact
-  /// GJK distance (convex_distance.hpp), so boxes up to 1e-9 m beyond `distance` may be included
-  /// but none within it is missed. Throws std::invalid_argument for a negative or non-finite
-  /// distance or a shape without vertices.
+  /// swept robot). Broadphase: the shape's bounding box inflated by `distance`; narrowphase:
+  /// isWithinDistance (convex_distance.hpp), so boxes up to 1e-9 * max(1, distance) m beyond
+  /// `distance` may be included but none within it is missed. Throws std::invalid_argument for a
+  /// negative or non-finite distance or a shape without vertices.
   void boxesNear(const geometry::ConvexPolytope& shape, double distance,
                  std::vector<ObstacleBox>& out) const;
 

@@ -60,12 +60,15 @@ struct Bounds {
 };
 
 Bounds bounds(PointSpan s) {
-  Bounds out{*s.data, *s.data};
+  // Accumulated in locals: through the returned struct, which the compiler must assume may alias
+  // the points, every step waited on a store-to-load round trip.
+  Vector3 lo = *s.data;
+  Vector3 hi = *s.data;
   for (const Vector3& p : s) {
-    out.lo = out.lo.cwiseMin(p);
-    out.hi = out.hi.cwiseMax(p);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
   }
-  return out;
+  return {lo, hi};
 }
 
 // Size of the data that sets the rounding level: the larger of the two extents and of the

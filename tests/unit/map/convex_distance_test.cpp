@@ -172,6 +172,20 @@ TEST(ConvexDistance, WithinDistanceAgreesWithDistance) {
   EXPECT_FALSE(isWithinDistance(box, point, -1.0));
 }
 
+TEST(ConvexDistance, WithinDistanceIsExactWhereVerticesAndBoundingBoxDoNotDecide) {
+  const AlignedBox box(Vector3::Zero(), Vector3::Ones());
+  // Vertices 2 m away, bounding box overlapping the box: only the GJK query decides.
+  const ConvexPolytope diagonal(Points{Vector3(3, 0, 0.5), Vector3(0, 3, 0.5)});
+  const double d = std::sqrt(0.5);
+  EXPECT_NEAR(boxPolytopeDistance(box, diagonal), d, 1e-12);
+  EXPECT_TRUE(isWithinDistance(box, diagonal, d));
+  EXPECT_FALSE(isWithinDistance(box, diagonal, d - 1e-6));
+  // Vertices 5 m away, bounding box exactly 1 m away.
+  const ConvexPolytope beside(Points{Vector3(-5, 2, 0.5), Vector3(5, 2, 0.5)});
+  EXPECT_TRUE(isWithinDistance(box, beside, 1.0));
+  EXPECT_FALSE(isWithinDistance(box, beside, 1.0 - 1e-6));
+}
+
 TEST(ConvexDistance, RejectsEmptyShapes) {
   const AlignedBox box(Vector3::Zero(), Vector3::Ones());
   EXPECT_THROW((void)boxPolytopeDistance(box, ConvexPolytope()), std::invalid_argument);
