@@ -269,7 +269,7 @@ RescalingResult rescaleWithFirstPieceBound(TrajectoryOptimizer& optimizer,
   };
   // The stretch search (docs/rlss.md "First-piece acceleration bound"): k = first_k, then the
   // largest stretch; when that is feasible, bisection for the smallest feasible k between them
-  // (feasibility is close to monotone in k), else the largest stretch with T1 kept.
+  // (which assumes feasibility monotone in k), else the largest stretch with T1 kept.
   const auto feasible = [&]() { return result.status == RescalingStatus::kFeasible; };
   // Tries `high`, then bisects (low, high) when it is feasible; true when the search is over.
   const auto search = [&](int low, int high, std::size_t from) {
