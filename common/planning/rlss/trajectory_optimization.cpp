@@ -412,9 +412,10 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
   // bounds are widened to contain them, so that a robot at the buffered workspace boundary
   // whose velocity points out by rounding (e.g. 3 mm/s up at the ceiling) is not infeasible.
   const Points start = startControlPoints(durations[0]);
+  const auto stateFixed = [&](std::size_t i, int j) { return i == 0 && j <= continuity_; };
   const auto boundsOf = [&](std::size_t i, int j) {
     geometry::AlignedBox box = bounds_;
-    if (i == 0 && j <= continuity_) {
+    if (stateFixed(i, j)) {
       const Vector3& fixed = start[static_cast<std::size_t>(j)];
       box = geometry::AlignedBox(box.min().cwiseMin(fixed), box.max().cwiseMax(fixed));
     }
@@ -575,7 +576,7 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
       }
       for (int j = 0; j < ncp; ++j) {
         const double rhs =
-            i == 0 && j <= continuity_
+            stateFixed(i, j)
                 ? std::max(plane_rhs, std::min(nrm.dot(start[static_cast<std::size_t>(j)] - origin),
                                                at_plane + feasibility))
                 : plane_rhs;
