@@ -41,7 +41,8 @@ bool isWithinDistance(const geometry::AlignedBox& box, const geometry::ConvexPol
   }
   const double tolerance = threshold + kToleranceSlack * std::max(1.0, threshold);
   // Analytic bounds decide most boxes of a boxesNear query without GJK: the distance is at most
-  // that of any vertex and at least that of the shape's bounding box (one pass, squared norms).
+  // that of any vertex and at least that of the shape's bounding box (one pass, squared norms:
+  // AlignedBox::distance takes a square root per vertex and made BM_MapNearQuery 10-25 % slower).
   const double tolerance2 = tolerance * tolerance;
   const Points& vertices = shape.vertices();
   Vector3 lo = vertices.front();
