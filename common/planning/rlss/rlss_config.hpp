@@ -163,6 +163,19 @@ struct RlssConfig {
   /// and the next first piece (0.11 s) cannot brake within the acceleration limit: the
   /// dynamics_violated failures that let teammates collide. Needs continuity >= 1 and gamma_2.
   bool braking_reserve{true};
+  /// Moving teammate planes (not in the text, whose BSVM is fixed; docs/rlss.md "Moving
+  /// teammate planes"): the BSVM of each teammate within r~ translates along its normal at a
+  /// speed w computed from both robots' velocities, estimated from the positions of this call
+  /// and the last one, so that both robots compute the same plane without communication. w is
+  /// the pair's mean normal velocity, limited so that the plane never moves towards a robot
+  /// faster than that robot moves away from it (movingPlaneDrift()): a robot following a
+  /// teammate keeps its gap instead of braking for a plane that stays behind, and nobody is
+  /// pushed. Constraint rows stay linear: the plane's offset at time t is a - w t, whose Bezier
+  /// coefficients are a - w T1 j / h.
+  bool moving_robot_planes{true};
+  /// Share of gamma_2 in (0, 1] that either robot of a pair can still brake at, relative to a
+  /// moving plane, for the safety duration s (movingPlaneDrift()'s margin).
+  double moving_plane_braking_fraction{0.5};
   /// Also apply the braking reserve to the obstacle planes of the first piece (those of R(p)).
   bool braking_reserve_obstacles{true};
   /// For the pieces whose sweep is R(p), replace an obstacle SVM that asks more braking than
@@ -279,6 +292,10 @@ void RlssConfig::visitFields(V& v) {
     "collision/workspace constraint tightening [m], >= 0");
   v("stop_at_desired_end", stop_at_desired_end,
     "end at rest when the goal is the desired trajectory's end");
+  v("moving_robot_planes", moving_robot_planes,
+    "teammate BSVMs move at the pair's mean normal velocity (not in the text)");
+  v("moving_plane_braking_fraction", moving_plane_braking_fraction,
+    "share of gamma_2 a robot can brake at relative to a moving plane, in (0, 1]");
   v("braking_reserve", braking_reserve,
     "penalise approach speeds to robot BSVMs above sqrt(2 a g) (not in the text)");
   v("braking_reserve_obstacles", braking_reserve_obstacles,

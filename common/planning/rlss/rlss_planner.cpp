@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
+#include <map>
 #include <stdexcept>
 #include <utility>
 
@@ -141,6 +143,9 @@ void RlssConfig::validate(core::Violations& out, const std::string& path) const 
               at("constraint_tightening"), "in [0, 0.01]", constraint_tightening);
   out.require(std::isfinite(braking_fraction) && braking_fraction > 0.0 && braking_fraction <= 1.0,
               at("braking_fraction"), "in (0, 1]", braking_fraction);
+  out.require(std::isfinite(moving_plane_braking_fraction) && moving_plane_braking_fraction > 0.0 &&
+                  moving_plane_braking_fraction <= 1.0,
+              at("moving_plane_braking_fraction"), "in (0, 1]", moving_plane_braking_fraction);
   out.require(finiteNonNegative(braking_weight), at("braking_weight"), "finite and >= 0",
               braking_weight);
   out.require(finiteNonNegative(preferred_distance_one_sided_weight),
@@ -178,6 +183,13 @@ struct RlssPlanner::Impl {
   std::deque<std::pair<double, Vector3>> recent;
   /// config with the warm start's budget and without the T1 = s retry.
   RlssConfig warm_config;
+  /// Positions of the last call (moving_robot_planes): time, own p, sensed robots by id.
+  double last_time{std::numeric_limits<double>::quiet_NaN()};
+  Vector3 last_position{Vector3::Zero()};
+  std::map<std::uint32_t, Vector3> last_robots;
+  /// This call's velocity estimates (NaN: unknown), own and per sensed robot.
+  Vector3 velocity_estimate{Vector3::Zero()};
+  std::vector<Vector3> robot_velocities;
 };
 
 RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config)
@@ -226,6 +238,7 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     impl_->robot_boxes.push_back(r.shape);
   }
   const Vector3 p = snapshot.state[0];
+  estimateVelocities(snapshot);
   if (stop.stopRequested()) {
     return fail(PlanStatus::kTimeLimit, "stop requested before planning");
   }
@@ -310,6 +323,8 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   opt_input.state = snapshot.state;
   opt_input.shape = task.shape;
   opt_input.workspace = task.workspace;
+  opt_input.velocity_estimate = impl_->velocity_estimate;
+  opt_input.robot_velocities = &impl_->robot_velocities;
   opt_input.end_at_rest = config_.stop_at_desired_end && diag.goal.on_desired &&
                           diag.goal.goal_time >= task.desired.duration() &&
                           diag.search.status == SearchStatus::kReachedGoal;
@@ -469,6 +484,31 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   return result;
 }
 
+void RlssPlanner::estimateVelocities(const Snapshot& snapshot) {
+  // Finite differences of the positions of this call and the last one, so that the ego robot
+  // and a teammate estimate both velocities from the same sensed positions (moving_robot_planes;
+  // the ego robot's state velocity would differ from its teammate's estimate of it).
+  Impl& m = *impl_;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double dt = snapshot.time - m.last_time;
+  const bool known = dt > 0.0 && dt <= 2.0 * config_.replanning_period;  // false for NaN
+  const Vector3 p = snapshot.state[0];
+  m.velocity_estimate = known ? Vector3((p - m.last_position) / dt) : Vector3::Constant(nan);
+  m.robot_velocities.assign(snapshot.robots.size(), Vector3::Constant(nan));
+  for (std::size_t k = 0; k < snapshot.robots.size() && known; ++k) {
+    const auto it = m.last_robots.find(snapshot.robots[k].id.value);
+    if (it != m.last_robots.end()) {
+      m.robot_velocities[k] = (snapshot.robots[k].position - it->second) / dt;
+    }
+  }
+  m.last_time = snapshot.time;
+  m.last_position = p;
+  m.last_robots.clear();
+  for (const SensedRobot& r : snapshot.robots) {
+    m.last_robots[r.id.value] = r.position;
+  }
+}
+
 bool RlssPlanner::updateStall(double time, const Vector3& p) {
   std::deque<std::pair<double, Vector3>>& recent = impl_->recent;
   if (!recent.empty() && time < recent.back().first) {
@@ -518,6 +558,8 @@ PlanResult RlssPlanner::stopInCell(const Snapshot& snapshot, const core::StopCon
   input.shape = task.shape;
   input.workspace = task.workspace;
   input.end_at_rest = true;
+  input.velocity_estimate = impl_->velocity_estimate;
+  input.robot_velocities = &impl_->robot_velocities;
   const ConstraintReport constraints = impl_->optimizer.setConstraints(input);
   PlanResult out = std::move(failed);
   if (!constraints.ok()) {

@@ -60,13 +60,18 @@ class RlssPlanner final : public Planner {
 
  private:
   PlanResult doPlan(const Snapshot& snapshot, const core::StopCondition& stop) override;
-  /// The stop-in-cell fallback after a failed optimisation or rescaling: the path p, p, p
-  /// (pieces of s and of a braking duration, the second ending at rest) under the same kind of
-  /// constraints. Returns `failed` unchanged when it does not succeed either.
   /// Records (time, p) and returns whether the robot is stalled: the calls of the last
   /// stall_window seconds all lie within stall_distance of p, and p is farther than that from
   /// the end of d(t).
   bool updateStall(double time, const Vector3& p);
+  /// Velocity estimates of the ego robot and of each sensed robot for moving_robot_planes:
+  /// (position - position at the last call) / elapsed time, NaN when the last call is more
+  /// than two replanning periods back (or later) or did not sense that robot. Records this
+  /// call's positions.
+  void estimateVelocities(const Snapshot& snapshot);
+  /// The stop-in-cell fallback after a failed optimisation or rescaling: the path p, p, p
+  /// (pieces of s and of a braking duration, the second ending at rest) under the same kind of
+  /// constraints. Returns `failed` unchanged when it does not succeed either.
   PlanResult stopInCell(const Snapshot& snapshot, const core::StopCondition& stop,
                         PlanResult failed);
   RlssConfig config_;

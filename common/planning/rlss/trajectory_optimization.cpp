@@ -79,6 +79,12 @@ geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
   return best;
 }
 
+double movingPlaneDrift(double ego_speed, double other_speed, double margin) {
+  const double lo = std::min(0.0, ego_speed + margin);
+  const double hi = std::max(0.0, other_speed - margin);
+  return std::clamp(0.5 * (ego_speed + other_speed), lo, hi);
+}
+
 Matrix3 brakingFrame(const Vector3& velocity) {
   const double speed = velocity.norm();
   const Vector3 u = speed > 1e-9 ? Vector3(velocity / speed) : Vector3::UnitX();
@@ -150,6 +156,11 @@ TrajectoryOptimizer::TrajectoryOptimizer(const RlssConfig& config, int continuit
 
 TrajectoryOptimizer::~TrajectoryOptimizer() = default;
 
+double TrajectoryOptimizer::movingPlaneMargin() const {
+  return 0.5 * config_.moving_plane_braking_fraction * braking_deceleration_ *
+         config_.safety_duration;
+}
+
 ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& input) {
   ready_ = false;
   soft_robot_planes_ = false;
@@ -191,8 +202,12 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
 
   // Robot-robot BSVMs on the first piece (Alg. 3 lines 5-7).
   const geometry::AlignedBox body = input.shape.translated(p);
+  const bool moving = config_.moving_robot_planes && input.velocity_estimate.allFinite() &&
+                      input.robot_velocities != nullptr && input.robots != nullptr &&
+                      input.robot_velocities->size() == input.robots->size();
   if (input.robots != nullptr) {
-    for (const SensedRobot& robot : *input.robots) {
+    for (std::size_t k = 0; k < input.robots->size(); ++k) {
+      const SensedRobot& robot = (*input.robots)[k];
       if (body.distance(robot.shape) > config_.robot_check_distance) {
         continue;
       }
@@ -207,8 +222,14 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
         return report;
       }
       const double slack = std::max(sep.margin, 0.0);
-      planes_[0].push_back(
-          {collision::shiftByShape(sep.plane, input.shape), std::min(eps, 0.25 * slack), true});
+      double drift = 0.0;
+      if (moving && (*input.robot_velocities)[k].allFinite()) {
+        drift = movingPlaneDrift(sep.plane.normal().dot(input.velocity_estimate),
+                                 sep.plane.normal().dot((*input.robot_velocities)[k]),
+                                 movingPlaneMargin());
+      }
+      planes_[0].push_back({collision::shiftByShape(sep.plane, input.shape),
+                            std::min(eps, 0.25 * slack), true, drift});
       ++report.robot_planes;
     }
   }
@@ -465,7 +486,8 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
     }
   }
 
-  // Preferred distance (lines 18-19): alpha sum_{H in Upsilon_1} (n.f(dt) + a + p~)^2.
+  // Preferred distance (lines 18-19): alpha sum_{H in Upsilon_1} (n.f(dt) + a + p~)^2, with the
+  // planes at their place at t = 0 (moving teammate planes relax only the hard rows below).
   if (one_sided) {
     // alpha sum max(0, n.f(dt) + a + p~)^2: only closer than p~ costs (see PreferredDistanceMode).
     int slack = n + braking_planes;
@@ -515,8 +537,10 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
   }
 
   // Braking reserve (not in the text, docs/rlss.md): at t_b = min(delta-t, T1) the speed towards
-  // each robot BSVM of piece 1 should not exceed sqrt(2 a g), g being the distance to the plane and
-  // a = braking_fraction * gamma_2, so that the next iteration can still stop inside the cell.
+  // each robot BSVM of piece 1 (at its place at t = 0, also when it moves: the reserve keeps the
+  // gap a robot needs to stop should its teammate stop) should not exceed sqrt(2 a g), g being
+  // the distance to the plane and a = braking_fraction * gamma_2, so that the next iteration can
+  // still stop inside the cell.
   // The concave bound is replaced by its secant interpolation (an inner approximation) on knots
   // g = 0, 0.01, 0.02, ... (doubling) up to max(r~, o~), capped beyond; violations are paid by a
   // slack. Obstacle planes of R(p) get the same rows when braking_reserve_obstacles is set.
@@ -567,14 +591,16 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
   for (std::size_t i = 0; i < pieces; ++i) {
     for (const PieceConstraint& c : planes_[i]) {
       const Vector3& nrm = c.plane.normal();
-      const double at_plane = -(c.plane.offset() + nrm.dot(origin));
-      const double plane_rhs = at_plane - c.tightening;
       const bool soft = soft_robot_planes_ && c.robot;
       if (soft) {
         builder.setBounds(soft_slack, 0.0, kInf);
         builder.addHessian(soft_slack, soft_slack, 2.0 * kSoftPlaneWeight);
       }
       for (int j = 0; j < ncp; ++j) {
+        // Bezier coefficient j of the plane's offset a - w t is a - w T_i j / h.
+        const double at_plane = -(c.plane.offset() + nrm.dot(origin)) +
+                                c.drift * durations[i] * static_cast<double>(j) / h;
+        const double plane_rhs = at_plane - c.tightening;
         const double rhs =
             stateFixed(i, j)
                 ? std::max(plane_rhs, std::min(nrm.dot(start[static_cast<std::size_t>(j)] - origin),
@@ -746,13 +772,14 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
   for (std::size_t i = 0; i < pieces; ++i) {
     for (int j = 0; j < ncp; ++j) {
       const Vector3& point = control[i][static_cast<std::size_t>(j)];
+      const double tj = durations[i] * static_cast<double>(j) / h;
       for (const PieceConstraint& c : planes_[i]) {
         if (soft_robot_planes_ && c.robot) {
           result.robot_plane_intrusion =
-              std::max(result.robot_plane_intrusion, c.plane.signedDistance(point));
+              std::max(result.robot_plane_intrusion, c.signedDistance(point, tj));
           continue;
         }
-        worst = std::max(worst, c.plane.signedDistance(point));
+        worst = std::max(worst, c.signedDistance(point, tj));
       }
       const geometry::AlignedBox box = boundsOf(i, j);
       worst = std::max({worst, (box.min() - tol_box - point).maxCoeff(),

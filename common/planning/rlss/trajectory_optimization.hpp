@@ -15,6 +15,7 @@
 #include "qp/qp.hpp"
 #include "splines/piecewise_bezier.hpp"
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,13 +34,25 @@ struct OptimizationInput {
   geometry::AlignedBox workspace;  ///< W
   /// Constrain derivatives 1..c at the end of the last piece to zero (stop_at_desired_end).
   bool end_at_rest{false};
+  /// Velocity estimates for moving_robot_planes: of the ego robot, and of robots[k] at
+  /// robot_velocities[k] (same size as robots, or null). A non-finite estimate (no previous
+  /// position) keeps that teammate's plane fixed, as in the text.
+  Vector3 velocity_estimate{Vector3::Constant(std::numeric_limits<double>::quiet_NaN())};
+  const std::vector<Vector3>* robot_velocities{nullptr};
 };
 
-/// One buffered constraint n.x + a <= -tightening on every control point of a piece.
+/// One buffered constraint n.x + a - w t <= -tightening on a piece: on every control point j
+/// of piece i, n.P_ij + a - w T_i j / h <= -tightening (w = 0 but for moving teammate planes,
+/// which only piece 1 has).
 struct PieceConstraint {
-  geometry::Hyperplane plane;  ///< buffered SVM (BSVM), positions on the negative side are safe
+  geometry::Hyperplane plane;  ///< buffered SVM (BSVM) at t = 0, the negative side is safe
   double tightening{0.0};      ///< [m], >= 0
   bool robot{false};           ///< robot-robot (true) or robot-obstacle (false)
+  double drift{0.0};           ///< w: speed of the plane along its normal [m/s]
+  /// Signed distance of x to the plane at local time t (negative is safe).
+  [[nodiscard]] double signedDistance(const Vector3& x, double t) const {
+    return plane.signedDistance(x) - drift * t;
+  }
 };
 
 enum class ConstraintStatus {
@@ -112,6 +125,15 @@ struct OptimizationResult {
                                                               const Vector3& velocity,
                                                               const geometry::AlignedBox& obstacle,
                                                               double max_braking);
+
+/// Drift w of a moving teammate plane (moving_robot_planes, docs/rlss.md "Moving teammate
+/// planes") from the two robots' velocity components along its normal n (ego towards
+/// teammate): `ego_speed` = n.v_ego (> 0: towards the teammate) and `other_speed` = n.v_other
+/// (> 0: away from the ego robot). The pair's mean, clamped to [min(0, ego_speed + margin),
+/// max(0, other_speed - margin)]: the plane never moves towards a robot faster than that robot
+/// moves away from it less `margin`, so neither is pushed, and each can still brake by margin
+/// relative to the plane. Antisymmetric: swapping the robots (n -> -n) negates w.
+[[nodiscard]] double movingPlaneDrift(double ego_speed, double other_speed, double margin);
 
 /// Orthonormal frame whose first column is the direction of `velocity` (x when it is zero):
 /// the soft stop's acceleration box is aligned with it (docs/rlss.md "Fallbacks").
@@ -198,6 +220,10 @@ class TrajectoryOptimizer {
                                      const geometry::AlignedBox& box,
                                      const geometry::AlignedBox& region) const;
   void restoreContinuity(const std::vector<double>& durations, std::vector<Points>& pieces) const;
+  /// Relative speed each robot of a pair keeps towards its moving plane (movingPlaneDrift()):
+  /// 0.5 * moving_plane_braking_fraction * gamma_2 * s, so that either can brake at that share
+  /// of gamma_2 for the safety duration s without crossing it [m/s].
+  [[nodiscard]] double movingPlaneMargin() const;
   /// The control points P_0..P_c of piece 1 that the state fixes for duration T1.
   [[nodiscard]] Points startControlPoints(double first_duration) const;
 

@@ -319,6 +319,37 @@ TEST(RlssPlanner, FirstPieceBoundTurnsAFallbackIntoANominalPlan) {
   EXPECT_GT(r.trajectory.eval(r.trajectory.duration()).x(), 1.0);
 }
 
+TEST(RlssPlanner, MovingTeammatePlanesNeedTheLastCallsPositions) {
+  // A teammate 2 cm ahead, both at 3 m/s along +x. At the first call no velocity is known, the
+  // plane is the text's fixed one and only the soft stop is left; 0.1 s later both moved 0.3 m,
+  // the estimates are 3 m/s, and the moving plane admits a nominal plan (docs/rlss.md).
+  const Vector3 start(0, 0, 2);
+  const auto snapshotAt = [&](double t) {
+    Snapshot s = atRest(start + Vector3(3.0 * t, 0, 0), 1, t);
+    s.state[1] = Vector3(3.0, 0, 0);
+    const Vector3 q = s.state[0] + Vector3(0.22, 0, 0);
+    s.robots.push_back(
+        {RobotId{1}, geometry::AlignedBox::fromCenterSize(q, Vector3::Constant(0.2)), q});
+    return s;
+  };
+  const RobotTask task = makeTask(start, Vector3(30, 0, 2), 1);
+  RlssPlanner planner(task, RlssConfig{});
+  const PlanResult first = planner.plan(snapshotAt(0.0));
+  ASSERT_TRUE(first.ok()) << first.message;
+  EXPECT_TRUE(first.fallback) << first.message;
+  const PlanResult second = planner.plan(snapshotAt(0.1));
+  ASSERT_TRUE(second.ok()) << second.message;
+  EXPECT_FALSE(second.fallback) << second.message;
+  EXPECT_TRUE(checkDynamicLimits(second.trajectory, task.max_derivative).ok);
+
+  RlssConfig fixed;
+  fixed.moving_robot_planes = false;
+  RlssPlanner text(task, fixed);
+  (void)text.plan(snapshotAt(0.0));
+  const PlanResult kept = text.plan(snapshotAt(0.1));
+  EXPECT_TRUE(!kept.ok() || kept.fallback) << kept.message;
+}
+
 TEST(RlssPlanner, RejectsNonFiniteRobotShapesAndFailsWhenStartOverlapsARobot) {
   const Vector3 start(0, 0, 2);
   RlssPlanner planner(makeTask(start, Vector3(6, 0, 2)), RlssConfig{});
