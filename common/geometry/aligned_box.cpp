@@ -61,6 +61,14 @@ bool AlignedBox::intersects(const AlignedBox& other) const {
   return (min_.array() <= other.max_.array()).all() && (other.min_.array() <= max_.array()).all();
 }
 
+double AlignedBox::support(const Vector3& direction) const {
+  double s = 0.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    s += direction[axis] * (direction[axis] >= 0.0 ? max_[axis] : min_[axis]);
+  }
+  return s;
+}
+
 double AlignedBox::distance(const AlignedBox& other) const {
   const Vector3 gap = (other.min_ - max_).cwiseMax(min_ - other.max_).cwiseMax(Vector3::Zero());
   return gap.norm();

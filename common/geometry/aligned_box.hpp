@@ -28,6 +28,8 @@ class AlignedBox {
   [[nodiscard]] bool contains(const AlignedBox& other) const;
   /// Closed-set intersection test (touching boxes intersect).
   [[nodiscard]] bool intersects(const AlignedBox& other) const;
+  /// Support function: max over the box of direction . x.
+  [[nodiscard]] double support(const Vector3& direction) const;
   /// Euclidean distance between the boxes, 0 when they intersect.
   [[nodiscard]] double distance(const AlignedBox& other) const;
   /// Euclidean distance from a point, 0 inside.

@@ -101,13 +101,7 @@ Hyperplane bufferBy(const Hyperplane& h, const ConvexPolytope& shape_at_origin) 
 }
 
 Hyperplane bufferBy(const Hyperplane& h, const AlignedBox& shape_at_origin) {
-  const Vector3& n = h.normal();
-  double support = 0.0;
-  for (int axis = 0; axis < 3; ++axis) {
-    support +=
-        n[axis] * (n[axis] >= 0.0 ? shape_at_origin.max()[axis] : shape_at_origin.min()[axis]);
-  }
-  return h.shifted(-support);
+  return h.shifted(-shape_at_origin.support(h.normal()));
 }
 
 HalfSpacePolytope shrinkWorkspace(const HalfSpacePolytope& workspace,

@@ -37,6 +37,10 @@ double fallingFactorial(int n, int k) {
   return r;
 }
 
+/// Tilted candidates of velocityAwareObstaclePlane() and the margin they keep [m].
+constexpr int kTiltSteps = 8;
+constexpr double kMinTiltMargin = 1e-3;
+
 }  // namespace
 
 geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
@@ -67,6 +71,31 @@ geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
     }
   };
   consider(collision::snapToPoints(svm, obstacle));
+  // Planes tilted from the SVM normal towards the velocity's orthogonal complement, snapped to
+  // the obstacle, while they still separate `region` from it by kMinTiltMargin: a robot
+  // sliding past a box's corner, whose SVM is the face it is about to clear, keeps a plane it
+  // moves along.
+  const double speed = velocity.norm();
+  const Vector3& n0 = svm.normal();
+  if (speed > 0.0) {
+    const Vector3 u = velocity / speed;
+    Vector3 across = n0 - n0.dot(u) * u;
+    const double across_norm = across.norm();
+    const double full = std::atan2(std::max(n0.dot(u), 0.0), across_norm);  // angle n0 -> across
+    if (across_norm > 1e-9 && full > 0.0) {
+      across /= across_norm;
+      for (int k = 1; k <= kTiltSteps; ++k) {
+        const double angle = full * static_cast<double>(k) / kTiltSteps;
+        const Vector3 n = (std::cos(angle) * n0 +
+                           std::sin(angle) * (across - across.dot(n0) * n0).normalized())
+                              .normalized();
+        const double obstacle_side = -obstacle.support(-n);  // min over the obstacle of n.x
+        if (region.support(n) + kMinTiltMargin <= obstacle_side) {
+          consider(geometry::Hyperplane(n, -obstacle_side));
+        }
+      }
+    }
+  }
   for (int a = 0; a < 3; ++a) {
     const Vector3 axis = Vector3::Unit(a);
     if (region.max()[a] <= obstacle.min()[a]) {

@@ -534,6 +534,28 @@ TEST(RlssTrajectoryOptimization, VelocityAwareObstaclePlanesAskLeastBraking) {
       velocityAwareObstaclePlane(head_on.plane, kShape, body, p, v, wall, limit);
   EXPECT_TRUE(face.normal().isApprox(Vector3::UnitX(), 1e-12));
   EXPECT_NEAR(face.offset(), -0.3, 1e-12);
+  // Sliding past a corner whose x-range the robot box still overlaps by 2 cm, at (-0.8, -0.9)
+  // m/s (experiment 5, robot 6 at 3.2 s): the SVM and the only face plane are y >= -0.15,
+  // 5 cm below the robot box (0.9^2 / (2 * 0.05) = 8.1 m/s^2). A plane tilted towards the
+  // velocity's orthogonal complement still separates and asks far less.
+  const AlignedBox corner_box(Vector3(0.08, -1.0, -1.0), Vector3(1.0, -0.15, 1.0));
+  const Vector3 slide(-0.8, -0.9, 0.0);
+  const collision::Separation below = collision::svm(body, corner_box);
+  ASSERT_EQ(below.status, collision::SeparationStatus::kSeparated);
+  ASSERT_TRUE(below.plane.normal().isApprox(-Vector3::UnitY(), 1e-9));
+  const geometry::Hyperplane tilted =
+      velocityAwareObstaclePlane(below.plane, kShape, body, p, slide, corner_box, limit);
+  EXPECT_GT(tilted.normal().x(), 0.3) << tilted.normal().transpose();
+  const geometry::Hyperplane shifted = collision::shiftByShape(tilted, kShape);
+  const double w = std::max(shifted.normal().dot(slide), 0.0);
+  EXPECT_LT(w * w / (2.0 * -shifted.signedDistance(p)), 4.0);
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vector3 sel((corner & 1) != 0, (corner & 2) != 0, (corner & 4) != 0);
+    const Vector3 b = body.min() + sel.cwiseProduct(body.max() - body.min());
+    const Vector3 o = corner_box.min() + sel.cwiseProduct(corner_box.max() - corner_box.min());
+    EXPECT_LE(tilted.signedDistance(b), -1e-3 + 1e-12);
+    EXPECT_GE(tilted.signedDistance(o), -1e-12);
+  }
 }
 
 TEST(RlssTrajectoryOptimization, StateFixedControlPointsMayLeaveTheBufferedWorkspace) {
