@@ -3,7 +3,7 @@
 # docs/results/rlss.md (our rows beside the dissertation's) to OUT/tables.md.
 #
 #   tools/experiment/reproduce_rlss.sh [--out DIR] [--ablation-runs N] [--jobs J] [--only LIST]
-#                                      [--bin PATH]
+#                                      [--bin PATH] [--set KEY=VALUE ...]
 #
 #   --out DIR            output root (default out/rlss); one sub-directory per experiment
 #   --ablation-runs N    maze seeds per Table 4.2 variant (default 10, as in the dissertation)
@@ -13,6 +13,8 @@
 #                        ablation_no_pref, ablation_no_prepend, ablation_neither (default all)
 #   --bin PATH           mrnav-experiment to run (default build/bin/mrnav-experiment; a copy
 #                        lets you rebuild while a long reproduction runs)
+#   --set KEY=VALUE      scenario override passed to every run (repeatable), e.g.
+#                        --set planner.rlss.moving_robot_planes=false for an ablation
 #
 # Needs build/bin/mrnav-experiment (./tests/run.sh or ./deploy/demo.sh builds it). Table 4.3
 # (RLSS and eBVC) takes about 35 min on a 2-core machine; the ablation's maze runs take 4-12
@@ -26,6 +28,7 @@ bin=build/bin/mrnav-experiment
 ablation_runs=10
 jobs=2
 only="exp1,exp2,exp3,exp4,exp5,exp6,exp7,exp8,exp9,exp10,ebvc,ablation"
+sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
@@ -33,6 +36,7 @@ while [ $# -gt 0 ]; do
     --jobs) jobs="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
     --bin) bin="$2"; shift 2 ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
     -h|--help) sed -n 2,20p "$0"; exit 0 ;;
     *) echo "reproduce_rlss.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -47,8 +51,9 @@ wanted() { case ",$only," in *",$1,"*) return 0 ;; *) return 1 ;; esac; }
 run() {  # run NAME SCENARIO [flags...]
   local name="$1" scenario="$2"
   shift 2
-  echo "== $name: $bin run $scenario --jobs $jobs --out $out/$name $*" >&2
-  "$bin" run "$scenario" --jobs "$jobs" --out "$out/$name" --progress-interval 30 "$@" >"$out/$name.log" 2>&1 ||
+  echo "== $name: $bin run $scenario --jobs $jobs --out $out/$name ${sets[*]} $*" >&2
+  "$bin" run "$scenario" --jobs "$jobs" --out "$out/$name" --progress-interval 30 \
+    ${sets[@]+"${sets[@]}"} "$@" >"$out/$name.log" 2>&1 ||
     { echo "reproduce_rlss.sh: $name failed, see $out/$name.log" >&2; exit 1; }
   tail -n 5 "$out/$name.log" >&2
 }

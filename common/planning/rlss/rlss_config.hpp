@@ -183,6 +183,11 @@ struct RlssConfig {
   /// plane) that asks least: near an obstacle's corner the SVM turns towards the velocity.
   /// Not in the text (docs/rlss.md "Velocity-aware obstacle planes").
   bool velocity_aware_obstacle_planes{true};
+  /// Also consider planes tilted from the SVM normal towards the velocity's orthogonal
+  /// complement among those candidates (not in the text; docs/rlss.md "Velocity-aware obstacle
+  /// planes"). Off by default: it removed the one unrecovered failed call of Table 4.3, but
+  /// every measured run with it had two robots touch in experiment 6 or 10.
+  bool velocity_aware_tilted_planes{false};
   /// Fraction of gamma_2 the braking reserve assumes, in (0, 1] (margin for turning).
   double braking_fraction{0.3};
   /// Weight of the squared speed excess of the braking reserve [1/(m/s)^2 cost units], >= 0.
@@ -216,6 +221,17 @@ struct RlssConfig {
   /// otherwise ask piece 1 for more than gamma_2, which no stretch of the durations removes.
   /// Not in the text (docs/rlss.md "First-piece acceleration bound").
   FirstPieceBound first_piece_bound{FirstPieceBound::kRetry};
+  /// Braking-segment retry (not in the text; docs/rlss.md "Braking-segment retry"): when the
+  /// nominal plan fails and the robot moves at least 0.5 m/s, plan once more along the path
+  /// p, p, e, then best-effort A* from e, where e = p + d v / |v| lies at the braking distance
+  /// d = |v|^2 / (2 braking_segment_fraction gamma_2) ahead, if the sweep p -> e is free. The
+  /// search from p ignores the velocity and may turn at p into a sweep whose obstacle planes
+  /// ask more than gamma_2; this path first goes on along the velocity. Needs c >= 1 and gamma_2.
+  /// Off by default: with moving_robot_planes it removed most obstacle failures of Table 4.3,
+  /// but the runs measured with it had two robots touch in experiments 8 and 10.
+  bool braking_segment_retry{false};
+  /// Share of gamma_2 in (0, 1] that sizes the braking segment of braking_segment_retry.
+  double braking_segment_fraction{0.5};
   /// When the optimisation or the rescaling fails, plan a stop inside the current cell instead
   /// (path p, p, p: piece 1 of duration s under the teammate BSVMs, piece 2 ending at rest, both
   /// under the obstacle planes of R(p)); returned as a successful plan flagged `fallback`.
@@ -303,6 +319,8 @@ void RlssConfig::visitFields(V& v) {
   v("velocity_aware_obstacle_planes", velocity_aware_obstacle_planes,
     "on pieces at R(p), use the separating obstacle plane that asks least braking when the SVM "
     "asks more than braking_fraction * gamma_2 (not in the text)");
+  v("velocity_aware_tilted_planes", velocity_aware_tilted_planes,
+    "velocity-aware candidates include planes tilted towards the velocity (not in the text)");
   v("braking_fraction", braking_fraction, "a = braking_fraction * gamma_2, in (0, 1]");
   v("braking_weight", braking_weight, "weight of the braking-reserve slack, >= 0");
   v("merge_obstacle_boxes", merge_obstacle_boxes,
@@ -320,6 +338,10 @@ void RlssConfig::visitFields(V& v) {
   v("first_piece_bound", first_piece_bound,
     "bound piece 1's acceleration in the QP: off, retry (after a failed rescaling), always "
     "(not in the text)");
+  v("braking_segment_retry", braking_segment_retry,
+    "on failure plan again along a braking segment p -> p + d v / |v| first (not in the text)");
+  v("braking_segment_fraction", braking_segment_fraction,
+    "share of gamma_2 that sizes the braking segment d = |v|^2 / (2 f gamma_2), in (0, 1]");
   v("stop_in_cell_fallback", stop_in_cell_fallback,
     "on optimisation/rescaling failure plan a stop inside the current cell (not in the text)");
   v("soft_stop_fallback", soft_stop_fallback,

@@ -18,6 +18,8 @@ namespace {
 
 bool finitePositive(double x) { return std::isfinite(x) && x > 0.0; }
 bool finiteNonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
+/// Least speed at which braking_segment_retry is tried [m/s].
+constexpr double kBrakingSegmentMinSpeed = 0.5;
 
 }  // namespace
 
@@ -143,6 +145,9 @@ void RlssConfig::validate(core::Violations& out, const std::string& path) const 
               at("constraint_tightening"), "in [0, 0.01]", constraint_tightening);
   out.require(std::isfinite(braking_fraction) && braking_fraction > 0.0 && braking_fraction <= 1.0,
               at("braking_fraction"), "in (0, 1]", braking_fraction);
+  out.require(std::isfinite(braking_segment_fraction) && braking_segment_fraction > 0.0 &&
+                  braking_segment_fraction <= 1.0,
+              at("braking_segment_fraction"), "in (0, 1]", braking_segment_fraction);
   out.require(std::isfinite(moving_plane_braking_fraction) && moving_plane_braking_fraction > 0.0 &&
                   moving_plane_braking_fraction <= 1.0,
               at("moving_plane_braking_fraction"), "in (0, 1]", moving_plane_braking_fraction);
@@ -316,15 +321,7 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
 
   // 3) Trajectory optimisation (Alg. 3).
   watch.restart();
-  OptimizationInput opt_input;
-  opt_input.path = &diag.path;
-  opt_input.robots = &snapshot.robots;
-  opt_input.obstacles = snapshot.obstacles;
-  opt_input.state = snapshot.state;
-  opt_input.shape = task.shape;
-  opt_input.workspace = task.workspace;
-  opt_input.velocity_estimate = impl_->velocity_estimate;
-  opt_input.robot_velocities = &impl_->robot_velocities;
+  OptimizationInput opt_input = optimizationInput(snapshot, diag.path);
   opt_input.end_at_rest = config_.stop_at_desired_end && diag.goal.on_desired &&
                           diag.goal.goal_time >= task.desired.duration() &&
                           diag.search.status == SearchStatus::kReachedGoal;
@@ -442,25 +439,26 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
   }
   // First-piece retry (docs/rlss.md): when piece 1 cannot be brought within the limits by
   // stretching, solve again with its acceleration bounded in the QP.
-  const bool piece_one_failed =
-      rescaled.status == RescalingStatus::kOptimizationFailed ||
-      (rescaled.status == RescalingStatus::kBudgetSpent && !rescaled.check.piece_violates.empty() &&
-       rescaled.check.piece_violates.front());
-  if (config_.first_piece_bound == FirstPieceBound::kRetry && piece_one_failed &&
-      task.max_derivative.size() >= 2) {
+  watch.restart();
+  retryFirstPiece(rescaled, diag.path.durations, stop);
+  result.stages.back().seconds += watch.elapsedS();  // counted as rescaling time
+  // Braking-segment retry (docs/rlss.md): the same steps on a path that first goes on along
+  // the velocity.
+  if (config_.braking_segment_retry && !rescaled.ok() &&
+      rescaled.status != RescalingStatus::kStopped) {
     watch.restart();
-    RescalingResult retry = rescaleWithFirstPieceBound(impl_->optimizer, diag.path.durations,
-                                                       task.max_derivative, config_, stop);
-    result.stages.back().seconds += watch.elapsedS();  // counted as rescaling time
-    if (retry.status == RescalingStatus::kStopped) {
-      return fail(PlanStatus::kTimeLimit, retry.message);
-    }
-    if (retry.ok()) {
-      diag.first_piece_bound = true;
-      diag.solver_status = retry.last_solve.solver_status;
-      rescaled = std::move(retry);
+    Points route;
+    DiscretePath path;
+    RescalingResult braking = brakingSegmentRetry(snapshot, discrete_input.goal,
+                                                  discrete_input.goal_time, stop, route, path);
+    result.stages.push_back({"braking_retry", watch.elapsedS()});
+    if (braking.ok() || braking.status == RescalingStatus::kStopped) {
+      diag.braking_segment = braking.ok();
+      diag.path = std::move(path);
+      impl_->candidate_route = std::move(route);
+      rescaled = std::move(braking);
     } else {
-      rescaled.message += "; " + retry.message;
+      rescaled.message += "; braking-segment retry: " + braking.message;
     }
   }
   diag.rescalings = rescaled.rescalings;
@@ -509,6 +507,103 @@ void RlssPlanner::estimateVelocities(const Snapshot& snapshot) {
   }
 }
 
+OptimizationInput RlssPlanner::optimizationInput(const Snapshot& snapshot,
+                                                const DiscretePath& path) const {
+  OptimizationInput input;
+  input.path = &path;
+  input.robots = &snapshot.robots;
+  input.obstacles = snapshot.obstacles;
+  input.state = snapshot.state;
+  input.shape = task().shape;
+  input.workspace = task().workspace;
+  input.velocity_estimate = impl_->velocity_estimate;
+  input.robot_velocities = &impl_->robot_velocities;
+  return input;
+}
+
+void RlssPlanner::retryFirstPiece(RescalingResult& rescaled, const std::vector<double>& durations,
+                                  const core::StopCondition& stop) {
+  const RobotTask& task = this->task();
+  const bool piece_one_failed =
+      rescaled.status == RescalingStatus::kOptimizationFailed ||
+      (rescaled.status == RescalingStatus::kBudgetSpent && !rescaled.check.piece_violates.empty() &&
+       rescaled.check.piece_violates.front());
+  if (config_.first_piece_bound != FirstPieceBound::kRetry || !piece_one_failed ||
+      task.max_derivative.size() < 2) {
+    return;
+  }
+  RescalingResult retry =
+      rescaleWithFirstPieceBound(impl_->optimizer, durations, task.max_derivative, config_, stop);
+  if (retry.ok()) {
+    impl_->diagnostics.first_piece_bound = true;
+    impl_->diagnostics.solver_status = retry.last_solve.solver_status;
+  }
+  if (retry.ok() || retry.status == RescalingStatus::kStopped) {
+    rescaled = std::move(retry);
+  } else {
+    rescaled.message += "; " + retry.message;
+  }
+}
+
+RescalingResult RlssPlanner::brakingSegmentRetry(const Snapshot& snapshot, const Vector3& goal,
+                                                 double goal_time,
+                                                 const core::StopCondition& stop, Points& route,
+                                                 DiscretePath& path) {
+  const RobotTask& task = this->task();
+  RescalingResult out;
+  out.status = RescalingStatus::kOptimizationFailed;
+  const Vector3 p = snapshot.state[0];
+  const double speed = task.continuity >= 1 ? snapshot.state[1].norm() : 0.0;
+  const double decel = task.max_derivative.size() >= 2
+                           ? config_.braking_segment_fraction * task.max_derivative[1]
+                           : 0.0;
+  if (!(speed >= kBrakingSegmentMinSpeed) || !(decel > 0.0)) {
+    out.message = "not tried (slower than 0.5 m/s or no gamma_2)";
+    return out;
+  }
+  const Vector3 e = p + snapshot.state[1] * (speed / (2.0 * decel));
+  FreeSpace& free_space = impl_->free_space;
+  if (!free_space.positions().contains(e) || !free_space.segmentFree(p, e)) {
+    out.message = "the braking segment is not free";
+    return out;
+  }
+  const SearchResult search = impl_->astar.search(free_space, e, goal, config_.search_step,
+                                                  config_.max_search_expansions, stop);
+  if (search.status == SearchStatus::kStopped) {
+    out.status = RescalingStatus::kStopped;
+    out.message = "stop requested during the braking-segment search";
+    return out;
+  }
+  route = extractSegments(e, goal, config_.search_step, search.actions);
+  route.insert(route.begin(), p);
+  Points endpoints = route;
+  splitLongSegments(endpoints, config_.max_segment_length);
+  path = assignDurations(endpoints, goal_time - snapshot.time, task.max_derivative.front(),
+                         config_.safety_duration, config_.prepend, config_.min_piece_duration);
+
+  const ConstraintReport constraints =
+      impl_->optimizer.setConstraints(optimizationInput(snapshot, path));
+  if (!constraints.ok()) {
+    out.message = "constraint generation: " + constraints.message;
+    return out;
+  }
+  const OptimizationResult solved = impl_->optimizer.solve(path.durations, stop);
+  if (solved.status == OptimizationStatus::kStopped) {
+    out.status = RescalingStatus::kStopped;
+    out.message = "trajectory optimization stopped: " + solved.message;
+    return out;
+  }
+  if (solved.ok()) {
+    out = rescaleUntilFeasible(impl_->optimizer, solved.trajectory, path.durations,
+                               task.max_derivative, config_, stop);
+  } else {
+    out.message = std::string("trajectory optimization ") + toString(solved.status) + ": " +
+                  solved.message;
+  }
+  retryFirstPiece(out, path.durations, stop);
+  return out;
+}
+
 bool RlssPlanner::updateStall(double time, const Vector3& p) {
   std::deque<std::pair<double, Vector3>>& recent = impl_->recent;
   if (!recent.empty() && time < recent.back().first) {
@@ -550,16 +645,8 @@ PlanResult RlssPlanner::stopInCell(const Snapshot& snapshot, const core::StopCon
   hold.endpoints = {p, p, p};
   hold.durations = {config_.safety_duration, brake};
 
-  OptimizationInput input;
-  input.path = &hold;
-  input.robots = &snapshot.robots;
-  input.obstacles = snapshot.obstacles;
-  input.state = snapshot.state;
-  input.shape = task.shape;
-  input.workspace = task.workspace;
+  OptimizationInput input = optimizationInput(snapshot, hold);
   input.end_at_rest = true;
-  input.velocity_estimate = impl_->velocity_estimate;
-  input.robot_velocities = &impl_->robot_velocities;
   const ConstraintReport constraints = impl_->optimizer.setConstraints(input);
   PlanResult out = std::move(failed);
   if (!constraints.ok()) {

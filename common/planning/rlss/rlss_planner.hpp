@@ -42,6 +42,8 @@ struct RlssDiagnostics {
   std::vector<double> durations;  ///< piece durations of the returned trajectory
   /// The nominal plan failed and the stop-in-cell fallback was returned (docs/rlss.md).
   bool fallback{false};
+  /// The plan was found by the braking-segment retry (braking_segment_retry, docs/rlss.md).
+  bool braking_segment{false};
 };
 
 /// RLSS behind the common Planner interface (goal selection, discrete planning, trajectory
@@ -69,6 +71,21 @@ class RlssPlanner final : public Planner {
   /// than two replanning periods back (or later) or did not sense that robot. Records this
   /// call's positions.
   void estimateVelocities(const Snapshot& snapshot);
+  /// Alg. 3's inputs for `path` from the snapshot, the task and this call's velocity
+  /// estimates (end_at_rest false).
+  [[nodiscard]] OptimizationInput optimizationInput(const Snapshot& snapshot,
+                                                    const DiscretePath& path) const;
+  /// The first-piece bound's retry when `rescaled` failed on piece 1 (first_piece_bound
+  /// retry); replaces `rescaled` when it succeeds, else appends its message.
+  void retryFirstPiece(RescalingResult& rescaled, const std::vector<double>& durations,
+                       const core::StopCondition& stop);
+  /// braking_segment_retry: the path p, p, e, A* from e (docs/rlss.md "Braking-segment
+  /// retry"), optimised and rescaled like the nominal path. Returns the rescaling result (a
+  /// kOptimizationFailed one with a reason when the segment is not free or not needed) and
+  /// sets `route` and `path` to the retry's.
+  RescalingResult brakingSegmentRetry(const Snapshot& snapshot, const Vector3& goal,
+                                      double goal_time, const core::StopCondition& stop,
+                                      Points& route, DiscretePath& path);
   /// The stop-in-cell fallback after a failed optimisation or rescaling: the path p, p, p
   /// (pieces of s and of a braking duration, the second ending at rest) under the same kind of
   /// constraints. Returns `failed` unchanged when it does not succeed either.

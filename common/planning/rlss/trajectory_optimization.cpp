@@ -48,7 +48,7 @@ geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
                                                 const geometry::AlignedBox& region,
                                                 const Vector3& p, const Vector3& velocity,
                                                 const geometry::AlignedBox& obstacle,
-                                                double max_braking) {
+                                                double max_braking, bool tilted) {
   const auto braking = [&](const geometry::Hyperplane& plane) {
     const geometry::Hyperplane h = collision::shiftByShape(plane, shape);
     const double w = h.normal().dot(velocity);
@@ -77,7 +77,7 @@ geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
   // moves along.
   const double speed = velocity.norm();
   const Vector3& n0 = svm.normal();
-  if (speed > 0.0) {
+  if (tilted && speed > 0.0) {
     const Vector3 u = velocity / speed;
     Vector3 across = n0 - n0.dot(u) * u;
     const double across_norm = across.norm();
@@ -359,7 +359,8 @@ geometry::Hyperplane TrajectoryOptimizer::obstaclePlane(std::size_t piece,
     return svm;
   }
   return velocityAwareObstaclePlane(svm, shape_, region, p, state_[1], box,
-                                    config_.braking_fraction * braking_deceleration_);
+                                    config_.braking_fraction * braking_deceleration_,
+                                    config_.velocity_aware_tilted_planes);
 }
 
 int TrajectoryOptimizer::coverEscapes(const splines::PiecewiseBezier& trajectory) {

@@ -116,15 +116,15 @@ struct OptimizationResult {
 /// `shape` and g the distance of p to it. When the SVM asks at most `max_braking` [m/s^2] it is
 /// kept (Alg. 3); otherwise the candidate asking least among the SVM, the SVM snapped to the
 /// obstacle (Sec. 6.3.4.1) and the axis-aligned planes through the obstacle faces that separate
-/// `region` from the obstacle is returned. Returns the unshifted plane (obstacle on its
-/// positive side).
-[[nodiscard]] geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
-                                                              const geometry::AlignedBox& shape,
-                                                              const geometry::AlignedBox& region,
-                                                              const Vector3& p,
-                                                              const Vector3& velocity,
-                                                              const geometry::AlignedBox& obstacle,
-                                                              double max_braking);
+/// `region` from the obstacle is returned; with `tilted`, also the planes tilted from the SVM
+/// normal towards the velocity's orthogonal complement (kTiltSteps steps up to the normal
+/// orthogonal to the velocity), snapped to the obstacle, that separate `region` from it by
+/// 1 mm (velocity_aware_tilted_planes). Returns the unshifted plane (obstacle on its positive
+/// side).
+[[nodiscard]] geometry::Hyperplane velocityAwareObstaclePlane(
+    const geometry::Hyperplane& svm, const geometry::AlignedBox& shape,
+    const geometry::AlignedBox& region, const Vector3& p, const Vector3& velocity,
+    const geometry::AlignedBox& obstacle, double max_braking, bool tilted = false);
 
 /// Drift w of a moving teammate plane (moving_robot_planes, docs/rlss.md "Moving teammate
 /// planes") from the two robots' velocity components along its normal n (ego towards

@@ -350,6 +350,48 @@ TEST(RlssPlanner, MovingTeammatePlanesNeedTheLastCallsPositions) {
   EXPECT_TRUE(!kept.ok() || kept.fallback) << kept.message;
 }
 
+TEST(RlssPlanner, BrakingSegmentRetryGoesOnAlongTheVelocityBeforeTurning) {
+  // 2.5 m/s along -x, 5 cm above the +y face of a wall (y <= -0.5, on the map's 0.5 m grid)
+  // whose +x face (x = -0.5) is 0.2 m to the -x side of the robot's shape; the goal lies
+  // south-east. The search turns south at p, into a sweep whose wall plane x >= -0.3
+  // (buffered) asks the robot to stop its -x motion within 0.1 m (31 m/s^2): only the stop in
+  // the cell is left. The braking-segment retry first goes on along -x for the braking distance
+  // (1.28 m at 0.5 gamma_2) and plans nominally from there.
+  map::ObstacleMap wall(0.5);
+  wall.addBox(geometry::AlignedBox(Vector3(-5, -5, 0), Vector3(-0.5, -0.5, 5)));
+  const Vector3 start(-0.2, -0.35, 2);
+  Snapshot s = atRest(start, 1);
+  s.state[1] = Vector3(-2.5, 0, 0);
+  s.obstacles = &wall;
+  const RobotTask task = makeTask(start, Vector3(1, -4, 2), 1);
+  RlssConfig off;  // the default
+  RlssPlanner text(task, off);
+  const PlanResult without = text.plan(s);
+  ASSERT_TRUE(without.ok()) << without.message;
+  EXPECT_TRUE(without.fallback) << without.message;
+  EXPECT_FALSE(text.lastDiagnostics().braking_segment);
+
+  RlssConfig on;
+  on.braking_segment_retry = true;
+  RlssPlanner planner(task, on);
+  const PlanResult r = planner.plan(s);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_FALSE(r.fallback) << r.message;
+  const RlssDiagnostics& diag = planner.lastDiagnostics();
+  EXPECT_TRUE(diag.braking_segment);
+  ASSERT_GE(diag.path.endpoints.size(), 3U);
+  EXPECT_LT((diag.path.endpoints[2] - (start - Vector3(2.5 * 2.5 / (2 * 0.5 * 4.88), 0, 0))).norm(),
+            1e-9);
+  EXPECT_TRUE(checkDynamicLimits(r.trajectory, task.max_derivative).ok);
+  EXPECT_EQ(r.stages.back().stage, "braking_retry");
+  // It keeps moving along -x at first, above the wall's face, not into it.
+  EXPECT_LT(r.trajectory.eval(0.2).x(), -0.5);
+  for (double t = 0.0; t <= r.trajectory.duration(); t += 0.01) {
+    const Vector3 x = r.trajectory.eval(t);
+    EXPECT_FALSE(x.x() < -0.4 && x.y() < -0.4) << "t " << t << ": the shape would touch the wall";
+  }
+}
+
 TEST(RlssPlanner, RejectsNonFiniteRobotShapesAndFailsWhenStartOverlapsARobot) {
   const Vector3 start(0, 0, 2);
   RlssPlanner planner(makeTask(start, Vector3(6, 0, 2)), RlssConfig{});

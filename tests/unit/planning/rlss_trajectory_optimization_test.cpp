@@ -543,8 +543,12 @@ TEST(RlssTrajectoryOptimization, VelocityAwareObstaclePlanesAskLeastBraking) {
   const collision::Separation below = collision::svm(body, corner_box);
   ASSERT_EQ(below.status, collision::SeparationStatus::kSeparated);
   ASSERT_TRUE(below.plane.normal().isApprox(-Vector3::UnitY(), 1e-9));
+  // Without tilted candidates (the default) only the face plane y >= -0.15 is left.
+  EXPECT_TRUE(velocityAwareObstaclePlane(below.plane, kShape, body, p, slide, corner_box, limit)
+                  .normal()
+                  .isApprox(-Vector3::UnitY(), 1e-9));
   const geometry::Hyperplane tilted =
-      velocityAwareObstaclePlane(below.plane, kShape, body, p, slide, corner_box, limit);
+      velocityAwareObstaclePlane(below.plane, kShape, body, p, slide, corner_box, limit, true);
   EXPECT_GT(tilted.normal().x(), 0.3) << tilted.normal().transpose();
   const geometry::Hyperplane shifted = collision::shiftByShape(tilted, kShape);
   const double w = std::max(shifted.normal().dot(slide), 0.0);
