@@ -31,13 +31,20 @@ only="exp1,exp2,exp3,exp4,exp5,exp6,exp7,exp8,exp9,exp10,ebvc,ablation"
 sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
+    --out|--ablation-runs|--jobs|--only|--bin|--set)
+      if [ $# -lt 2 ]; then
+        echo "reproduce_rlss.sh: $1 needs a value (see --help)" >&2
+        exit 2
+      fi ;;
+  esac
+  case "$1" in
     --out) out="$2"; shift 2 ;;
     --ablation-runs) ablation_runs="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
     --bin) bin="$2"; shift 2 ;;
     --set) sets+=(--set "$2"); shift 2 ;;
-    -h|--help) sed -n 2,20p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,22p "$0"; exit 0 ;;
     *) echo "reproduce_rlss.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
