@@ -171,8 +171,10 @@ struct RlssConfig {
   /// faster than that robot moves away from it (movingPlaneDrift()): a robot following a
   /// teammate keeps its gap instead of braking for a plane that stays behind, and nobody is
   /// pushed. Constraint rows stay linear: the plane's offset at time t is a - w t, whose Bezier
-  /// coefficients are a - w T1 j / h.
-  bool moving_robot_planes{true};
+  /// coefficients are a - w T1 j / h. Off by default: on Table 4.3 it took the failed calls
+  /// from 34 to 25 with no contact, but in the Table 4.2 mazes two robots touched in 1 of 10
+  /// seeds (2 of 10 without J_pref), against none with the fixed plane (docs/results/rlss.md).
+  bool moving_robot_planes{false};
   /// Share of gamma_2 in (0, 1] that either robot of a pair can still brake at, relative to a
   /// moving plane, for the safety duration s (movingPlaneDrift()'s margin).
   double moving_plane_braking_fraction{0.5};

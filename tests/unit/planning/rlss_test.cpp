@@ -333,7 +333,9 @@ TEST(RlssPlanner, MovingTeammatePlanesNeedTheLastCallsPositions) {
     return s;
   };
   const RobotTask task = makeTask(start, Vector3(30, 0, 2), 1);
-  RlssPlanner planner(task, RlssConfig{});
+  RlssConfig moving;
+  moving.moving_robot_planes = true;
+  RlssPlanner planner(task, moving);
   const PlanResult first = planner.plan(snapshotAt(0.0));
   ASSERT_TRUE(first.ok()) << first.message;
   EXPECT_TRUE(first.fallback) << first.message;
@@ -342,9 +344,7 @@ TEST(RlssPlanner, MovingTeammatePlanesNeedTheLastCallsPositions) {
   EXPECT_FALSE(second.fallback) << second.message;
   EXPECT_TRUE(checkDynamicLimits(second.trajectory, task.max_derivative).ok);
 
-  RlssConfig fixed;
-  fixed.moving_robot_planes = false;
-  RlssPlanner text(task, fixed);
+  RlssPlanner text(task, RlssConfig{});  // the default: the text's fixed plane
   (void)text.plan(snapshotAt(0.0));
   const PlanResult kept = text.plan(snapshotAt(0.1));
   EXPECT_TRUE(!kept.ok() || kept.fallback) << kept.message;

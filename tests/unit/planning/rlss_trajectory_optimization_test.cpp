@@ -381,7 +381,9 @@ TEST(RlssTrajectoryOptimization, MovingTeammatePlaneLetsAPairFlySideBySide) {
   OptimizationInput in = w.input();
   in.velocity_estimate = Vector3(3.0, 0, 0);
   in.robot_velocities = &teammate;
-  TrajectoryOptimizer opt(RlssConfig{}, 1, 4.88);
+  RlssConfig moving;
+  moving.moving_robot_planes = true;
+  TrajectoryOptimizer opt(moving, 1, 4.88);
   ASSERT_TRUE(opt.setConstraints(in).ok());
   ASSERT_EQ(opt.constraints()[0].size(), 1U);
   const PieceConstraint& c = opt.constraints()[0][0];
@@ -407,9 +409,7 @@ TEST(RlssTrajectoryOptimization, MovingTeammatePlaneLetsAPairFlySideBySide) {
   in.velocity_estimate = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
   ASSERT_TRUE(opt.setConstraints(in).ok());
   EXPECT_EQ(opt.constraints()[0][0].drift, 0.0);
-  RlssConfig fixed;
-  fixed.moving_robot_planes = false;
-  TrajectoryOptimizer text(fixed, 1, 4.88);
+  TrajectoryOptimizer text(RlssConfig{}, 1, 4.88);  // the default: the text's fixed plane
   in.velocity_estimate = Vector3(3.0, 0, 0);
   in.robot_velocities = &teammate;
   ASSERT_TRUE(text.setConstraints(in).ok());
@@ -456,7 +456,9 @@ TEST(RlssTrajectoryOptimization, BothRobotsOfAPairComputeTheSameMovingPlane) {
     OptimizationInput in = w.input();
     in.velocity_estimate = v_self;
     in.robot_velocities = &velocities;
-    TrajectoryOptimizer opt(RlssConfig{}, 1, 4.88);
+    RlssConfig moving;
+    moving.moving_robot_planes = true;
+    TrajectoryOptimizer opt(moving, 1, 4.88);
     EXPECT_TRUE(opt.setConstraints(in).ok());
     return opt.constraints()[0].at(0);
   };
