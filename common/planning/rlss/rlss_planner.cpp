@@ -449,8 +449,9 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     watch.restart();
     Points route;
     DiscretePath path;
-    RescalingResult braking = brakingSegmentRetry(snapshot, discrete_input.goal,
-                                                  discrete_input.goal_time, stop, route, path);
+    RescalingResult braking =
+        brakingSegmentRetry(snapshot, discrete_input.goal, discrete_input.goal_time,
+                            opt_input.end_at_rest, stop, route, path);
     result.stages.push_back({"braking_retry", watch.elapsedS()});
     if (braking.ok() || braking.status == RescalingStatus::kStopped) {
       diag.braking_segment = braking.ok();
@@ -546,7 +547,7 @@ void RlssPlanner::retryFirstPiece(RescalingResult& rescaled, const std::vector<d
 }
 
 RescalingResult RlssPlanner::brakingSegmentRetry(const Snapshot& snapshot, const Vector3& goal,
-                                                 double goal_time,
+                                                 double goal_time, bool end_at_rest,
                                                  const core::StopCondition& stop, Points& route,
                                                  DiscretePath& path) {
   const RobotTask& task = this->task();
@@ -581,8 +582,9 @@ RescalingResult RlssPlanner::brakingSegmentRetry(const Snapshot& snapshot, const
   path = assignDurations(endpoints, goal_time - snapshot.time, task.max_derivative.front(),
                          config_.safety_duration, config_.prepend, config_.min_piece_duration);
 
-  const ConstraintReport constraints =
-      impl_->optimizer.setConstraints(optimizationInput(snapshot, path));
+  OptimizationInput input = optimizationInput(snapshot, path);
+  input.end_at_rest = end_at_rest;
+  const ConstraintReport constraints = impl_->optimizer.setConstraints(input);
   if (!constraints.ok()) {
     out.message = "constraint generation: " + constraints.message;
     return out;

@@ -80,12 +80,14 @@ class RlssPlanner final : public Planner {
   void retryFirstPiece(RescalingResult& rescaled, const std::vector<double>& durations,
                        const core::StopCondition& stop);
   /// braking_segment_retry: the path p, p, e, A* from e (docs/rlss.md "Braking-segment
-  /// retry"), optimised and rescaled like the nominal path. Returns the rescaling result (a
-  /// kOptimizationFailed one with a reason when the segment is not free or not needed) and
-  /// sets `route` and `path` to the retry's.
+  /// retry"), optimised (ending at rest when `end_at_rest`, as the nominal path) and rescaled
+  /// like the nominal path. Returns the rescaling result (a kOptimizationFailed one with a
+  /// reason when the segment is not free or not needed) and sets `route` and `path` to the
+  /// retry's.
   RescalingResult brakingSegmentRetry(const Snapshot& snapshot, const Vector3& goal,
-                                      double goal_time, const core::StopCondition& stop,
-                                      Points& route, DiscretePath& path);
+                                      double goal_time, bool end_at_rest,
+                                      const core::StopCondition& stop, Points& route,
+                                      DiscretePath& path);
   /// The stop-in-cell fallback after a failed optimisation or rescaling: the path p, p, p
   /// (pieces of s and of a braking duration, the second ending at rest) under the same kind of
   /// constraints. Returns `failed` unchanged when it does not succeed either.
