@@ -192,8 +192,9 @@ struct RlssPlanner::Impl {
   double last_time{std::numeric_limits<double>::quiet_NaN()};
   Vector3 last_position{Vector3::Zero()};
   std::map<std::uint32_t, Vector3> last_robots;
-  /// This call's velocity estimates (NaN: unknown), own and per sensed robot.
-  Vector3 velocity_estimate{Vector3::Zero()};
+  /// This call's velocity estimates (NaN: unknown), own and per sensed robot; empty / NaN
+  /// while moving_robot_planes is off.
+  Vector3 velocity_estimate{Vector3::Constant(std::numeric_limits<double>::quiet_NaN())};
   std::vector<Vector3> robot_velocities;
 };
 
@@ -243,7 +244,9 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     impl_->robot_boxes.push_back(r.shape);
   }
   const Vector3 p = snapshot.state[0];
-  estimateVelocities(snapshot);
+  if (config_.moving_robot_planes) {
+    estimateVelocities(snapshot);
+  }
   if (stop.stopRequested()) {
     return fail(PlanStatus::kTimeLimit, "stop requested before planning");
   }

@@ -69,7 +69,7 @@ class RlssPlanner final : public Planner {
   /// Velocity estimates of the ego robot and of each sensed robot for moving_robot_planes:
   /// (position - position at the last call) / elapsed time, NaN when the last call is more
   /// than two replanning periods back (or later) or did not sense that robot. Records this
-  /// call's positions.
+  /// call's positions. Runs only with moving_robot_planes.
   void estimateVelocities(const Snapshot& snapshot);
   /// Alg. 3's inputs for `path` from the snapshot, the task and this call's velocity
   /// estimates (end_at_rest false).
