@@ -84,11 +84,11 @@ geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
     const double full = std::atan2(std::max(n0.dot(u), 0.0), across_norm);  // angle n0 -> across
     if (across_norm > 1e-9 && full > 0.0) {
       across /= across_norm;
+      // Unit vector orthogonal to n0 in the plane of n0 and u, on the side of `across`.
+      const Vector3 towards = (across - across.dot(n0) * n0).normalized();
       for (int k = 1; k <= kTiltSteps; ++k) {
         const double angle = full * static_cast<double>(k) / kTiltSteps;
-        const Vector3 n = (std::cos(angle) * n0 +
-                           std::sin(angle) * (across - across.dot(n0) * n0).normalized())
-                              .normalized();
+        const Vector3 n = (std::cos(angle) * n0 + std::sin(angle) * towards).normalized();
         const double obstacle_side = -obstacle.support(-n);  // min over the obstacle of n.x
         if (region.support(n) + kMinTiltMargin <= obstacle_side) {
           consider(geometry::Hyperplane(n, -obstacle_side));
