@@ -477,11 +477,16 @@ DiscretePlanningResult planDiscretePath(FreeSpace& free_space, BestEffortAStar& 
       out.reused = true;
     }
   }
-  Points endpoints = out.route;
-  splitLongSegments(endpoints, config.max_segment_length);
-  out.path = assignDurations(endpoints, input.goal_time - input.time, input.max_speed,
-                             config.safety_duration, config.prepend, config.min_piece_duration);
+  out.path = timeRoute(out.route, input.goal_time - input.time, input.max_speed, config);
   return out;
+}
+
+DiscretePath timeRoute(const Points& route, double desired_duration, double max_speed,
+                       const RlssConfig& config) {
+  Points endpoints = route;
+  splitLongSegments(endpoints, config.max_segment_length);
+  return assignDurations(endpoints, desired_duration, max_speed, config.safety_duration,
+                         config.prepend, config.min_piece_duration);
 }
 
 }  // namespace mrnav::planning::rlss

@@ -141,6 +141,11 @@ struct DiscretePath {
                                            double max_speed, double safety_duration, bool prepend,
                                            double min_piece_duration = 0.0);
 
+/// Alg. 2 lines 4-10 on a route (p first): splitLongSegments() with max_segment_length, then
+/// assignDurations() with config's s, prepend and min_piece_duration.
+[[nodiscard]] DiscretePath timeRoute(const Points& route, double desired_duration,
+                                     double max_speed, const RlssConfig& config);
+
 /// Path hysteresis: the previous route `previous` (its first point is the old position) entered
 /// from p by a free segment to the end of the old segment closest to p (the next vertex when
 /// that end is nearer than `min_entry_length`: a shorter first piece would get a tiny duration),

@@ -580,10 +580,7 @@ RescalingResult RlssPlanner::brakingSegmentRetry(const Snapshot& snapshot, const
   }
   route = extractSegments(e, goal, config_.search_step, search.actions);
   route.insert(route.begin(), p);
-  Points endpoints = route;
-  splitLongSegments(endpoints, config_.max_segment_length);
-  path = assignDurations(endpoints, goal_time - snapshot.time, task.max_derivative.front(),
-                         config_.safety_duration, config_.prepend, config_.min_piece_duration);
+  path = timeRoute(route, goal_time - snapshot.time, task.max_derivative.front(), config_);
 
   OptimizationInput input = optimizationInput(snapshot, path);
   input.end_at_rest = end_at_rest;
