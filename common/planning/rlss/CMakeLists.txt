@@ -3,6 +3,7 @@ mrnav_library(NAME rlss
     collision_queries.cpp
     goal_selection.cpp
     discrete_search.cpp
+    teammate_planes.cpp
     trajectory_optimization.cpp
     temporal_rescaling.cpp
     rlss_planner.cpp

@@ -178,6 +178,17 @@ struct RlssConfig {
   /// Share of gamma_2 in (0, 1] that either robot of a pair can still brake at, relative to a
   /// moving plane, for the safety duration s (movingPlaneDrift()'s margin).
   double moving_plane_braking_fraction{0.5};
+  /// Velocity-aware teammate planes (not in the text; docs/rlss.md "Velocity-aware teammate
+  /// planes"): when a teammate's SVM asks either robot of the pair to brake harder than
+  /// robot_plane_braking_fraction * gamma_2, use the plane turned from the pair's last plane
+  /// towards the SVM as far as both can brake (teammatePlane()). Both robots compute it from the
+  /// same sensed positions (velocities by finite differences, the last plane from the last
+  /// call), so every teammate must run with the same setting. On Table 4.3 with the
+  /// braking-segment retry it took the failed calls from 34 to 7 with no contact, and Table 4.2
+  /// from 2.8 to 0.1 per run (docs/results/rlss.md, Session 8).
+  bool velocity_aware_robot_planes{true};
+  /// Share of gamma_2 in (0, 1] the teammate-plane choice lets either robot brake at.
+  double robot_plane_braking_fraction{0.5};
   /// Also apply the braking reserve to the obstacle planes of the first piece (those of R(p)).
   bool braking_reserve_obstacles{true};
   /// For the pieces whose sweep is R(p), replace an obstacle SVM that asks more braking than
@@ -229,9 +240,9 @@ struct RlssConfig {
   /// d = |v|^2 / (2 braking_segment_fraction gamma_2) ahead, if the sweep p -> e is free. The
   /// search from p ignores the velocity and may turn at p into a sweep whose obstacle planes
   /// ask more than gamma_2; this path first goes on along the velocity. Needs c >= 1 and gamma_2.
-  /// Off by default: with moving_robot_planes it removed most obstacle failures of Table 4.3,
-  /// but the runs measured with it had two robots touch in experiments 8 and 10.
-  bool braking_segment_retry{false};
+  /// On by default since session 8: with velocity_aware_robot_planes no measured run has a
+  /// contact (with the text's teammate SVMs, runs with it had two robots touch).
+  bool braking_segment_retry{true};
   /// Share of gamma_2 in (0, 1] that sizes the braking segment of braking_segment_retry.
   double braking_segment_fraction{0.5};
   /// When the optimisation or the rescaling fails, plan a stop inside the current cell instead
@@ -314,6 +325,11 @@ void RlssConfig::visitFields(V& v) {
     "teammate BSVMs move at the pair's mean normal velocity (not in the text)");
   v("moving_plane_braking_fraction", moving_plane_braking_fraction,
     "share of gamma_2 a robot can brake at relative to a moving plane, in (0, 1]");
+  v("velocity_aware_robot_planes", velocity_aware_robot_planes,
+    "turn a teammate plane from the pair's last one towards the SVM only as far as both robots "
+    "can brake (not in the text)");
+  v("robot_plane_braking_fraction", robot_plane_braking_fraction,
+    "share of gamma_2 the velocity-aware teammate plane lets a robot brake at, in (0, 1]");
   v("braking_reserve", braking_reserve,
     "penalise approach speeds to robot BSVMs above sqrt(2 a g) (not in the text)");
   v("braking_reserve_obstacles", braking_reserve_obstacles,

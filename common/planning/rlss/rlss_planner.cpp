@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "planning/rlss/collision_queries.hpp"
+#include "planning/rlss/teammate_planes.hpp"
 
 namespace mrnav::planning::rlss {
 
@@ -151,6 +152,9 @@ void RlssConfig::validate(core::Violations& out, const std::string& path) const 
   out.require(std::isfinite(moving_plane_braking_fraction) && moving_plane_braking_fraction > 0.0 &&
                   moving_plane_braking_fraction <= 1.0,
               at("moving_plane_braking_fraction"), "in (0, 1]", moving_plane_braking_fraction);
+  out.require(std::isfinite(robot_plane_braking_fraction) && robot_plane_braking_fraction > 0.0 &&
+                  robot_plane_braking_fraction <= 1.0,
+              at("robot_plane_braking_fraction"), "in (0, 1]", robot_plane_braking_fraction);
   out.require(finiteNonNegative(braking_weight), at("braking_weight"), "finite and >= 0",
               braking_weight);
   out.require(finiteNonNegative(preferred_distance_one_sided_weight),
@@ -196,6 +200,9 @@ struct RlssPlanner::Impl {
   /// while moving_robot_planes is off.
   Vector3 velocity_estimate{Vector3::Constant(std::numeric_limits<double>::quiet_NaN())};
   std::vector<Vector3> robot_velocities;
+  /// velocity_aware_robot_planes: the unit normal (lower id towards higher id) of the plane
+  /// each teammate within r~ had at the last call, by id.
+  std::map<std::uint32_t, Vector3> pair_normals;
 };
 
 RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config)
@@ -244,8 +251,11 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     impl_->robot_boxes.push_back(r.shape);
   }
   const Vector3 p = snapshot.state[0];
-  if (config_.moving_robot_planes) {
+  if (config_.moving_robot_planes || config_.velocity_aware_robot_planes) {
     estimateVelocities(snapshot);
+  }
+  if (config_.velocity_aware_robot_planes) {
+    chooseTeammatePlanes(snapshot);
   }
   if (stop.stopRequested()) {
     return fail(PlanStatus::kTimeLimit, "stop requested before planning");
@@ -511,6 +521,43 @@ void RlssPlanner::estimateVelocities(const Snapshot& snapshot) {
   }
 }
 
+void RlssPlanner::chooseTeammatePlanes(const Snapshot& snapshot) {
+  // Every input in the pair's canonical order (lower id first), so that both robots compute
+  // the same plane bit for bit: the ego shape equals the teammate's sensed shape of it.
+  Impl& m = *impl_;
+  const RobotTask& task = this->task();
+  const geometry::AlignedBox body = task.shape.translated(snapshot.state[0]);
+  const double decel = config_.robot_plane_braking_fraction *
+                       (task.max_derivative.size() >= 2 ? task.max_derivative[1] : 0.0);
+  std::map<std::uint32_t, Vector3> normals;
+  std::vector<collision::Separation>& planes = m.diagnostics.teammate_planes;
+  planes.clear();
+  for (std::size_t k = 0; k < snapshot.robots.size(); ++k) {
+    const SensedRobot& robot = snapshot.robots[k];
+    const bool ego_first = task.id.value < robot.id.value;
+    TeammatePair pair;
+    pair.first = ego_first ? body : robot.shape;
+    pair.second = ego_first ? robot.shape : body;
+    pair.first_velocity = ego_first ? m.velocity_estimate : m.robot_velocities[k];
+    pair.second_velocity = ego_first ? m.robot_velocities[k] : m.velocity_estimate;
+    const auto last = m.pair_normals.find(robot.id.value);
+    if (last != m.pair_normals.end()) {
+      pair.last_normal = last->second;
+    }
+    collision::Separation sep = teammatePlane(pair, decel);
+    if (sep.status == collision::SeparationStatus::kSeparated &&
+        pair.first.distance(pair.second) <= config_.robot_check_distance) {
+      normals[robot.id.value] = sep.plane.normal();
+    }
+    if (!ego_first) {
+      sep.plane = sep.plane.flipped();
+      std::swap(sep.closest_a, sep.closest_b);
+    }
+    planes.push_back(sep);
+  }
+  m.pair_normals.swap(normals);
+}
+
 OptimizationInput RlssPlanner::optimizationInput(const Snapshot& snapshot,
                                                 const DiscretePath& path) const {
   OptimizationInput input;
@@ -522,6 +569,9 @@ OptimizationInput RlssPlanner::optimizationInput(const Snapshot& snapshot,
   input.workspace = task().workspace;
   input.velocity_estimate = impl_->velocity_estimate;
   input.robot_velocities = &impl_->robot_velocities;
+  if (config_.velocity_aware_robot_planes) {
+    input.robot_separations = &impl_->diagnostics.teammate_planes;
+  }
   return input;
 }
 

@@ -44,6 +44,9 @@ struct RlssDiagnostics {
   bool fallback{false};
   /// The plan was found by the braking-segment retry (braking_segment_retry, docs/rlss.md).
   bool braking_segment{false};
+  /// velocity_aware_robot_planes: the plane of each sensed robot (snapshot order, ego robot on
+  /// the negative side, unbuffered), which Alg. 3 uses instead of the SVM.
+  std::vector<collision::Separation> teammate_planes;
 };
 
 /// RLSS behind the common Planner interface (goal selection, discrete planning, trajectory
@@ -69,8 +72,12 @@ class RlssPlanner final : public Planner {
   /// Velocity estimates of the ego robot and of each sensed robot for moving_robot_planes:
   /// (position - position at the last call) / elapsed time, NaN when the last call is more
   /// than two replanning periods back (or later) or did not sense that robot. Records this
-  /// call's positions. Runs only with moving_robot_planes.
+  /// call's positions. Runs only with moving_robot_planes or velocity_aware_robot_planes.
   void estimateVelocities(const Snapshot& snapshot);
+  /// velocity_aware_robot_planes: each sensed robot's plane for this call (teammatePlane() on
+  /// the pair in canonical order, the ego robot on the negative side), and the pair normals
+  /// of the teammates within r~ recorded for the next call. Needs estimateVelocities() first.
+  void chooseTeammatePlanes(const Snapshot& snapshot);
   /// Alg. 3's inputs for `path` from the snapshot, the task and this call's velocity
   /// estimates (end_at_rest false).
   [[nodiscard]] OptimizationInput optimizationInput(const Snapshot& snapshot,

@@ -240,7 +240,10 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
       if (body.distance(robot.shape) > config_.robot_check_distance) {
         continue;
       }
-      const collision::Separation sep = collision::svm(body, robot.shape);
+      const bool given = input.robot_separations != nullptr &&
+                         input.robot_separations->size() == input.robots->size();
+      const collision::Separation sep =
+          given ? (*input.robot_separations)[k] : collision::svm(body, robot.shape);
       if (sep.status == collision::SeparationStatus::kOverlapping ||
           sep.status == collision::SeparationStatus::kInvalidInput) {
         report.status = sep.status == collision::SeparationStatus::kOverlapping

@@ -4,6 +4,7 @@
 /// robot-obstacle (per piece) constraints, continuity constraints, and energy, endpoint deviation
 /// and preferred distance costs.
 
+#include "collision/separating_hyperplane.hpp"
 #include "core/stop_condition.hpp"
 #include "core/types.hpp"
 #include "geometry/aligned_box.hpp"
@@ -39,6 +40,9 @@ struct OptimizationInput {
   /// position) keeps that teammate's plane fixed, as in the text.
   Vector3 velocity_estimate{Vector3::Constant(std::numeric_limits<double>::quiet_NaN())};
   const std::vector<Vector3>* robot_velocities{nullptr};
+  /// Separating planes to use instead of svm(R(p), robots[k]) (velocity_aware_robot_planes;
+  /// same size as robots, ego robot on the negative side), or null for the SVMs (Alg. 3).
+  const std::vector<collision::Separation>* robot_separations{nullptr};
 };
 
 /// One buffered constraint n.x + a - w t <= -tightening on a piece: on every control point j

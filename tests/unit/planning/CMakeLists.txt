@@ -5,6 +5,7 @@ mrnav_unit_test(NAME planning
     rlss_discrete_search_test.cpp
     rlss_trajectory_optimization_test.cpp
     rlss_temporal_rescaling_test.cpp
+    rlss_teammate_planes_test.cpp
     ebvc_test.cpp
   DEPS
     mrnav::rlss

@@ -344,7 +344,7 @@ TEST(RlssPlanner, MovingTeammatePlanesNeedTheLastCallsPositions) {
   EXPECT_FALSE(second.fallback) << second.message;
   EXPECT_TRUE(checkDynamicLimits(second.trajectory, task.max_derivative).ok);
 
-  RlssPlanner text(task, RlssConfig{});  // the default: the text's fixed plane
+  RlssPlanner text(task, RlssConfig{});  // the default: planes that do not move
   (void)text.plan(snapshotAt(0.0));
   const PlanResult kept = text.plan(snapshotAt(0.1));
   EXPECT_TRUE(!kept.ok() || kept.fallback) << kept.message;
@@ -364,16 +364,15 @@ TEST(RlssPlanner, BrakingSegmentRetryGoesOnAlongTheVelocityBeforeTurning) {
   s.state[1] = Vector3(-2.5, 0, 0);
   s.obstacles = &wall;
   const RobotTask task = makeTask(start, Vector3(1, -4, 2), 1);
-  RlssConfig off;  // the default
+  RlssConfig off;  // the text's failure handling
+  off.braking_segment_retry = false;
   RlssPlanner text(task, off);
   const PlanResult without = text.plan(s);
   ASSERT_TRUE(without.ok()) << without.message;
   EXPECT_TRUE(without.fallback) << without.message;
   EXPECT_FALSE(text.lastDiagnostics().braking_segment);
 
-  RlssConfig on;
-  on.braking_segment_retry = true;
-  RlssPlanner planner(task, on);
+  RlssPlanner planner(task, RlssConfig{});  // the default
   const PlanResult r = planner.plan(s);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_FALSE(r.fallback) << r.message;
