@@ -9,14 +9,20 @@ namespace {
 
 /// Shapes closer than this along a candidate normal do not make it a candidate [m].
 constexpr double kMinGap = 1e-3;
+/// Least share of the gap either robot of the pair keeps on its side of the plane.
+constexpr double kMinShare = 0.1;
 
 struct Candidate {
   collision::Separation sep;
   double excess{std::numeric_limits<double>::infinity()};
+  bool middle_ok{false};  ///< both robots can also brake for the plane in the gap's middle
 };
 
-/// Plane with unit normal n (first towards second) in the middle of the gap, and the braking
-/// excess max_r(u_r^2 / (2 a)) - g it asks (g = half the gap); false when the gap is < kMinGap.
+/// Plane with unit normal n (first towards second) across the gap between the shapes, and the
+/// braking excess it asks, max_r(u_r^2 / (2 a) - g_r), g_r being robot r's distance to it; false
+/// when the gap is < kMinGap. The plane splits the gap so that both robots keep the same room
+/// beyond their braking distances d_r = u_r^2 / (2 a): g_first = (gap + d_first - d_second) / 2,
+/// each robot keeping at least kMinShare of the gap (the middle when neither approaches).
 bool evaluate(const TeammatePair& pair, const Vector3& n, double deceleration, Candidate& out) {
   const double first_top = pair.first.support(n);
   const double second_bottom = -pair.second.support(-n);
@@ -24,13 +30,17 @@ bool evaluate(const TeammatePair& pair, const Vector3& n, double deceleration, C
   if (!(gap >= kMinGap)) {
     return false;
   }
-  out.sep.status = collision::SeparationStatus::kSeparated;
-  out.sep.plane = geometry::Hyperplane(n, -0.5 * (first_top + second_bottom));
-  out.sep.margin = gap;
   const double u_first = std::max(0.0, n.dot(pair.first_velocity));
   const double u_second = std::max(0.0, -n.dot(pair.second_velocity));
-  const double u = std::max(u_first, u_second);
-  out.excess = u * u / (2.0 * deceleration) - 0.5 * gap;
+  const double d_first = u_first * u_first / (2.0 * deceleration);
+  const double d_second = u_second * u_second / (2.0 * deceleration);
+  const double g_first =
+      std::clamp(0.5 * (gap + d_first - d_second), kMinShare * gap, (1.0 - kMinShare) * gap);
+  out.sep.status = collision::SeparationStatus::kSeparated;
+  out.sep.plane = geometry::Hyperplane(n, -(first_top + g_first));
+  out.sep.margin = gap;
+  out.excess = std::max(d_first - g_first, d_second - (gap - g_first));
+  out.middle_ok = std::max(d_first, d_second) <= 0.5 * gap;
   return true;
 }
 
@@ -57,9 +67,10 @@ collision::Separation teammatePlane(const TeammatePair& pair, double deceleratio
     }
     return false;
   };
-  // The SVM itself, as in the text, whenever both robots can brake for it.
+  // The SVM itself, as in the text, whenever both robots can brake for it; its normal with the
+  // gap split by the braking distances when only that lets both brake.
   if (consider(n_svm)) {
-    return svm;
+    return c.middle_ok ? svm : c.sep;
   }
   if (pair.last_normal.allFinite()) {
     for (const double step : kTeammateTurnSteps) {

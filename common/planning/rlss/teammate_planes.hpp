@@ -35,14 +35,17 @@ struct TeammatePair {
 inline constexpr double kTeammateTurnSteps[] = {0.75, 0.5, 0.25, 0.0};
 
 /// Separating plane of a teammate pair, `first` on its negative side and `margin` the gap
-/// between the two shapes along its normal; the plane lies in the middle of the gap.
-/// The braking a plane asks of a robot moving at speed u towards it from distance g is
-/// u^2 / (2 g). Candidates, in this order: the SVM (Alg. 3), the normals turned from
-/// `last_normal` towards the SVM's by kTeammateTurnSteps (0: the last normal), and the axis
-/// normals; a candidate counts when the shapes are at least 1 mm apart along it. Returns the
-/// first candidate on which both robots brake at most `deceleration` [m/s^2], else the one asking
-/// the least braking excess. Returns the SVM unchanged when the shapes are not separated, when a
-/// velocity is unknown, or when `deceleration` <= 0.
+/// between the two shapes along its normal. The braking distance of a robot moving at speed u
+/// towards a plane is d = u^2 / (2 a), a = `deceleration` [m/s^2]; a plane lets both robots
+/// brake when the gap along its normal holds both braking distances, and it then splits the gap
+/// so that both keep the same room beyond them (each keeping at least a tenth of the gap).
+/// Candidates, in this order: the SVM (Alg. 3; returned unchanged when both can brake with it
+/// in the middle of the gap, as in the text), the normals turned from `last_normal` towards the
+/// SVM's by kTeammateTurnSteps (0: the last normal), and the axis normals; a candidate counts
+/// when the shapes are at least 1 mm apart along it. Returns the first candidate that lets
+/// both brake, else the one asking the least excess max_r(d_r - g_r) (g_r: robot r's distance
+/// to the plane). Returns the SVM unchanged when the shapes are not separated, when a velocity
+/// is unknown, or when `deceleration` <= 0.
 [[nodiscard]] collision::Separation teammatePlane(const TeammatePair& pair, double deceleration);
 
 }  // namespace mrnav::planning::rlss

@@ -64,12 +64,33 @@ TEST(RlssTeammatePlanes, TurnsFromTheLastPlaneOnlyAsFarAsBothCanBrake) {
   EXPECT_LT((sep.plane.normal() - expected).norm(), 1e-12);
   EXPECT_LE(braking(sep, pair.first, pair.first_velocity, 1.0), kDecel);
   EXPECT_LE(braking(sep, pair.second, pair.second_velocity, -1.0), kDecel);
-  // The plane lies in the middle of the gap; margin is the gap along the normal.
+  // Both approach alike, so the plane lies in the middle of the gap; margin is the gap along
+  // the normal.
   const double top = pair.first.support(sep.plane.normal());
   const double bottom = -pair.second.support(-sep.plane.normal());
   EXPECT_NEAR(sep.margin, bottom - top, 1e-12);
   EXPECT_NEAR(sep.plane.signedDistance(pair.first.center()),
               -sep.plane.signedDistance(pair.second.center()), 1e-12);
+}
+
+TEST(RlssTeammatePlanes, SplitsTheGapByTheBrakingDistancesWhenTheMiddleIsTooClose) {
+  // A at 1.2 m/s along +x towards B at rest, 0.4 m apart along x: A needs 0.295 m to brake at
+  // 0.5 gamma_2, more than half the gap. The plane keeps the SVM's normal and lies
+  // (0.4 + 0.295) / 2 from A, leaving B the rest of the gap.
+  TeammatePair pair = crossing(1.2);
+  pair.second = AlignedBox::fromCenterSize(Vector3(0.6, 0.0, 2), Vector3::Constant(0.2));
+  pair.second_velocity = Vector3::Zero();
+  const collision::Separation svm = collision::svm(pair.first, pair.second);
+  const collision::Separation sep = teammatePlane(pair, kDecel);
+  EXPECT_LT((sep.plane.normal() - svm.plane.normal()).norm(), 1e-12);
+  const double braking_distance = 1.2 * 1.2 / (2.0 * kDecel);
+  EXPECT_NEAR(-sep.plane.offset(), 0.1 + 0.5 * (0.4 + braking_distance), 1e-12);
+  EXPECT_LE(braking(sep, pair.first, pair.first_velocity, 1.0), kDecel + 1e-9);
+  expectSeparates(sep, pair);
+  // Slower, A can brake within half the gap: the text's SVM, in the middle.
+  TeammatePair slow = pair;
+  slow.first_velocity = Vector3(0.8, 0, 0);
+  EXPECT_TRUE(teammatePlane(slow, kDecel).plane == svm.plane);
 }
 
 TEST(RlssTeammatePlanes, WithoutALastPlaneTakesTheAxisPlaneBothCanBrakeFor) {
