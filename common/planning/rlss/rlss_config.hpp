@@ -181,11 +181,12 @@ struct RlssConfig {
   /// Velocity-aware teammate planes (not in the text; docs/rlss.md "Velocity-aware teammate
   /// planes"): when a teammate's SVM asks either robot of the pair to brake harder than
   /// robot_plane_braking_fraction * gamma_2, use the plane turned from the pair's last plane
-  /// towards the SVM as far as both can brake (teammatePlane()). Both robots compute it from the
-  /// same sensed positions (velocities by finite differences, the last plane from the last
-  /// call), so every teammate must run with the same setting. On Table 4.3 with the
-  /// braking-segment retry it took the failed calls from 34 to 7 with no contact, and Table 4.2
-  /// from 2.8 to 0.1 per run (docs/results/rlss.md, Session 8).
+  /// towards the SVM as far as both can brake, splitting the gap by their braking distances
+  /// (teammatePlane()). Both robots compute it from the same sensed positions (velocities by
+  /// finite differences, the last plane from the last call), so every teammate must run with
+  /// the same setting. On Table 4.3 with the braking-segment retry it took the failed calls
+  /// from 34 to 2 with no contact, and Table 4.2 from 2.8 to 0.1 per run (docs/results/rlss.md,
+  /// Session 8).
   bool velocity_aware_robot_planes{true};
   /// Share of gamma_2 in (0, 1] the teammate-plane choice lets either robot brake at.
   double robot_plane_braking_fraction{0.5};

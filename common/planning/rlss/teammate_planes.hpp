@@ -7,7 +7,8 @@
 /// one period when their projections on an axis start or stop overlapping (a crossing teammate
 /// comes to lie head-on); a robot that approached the old plane at speed then cannot stop behind
 /// the new one within gamma_2. This plane instead turns from the pair's last plane towards the
-/// SVM only as far as both robots can still brake.
+/// SVM only as far as both robots can still brake, and splits the gap between them by their
+/// braking distances.
 
 #include "collision/separating_hyperplane.hpp"
 #include "core/types.hpp"
