@@ -534,6 +534,10 @@ void RlssPlanner::chooseTeammatePlanes(const Snapshot& snapshot) {
   planes.clear();
   for (std::size_t k = 0; k < snapshot.robots.size(); ++k) {
     const SensedRobot& robot = snapshot.robots[k];
+    if (body.distance(robot.shape) > config_.robot_check_distance) {
+      planes.emplace_back();  // beyond r~: Alg. 3 skips the robot by the same (symmetric) test
+      continue;
+    }
     const bool ego_first = task.id.value < robot.id.value;
     TeammatePair pair;
     pair.first = ego_first ? body : robot.shape;
@@ -545,8 +549,7 @@ void RlssPlanner::chooseTeammatePlanes(const Snapshot& snapshot) {
       pair.last_normal = last->second;
     }
     collision::Separation sep = teammatePlane(pair, decel);
-    if (sep.status == collision::SeparationStatus::kSeparated &&
-        pair.first.distance(pair.second) <= config_.robot_check_distance) {
+    if (sep.status == collision::SeparationStatus::kSeparated) {
       normals[robot.id.value] = sep.plane.normal();
     }
     if (!ego_first) {

@@ -45,7 +45,8 @@ struct RlssDiagnostics {
   /// The plan was found by the braking-segment retry (braking_segment_retry, docs/rlss.md).
   bool braking_segment{false};
   /// velocity_aware_robot_planes: the plane of each sensed robot (snapshot order, ego robot on
-  /// the negative side, unbuffered), which Alg. 3 uses instead of the SVM.
+  /// the negative side, unbuffered), which Alg. 3 uses instead of the SVM; a default
+  /// Separation for robots beyond r~, which Alg. 3 skips.
   std::vector<collision::Separation> teammate_planes;
 };
 

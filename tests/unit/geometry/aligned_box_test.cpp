@@ -100,6 +100,11 @@ TEST(AlignedBox, DistanceBetweenBoxesIsNormOfAxisGaps) {
   const AlignedBox b(Vector3(4, 5, 0.5), Vector3(6, 7, 3));
   EXPECT_DOUBLE_EQ(a.distance(b), 5.0);
   EXPECT_DOUBLE_EQ(b.distance(a), 5.0);
+  // Bit for bit in either order (RLSS's teammate planes rely on it: both robots of a pair
+  // must agree whether the other lies within r~).
+  const AlignedBox c(Vector3(0.1, -0.3, 0.7), Vector3(0.3, -0.1, 0.9));
+  const AlignedBox d(Vector3(1.0 / 3.0, 0.2, -0.4), Vector3(0.9, 0.7, 0.2));
+  EXPECT_EQ(c.distance(d), d.distance(c));
 }
 
 TEST(AlignedBox, DistanceToPointMatchesClampedPoint) {
