@@ -7,8 +7,10 @@
 #include "core/types.hpp"
 #include "geometry/aligned_box.hpp"
 #include "geometry/convex_polytope.hpp"
+#include "geometry/hyperplane.hpp"
 #include "splines/piecewise_bezier.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,15 +43,70 @@ struct SensedRobot {
   Vector3 position{Vector3::Zero()};
 };
 
-/// What the ego robot knows at a planning instant (the query).
+/// One constraining hyperplane of a teammate's separating-hyperplane trajectory (DSHT, Sec.
+/// 5.5): the ego robot's shape must stay in `plane`'s half-space {x | n.x + a <= 0} for the
+/// part of its plan the planner constrains (the whole plan for AsyncBVC and async RLSS, until
+/// T_team for DREAM, Sec. 6.3.4).
+struct TeammateConstraint {
+  RobotId teammate{};
+  geometry::Hyperplane plane;
+};
+
+/// Movement model M: R^3 -> R^3 of a dynamic obstacle (Sec. 6.2): its desired velocity at a
+/// position. Implementations are immutable and thread-safe.
+class MovementModel {
+ public:
+  virtual ~MovementModel() = default;
+  /// Desired velocity [m/s] of an obstacle at `position` [m].
+  [[nodiscard]] virtual Vector3 desiredVelocity(const Vector3& position) const = 0;
+};
+
+/// Interaction model I: R^12 -> R^3 of a dynamic obstacle (Sec. 6.2): the velocity it executes
+/// given its position, its desired velocity and the ego robot's position and velocity.
+class InteractionModel {
+ public:
+  virtual ~InteractionModel() = default;
+  [[nodiscard]] virtual Vector3 velocity(const Vector3& obstacle_position,
+                                         const Vector3& desired_velocity,
+                                         const Vector3& robot_position,
+                                         const Vector3& robot_velocity) const = 0;
+};
+
+/// One predicted behaviour model B = (M, I) of a dynamic obstacle with its probability
+/// (Sec. 6.2; the probabilities of one obstacle sum to at most 1).
+struct BehaviorHypothesis {
+  std::shared_ptr<const MovementModel> movement;
+  std::shared_ptr<const InteractionModel> interaction;
+  double probability{1.0};
+};
+
+/// A dynamic obstacle as sensed by the ego robot (Sec. 6.2): shape R0 at the origin, current
+/// (noisy) position and velocity, and its predicted behaviour models.
+struct DynamicObstacle {
+  std::uint32_t id{0};
+  geometry::AlignedBox shape{geometry::AlignedBox::fromCenterSize(Vector3::Zero(), Vector3::Constant(0.2))};
+  Vector3 position{Vector3::Zero()};  ///< [m, world frame]
+  Vector3 velocity{Vector3::Zero()};  ///< [m/s, world frame]
+  std::vector<BehaviorHypothesis> behaviors;
+};
+
+/// What the ego robot knows at a planning instant (the query). Every planner reads the fields
+/// its algorithm senses and ignores the rest (RLSS and eBVC read state, robots, obstacles and
+/// previous; docs/design-decisions.md "What a planner sees").
 struct Snapshot {
   double time{0.0};                     ///< current timestamp T~ [s]
   /// Current state: state[k] is the k-th derivative of position, k = 0..continuity.
   std::vector<Vector3> state;
   std::vector<SensedRobot> robots;      ///< other robots (S)
-  const map::ObstacleMap* obstacles{nullptr};  ///< static obstacles (O); null = none
+  /// Static obstacles (O); null = none. Each box carries its existence probability
+  /// (map::ObstacleBox, Sec. 6.2), which probabilistic planners (DREAM) read.
+  const map::ObstacleMap* obstacles{nullptr};
   /// The robot's previous plan re-based to start at `time` (empty at the first iteration).
   splines::PiecewiseBezier previous;
+  /// The active hyperplanes of every teammate's DSHT (Sec. 5.5); empty without DSHTs.
+  std::vector<TeammateConstraint> teammate_constraints;
+  /// Sensed dynamic obstacles with their behaviour predictions (Sec. 6.2); empty = none.
+  std::vector<DynamicObstacle> dynamic_obstacles;
 };
 
 enum class PlanStatus {

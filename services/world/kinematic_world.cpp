@@ -23,10 +23,10 @@ std::chrono::nanoseconds seconds(double s) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
 }
 
-std::vector<lab::RobotBody> bodies(const scenario::World& world) {
-  std::vector<lab::RobotBody> out;
+std::vector<metrics::RobotBody> bodies(const scenario::World& world) {
+  std::vector<metrics::RobotBody> out;
   for (const scenario::RobotSetup& r : world.robots) {
-    out.push_back(lab::RobotBody{r.task.shape, r.goal});
+    out.push_back(metrics::RobotBody{r.task.shape, r.goal});
   }
   return out;
 }
@@ -212,7 +212,7 @@ void KinematicWorld::recordMetrics(double t_prev, double t) {
     }
     metrics_.record(tj, positions);
     for (std::size_t i = 0; i < motions_.size(); ++i) {
-      const lab::CollisionState& now = metrics_.collisions(i);
+      const metrics::CollisionState& now = metrics_.collisions(i);
       const std::pair<bool, dds::CollisionKind> kinds[] = {
           {now.static_obstacle && !last_collisions_[i].static_obstacle, dds::CollisionKind::kStaticObstacle},
           {now.dynamic_obstacle && !last_collisions_[i].dynamic_obstacle, dds::CollisionKind::kDynamicObstacle},

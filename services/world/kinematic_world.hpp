@@ -3,13 +3,13 @@
 /// robot follows its active trajectory exactly (a trajectory becomes active at its activation
 /// time; one arriving after it is discarded, App. C.5.2). It publishes the sim clock at a
 /// configurable real-time factor, odometry and teammate shapes+states per robot, and collision
-/// and goal events computed with the batch lab's definitions (lab::MetricsRecorder, docs/lab.md).
+/// and goal events computed with the batch lab's definitions (metrics::MetricsRecorder, docs/lab.md).
 /// The run ends as a lab run does (all at goal, settled, or the scenario duration).
 
 #include "dds/participant.hpp"
 #include "dds/reader.hpp"
 #include "dds/writer.hpp"
-#include "lab/metrics.hpp"
+#include "metrics/metrics.hpp"
 #include "scenario/world.hpp"
 #include "service_kit/lifecycle.hpp"
 #include "service_kit/logging.hpp"
@@ -96,8 +96,8 @@ class KinematicWorld {
   service_kit::EndpointMonitor monitor_;
   service_kit::RateLimiter late_log_;
   std::vector<RobotMotion> motions_;
-  lab::MetricsRecorder metrics_;
-  std::vector<lab::CollisionState> last_collisions_;
+  metrics::MetricsRecorder metrics_;
+  std::vector<metrics::CollisionState> last_collisions_;
   std::vector<bool> last_at_goal_;
   std::vector<std::uint32_t> goals_reached_;
   std::uint64_t plans_received_{0};

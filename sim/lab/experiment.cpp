@@ -161,7 +161,7 @@ MeanStd meanStd(const std::vector<double>& values) {
 
 double percentile(std::vector<double> values, double p) {
   if (values.empty()) {
-    return kNotAvailable;
+    return metrics::kNotAvailable;
   }
   std::sort(values.begin(), values.end());
   const double rank =
@@ -194,7 +194,7 @@ Summary summarize(const ExperimentResult& result) {
   std::vector<double> calls;
   std::map<std::string, std::size_t> statuses;
   for (const RunResult& run : result.runs) {
-    const RunMetrics m = computeRunMetrics(run.robots);
+    const metrics::RunMetrics m = metrics::computeRunMetrics(run.robots);
     s.robots = std::max(s.robots, m.robots);
     s.robot_runs += m.robots;
     s.successes += m.successes;
@@ -210,7 +210,7 @@ Summary summarize(const ExperimentResult& result) {
     s.planning_failures += m.planning_failures;
     s.planning_fallbacks += m.planning_fallbacks;
     s.simulated_time_s += run.end_time_s;
-    for (const RobotOutcome& o : run.robots) {
+    for (const metrics::RobotOutcome& o : run.robots) {
       s.desired_fallbacks += o.desired_fallback ? 1 : 0;
       if (o.collided) {
         collision_sum += o.collision_duration_s;
@@ -234,7 +234,7 @@ Summary summarize(const ExperimentResult& result) {
     navigation.push_back(m.avg_navigation_duration_reached_s);
     collision_durations.push_back(m.avg_collision_duration_not_deadlocked_s);
     planning_ms.push_back(run.planning.call_seconds.empty()
-                              ? kNotAvailable
+                              ? metrics::kNotAvailable
                               : 1e3 * m.planning_seconds /
                                     static_cast<double>(run.planning.call_seconds.size()));
     calls.insert(calls.end(), run.planning.call_seconds.begin(), run.planning.call_seconds.end());
@@ -254,7 +254,7 @@ Summary summarize(const ExperimentResult& result) {
     }
   }
   auto ratio = [](double num, std::size_t den) {
-    return den == 0 ? kNotAvailable : num / static_cast<double>(den);
+    return den == 0 ? metrics::kNotAvailable : num / static_cast<double>(den);
   };
   s.success_rate = ratio(static_cast<double>(s.successes), s.robot_runs);
   s.collision_rate = ratio(static_cast<double>(s.colliding_robots), s.robot_runs);

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "lab/metrics.hpp"
+#include "metrics/metrics.hpp"
 #include "lab/planner_factory.hpp"
 #include "lab/simulation.hpp"
 #include "scenario/scenario.hpp"
@@ -52,8 +52,8 @@ struct ExperimentResult {
 
 /// Mean and sample standard deviation of a per-run quantity over the runs where it is defined.
 struct MeanStd {
-  double mean{kNotAvailable};    ///< mean over the runs where defined
-  double stddev{kNotAvailable};  ///< NaN with fewer than two values
+  double mean{metrics::kNotAvailable};    ///< mean over the runs where defined
+  double stddev{metrics::kNotAvailable};  ///< NaN with fewer than two values
   std::size_t count{0};          ///< runs where the quantity was defined
 };
 [[nodiscard]] MeanStd meanStd(const std::vector<double>& values);
@@ -65,13 +65,13 @@ struct Summary {
   std::size_t robots{0};      ///< robots per run
   std::size_t robot_runs{0};  ///< robots x runs
   // Sec. 6.4.1.3 rates.
-  double success_rate{kNotAvailable};           ///< successful robots / robot runs
-  double collision_rate{kNotAvailable};         ///< robots that collided / robot runs
-  double deadlock_rate{kNotAvailable};          ///< deadlocked robots / robot runs
-  double static_collision_rate{kNotAvailable};  ///< robots that hit a static obstacle / robot runs
+  double success_rate{metrics::kNotAvailable};           ///< successful robots / robot runs
+  double collision_rate{metrics::kNotAvailable};         ///< robots that collided / robot runs
+  double deadlock_rate{metrics::kNotAvailable};          ///< deadlocked robots / robot runs
+  double static_collision_rate{metrics::kNotAvailable};  ///< robots that hit a static obstacle / robot runs
   double dynamic_collision_rate{
-      kNotAvailable};  ///< robots that hit a dynamic obstacle / robot runs
-  double teammate_collision_rate{kNotAvailable};  ///< robots that hit a teammate / robot runs
+      metrics::kNotAvailable};  ///< robots that hit a dynamic obstacle / robot runs
+  double teammate_collision_rate{metrics::kNotAvailable};  ///< robots that hit a teammate / robot runs
   // Counts summed over runs.
   std::size_t successes{0};                        ///< reached and never collided
   std::size_t colliding_robots{0};                 ///< collided at least once
@@ -80,20 +80,20 @@ struct Summary {
   std::size_t stalled_robots{0};                   ///< deadlocked and stationary (Sec. 4.6)
   std::size_t desired_fallbacks{0};  ///< robots whose shortest path fell back to a straight line
   // Durations pooled over robots of all runs.
-  double avg_collision_duration_s{kNotAvailable};                 ///< colliding robots
-  double avg_collision_duration_not_deadlocked_s{kNotAvailable};  ///< Table 4.3 column
-  double avg_navigation_duration_s{kNotAvailable};          ///< successful robots (Sec. 6.4.1.3)
-  double avg_navigation_duration_reached_s{kNotAvailable};  ///< non-deadlocked (Table 4.3)
-  double makespan_s{kNotAvailable};  ///< mean over runs of the per-run makespan
+  double avg_collision_duration_s{metrics::kNotAvailable};                 ///< colliding robots
+  double avg_collision_duration_not_deadlocked_s{metrics::kNotAvailable};  ///< Table 4.3 column
+  double avg_navigation_duration_s{metrics::kNotAvailable};          ///< successful robots (Sec. 6.4.1.3)
+  double avg_navigation_duration_reached_s{metrics::kNotAvailable};  ///< non-deadlocked (Table 4.3)
+  double makespan_s{metrics::kNotAvailable};  ///< mean over runs of the per-run makespan
   // Planning.
   std::size_t planning_iterations{0};        ///< plan() calls of all robots and runs
   std::size_t planning_failures{0};          ///< calls whose nominal plan failed
   std::size_t planning_fallbacks{0};         ///< of which a fallback plan was executed
-  double planning_fail_rate{kNotAvailable};  ///< failures / iterations
-  double avg_planning_ms{kNotAvailable};     ///< mean wall time per call [ms]
-  double p50_planning_ms{kNotAvailable};     ///< median wall time per call [ms]
-  double p99_planning_ms{kNotAvailable};     ///< 99th percentile wall time per call [ms]
-  double max_planning_ms{kNotAvailable};     ///< largest wall time of a call [ms]
+  double planning_fail_rate{metrics::kNotAvailable};  ///< failures / iterations
+  double avg_planning_ms{metrics::kNotAvailable};     ///< mean wall time per call [ms]
+  double p50_planning_ms{metrics::kNotAvailable};     ///< median wall time per call [ms]
+  double p99_planning_ms{metrics::kNotAvailable};     ///< 99th percentile wall time per call [ms]
+  double max_planning_ms{metrics::kNotAvailable};     ///< largest wall time of a call [ms]
   std::vector<StageStats> stages;            ///< summed over runs, in first-appearance order
   std::vector<std::pair<std::string, std::size_t>> status_counts;
   // Per-run mean (std), Table 4.2 style.

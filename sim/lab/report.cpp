@@ -101,7 +101,7 @@ json table43(const scenario::Scenario& scenario, const Summary& s) {
               {"fail_rate", number(s.planning_fail_rate)}};
 }
 
-json robotJson(std::size_t run, const RobotOutcome& o) {
+json robotJson(std::size_t run, const metrics::RobotOutcome& o) {
   return json{{"run", run},
               {"robot", o.id.value},
               {"start", vec(o.start)},
@@ -195,9 +195,9 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
   json stage_means = json::object();
   for (const StageStats& st : s.stages) {
     const double mean_ms =
-        st.calls == 0 ? kNotAvailable : 1e3 * st.total_s / static_cast<double>(st.calls);
+        st.calls == 0 ? metrics::kNotAvailable : 1e3 * st.total_s / static_cast<double>(st.calls);
     const double per_iteration_ms =
-        s.planning_iterations == 0 ? kNotAvailable
+        s.planning_iterations == 0 ? metrics::kNotAvailable
                                    : 1e3 * st.total_s / static_cast<double>(s.planning_iterations);
     stages.push_back(json{{"stage", st.stage},
                           {"calls", st.calls},
@@ -231,7 +231,7 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
   json runs = json::array();
   json robots = json::array();
   for (const RunResult& run : result.runs) {
-    const RunMetrics m = computeRunMetrics(run.robots);
+    const metrics::RunMetrics m = metrics::computeRunMetrics(run.robots);
     runs.push_back(
         json{{"run", run.index},
              {"seed", run.seed},
@@ -256,7 +256,7 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
              {"planning_iterations", m.planning_iterations},
              {"planning_failures", m.planning_failures},
              {"obstacle_boxes", run.obstacle_boxes.size()}});
-    for (const RobotOutcome& o : run.robots) {
+    for (const metrics::RobotOutcome& o : run.robots) {
       robots.push_back(robotJson(run.index, o));
     }
   }
@@ -305,7 +305,7 @@ void writeResults(const std::string& dir, const scenario::Scenario& scenario,
            "failures,"
            "avg_planning_ms,desired_fallback\n";
     for (const RunResult& run : result.runs) {
-      for (const RobotOutcome& o : run.robots) {
+      for (const metrics::RobotOutcome& o : run.robots) {
         out << run.index << ',' << o.id.value << ',' << o.start.x() << ',' << o.start.y() << ','
             << o.start.z() << ',' << o.goal.x() << ',' << o.goal.y() << ',' << o.goal.z() << ','
             << o.final_position.x() << ',' << o.final_position.y() << ',' << o.final_position.z()
@@ -331,7 +331,7 @@ void writeResults(const std::string& dir, const scenario::Scenario& scenario,
            "stalled,"
            "colliding,colliding_not_deadlocked,planning_iterations,planning_failures\n";
     for (const RunResult& run : result.runs) {
-      const RunMetrics m = computeRunMetrics(run.robots);
+      const metrics::RunMetrics m = metrics::computeRunMetrics(run.robots);
       out << run.index << ',' << run.seed << ',' << run.end_time_s << ',' << run.end_reason << ','
           << run.iterations << ',' << run.wall_time_s << ',' << m.reached << ',' << m.successes
           << ',' << m.deadlocked << ',' << m.stalled << ',' << m.colliding << ','
@@ -449,7 +449,7 @@ std::string formatTable(const scenario::Scenario& scenario, const Summary& s) {
   for (const StageStats& st : s.stages) {
     out << "; " << st.stage << " "
         << fixed(s.planning_iterations == 0
-                     ? kNotAvailable
+                     ? metrics::kNotAvailable
                      : 1e3 * st.total_s / static_cast<double>(s.planning_iterations),
                  2)
         << " ms";

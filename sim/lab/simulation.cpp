@@ -102,13 +102,13 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World&
 
   std::vector<std::unique_ptr<planning::Planner>> planners;
   std::vector<Motion> motions;
-  std::vector<RobotBody> bodies;
+  std::vector<metrics::RobotBody> bodies;
   planners.reserve(n);
   motions.reserve(n);
   for (const scenario::RobotSetup& robot : world.robots) {
     planners.push_back(factory(robot.task));
     motions.emplace_back(robot.start);
-    bodies.push_back(RobotBody{robot.task.shape, robot.goal});
+    bodies.push_back(metrics::RobotBody{robot.task.shape, robot.goal});
     if (options.record_trajectories) {
       const splines::PiecewiseBezier& d = robot.task.desired;
       double t = 0.0;
@@ -122,7 +122,7 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World&
     }
   }
 
-  MetricsRecorder recorder(bodies, world.obstacles.get(), scenario.metrics);
+  metrics::MetricsRecorder recorder(bodies, world.obstacles.get(), scenario.metrics);
   std::vector<std::size_t> iterations(n, 0);
   std::vector<std::size_t> failures(n, 0);
   std::vector<std::size_t> fallbacks(n, 0);

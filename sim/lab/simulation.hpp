@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "geometry/aligned_box.hpp"
-#include "lab/metrics.hpp"
+#include "metrics/metrics.hpp"
 #include "lab/planner_factory.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/world.hpp"
@@ -59,7 +59,7 @@ struct RunResult {
   std::string end_reason;
   double wall_time_s{0.0};           ///< wall time of the run, world building included [s]
   std::size_t iterations{0};         ///< synchronized planning iterations
-  std::vector<RobotOutcome> robots;  ///< outcomes with planning counters, by robot id
+  std::vector<metrics::RobotOutcome> robots;  ///< outcomes with planning counters, by robot id
   PlanningStats planning;
   std::vector<PlanFailure> failures;       ///< every failed call, in call order
   std::vector<TrajectorySample> executed;  ///< executed positions every output period

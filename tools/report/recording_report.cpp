@@ -2,7 +2,7 @@
 
 #include "dds/topics.hpp"
 #include "lab/experiment.hpp"
-#include "lab/metrics.hpp"
+#include "metrics/metrics.hpp"
 #include "lab/report.hpp"
 #include "record/sample_json.hpp"
 #include "scenario/world.hpp"
@@ -198,11 +198,11 @@ json summarize(const service_kit::StackScenario& config, std::uint64_t seed, con
     end_time = last_stamp;
   }
 
-  std::vector<lab::RobotBody> bodies;
+  std::vector<metrics::RobotBody> bodies;
   for (const scenario::RobotSetup& r : world.robots) {
-    bodies.push_back(lab::RobotBody{r.task.shape, r.goal});
+    bodies.push_back(metrics::RobotBody{r.task.shape, r.goal});
   }
-  lab::MetricsRecorder metrics(bodies, world.obstacles.get(), sc.metrics);
+  metrics::MetricsRecorder metrics(bodies, world.obstacles.get(), sc.metrics);
   static const std::vector<std::pair<double, Vector3>> kNone;
   double previous = -1.0;
   Points positions(n);
@@ -229,7 +229,7 @@ json summarize(const service_kit::StackScenario& config, std::uint64_t seed, con
   std::map<std::string, std::size_t> statuses;
   std::map<std::string, lab::StageStats> stages;
   for (std::size_t i = 0; i < n; ++i) {
-    lab::RobotOutcome& o = run.robots[i];
+    metrics::RobotOutcome& o = run.robots[i];
     o.id = world.robots[i].task.id;
     o.desired_fallback = world.robots[i].desired_fallback;
     const auto id = static_cast<std::uint32_t>(i);

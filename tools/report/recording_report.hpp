@@ -1,6 +1,6 @@
 #pragma once
 /// Turns a recording of the stack (tools/record) into the batch lab's summary.json: positions
-/// from the recorded odometry feed lab::MetricsRecorder (the lab's definitions, docs/lab.md),
+/// from the recorded odometry feed metrics::MetricsRecorder (the lab's definitions, docs/lab.md),
 /// the world's collision and goal events and the planners' final lifecycle statistics fill in
 /// what odometry sampling cannot see; `stack` adds events, link delivery, end-to-end latency
 /// (from publication traces) and per-process exit codes, CPU and memory.

@@ -46,7 +46,7 @@ scenario::Scenario forestScenario() {
       "desired: {kind: shortest_path, grid_step: 0.5}"));
 }
 
-void expectSameOutcomes(const std::vector<RobotOutcome>& a, const std::vector<RobotOutcome>& b) {
+void expectSameOutcomes(const std::vector<metrics::RobotOutcome>& a, const std::vector<metrics::RobotOutcome>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].final_position, b[i].final_position);
@@ -78,7 +78,7 @@ TEST(Simulation, HeadOnSwapCollidesWithTheTrueShapesAndRobotsGoOn) {
   const RunResult run = simulateRun(s, 0, factoryOf<testing::StraightPlanner>());
   EXPECT_EQ(run.end_reason, "all_at_goal");
   ASSERT_EQ(run.robots.size(), 2U);
-  for (const RobotOutcome& o : run.robots) {
+  for (const metrics::RobotOutcome& o : run.robots) {
     EXPECT_TRUE(o.teammate_collision);
     EXPECT_FALSE(o.static_collision);
     // Closing at 2 m/s, overlapping while |dx| < 0.2 m: 0.2 s, sampled every 0.02 s.
@@ -113,7 +113,7 @@ TEST(Simulation, ObstacleCollisionsAreCountedAndRecorded) {
 TEST(Simulation, FailedPlansKeepThePreviousTrajectory) {
   const scenario::Scenario s = swapScenario();
   const RunResult run = simulateRun(s, 0, factoryOf<testing::SucceedOncePlanner>());
-  for (const RobotOutcome& o : run.robots) {
+  for (const metrics::RobotOutcome& o : run.robots) {
     EXPECT_TRUE(o.reached_goal);
     EXPECT_EQ(o.planning_failures, o.planning_iterations - 1);
   }
@@ -129,7 +129,7 @@ TEST(Simulation, RobotsThatNeverPlanDeadlockAndTheRunEndsWhenSettled) {
   const RunResult run = simulateRun(s, 0, factoryOf<testing::FailingPlanner>());
   EXPECT_EQ(run.end_reason, "settled");
   EXPECT_NEAR(run.end_time_s, 1.0, 1e-9) << "stationary for the 1 s stall window";
-  for (const RobotOutcome& o : run.robots) {
+  for (const metrics::RobotOutcome& o : run.robots) {
     EXPECT_TRUE(o.deadlocked);
     EXPECT_TRUE(o.stalled);
     EXPECT_EQ(o.final_position, o.start);
@@ -230,7 +230,7 @@ TEST(Experiment, SummaryAggregatesOverRuns) {
   std::size_t colliding = 0;
   std::size_t iterations = 0;
   for (const RunResult& run : result.runs) {
-    const RunMetrics m = computeRunMetrics(run.robots);
+    const metrics::RunMetrics m = metrics::computeRunMetrics(run.robots);
     colliding += m.colliding;
     iterations += m.planning_iterations;
   }

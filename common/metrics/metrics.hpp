@@ -1,5 +1,5 @@
 #pragma once
-/// Per-robot and per-run metrics of the batch lab, with the definitions of Sec. 4.6 /
+/// Per-robot and per-run metrics shared by the batch lab and the world processes, with the definitions of Sec. 4.6 /
 /// Sec. 4.6.3.3 (Table 4.3) and Sec. 6.4.1.3 (see docs/lab.md for the exact rules).
 
 #include <cstddef>
@@ -17,7 +17,7 @@ namespace mrnav::map {
 class ObstacleMap;
 }
 
-namespace mrnav::lab {
+namespace mrnav::metrics {
 
 inline constexpr double kNotAvailable = std::numeric_limits<double>::quiet_NaN();
 
@@ -161,4 +161,4 @@ struct RunMetrics {
 
 [[nodiscard]] RunMetrics computeRunMetrics(const std::vector<RobotOutcome>& outcomes);
 
-}  // namespace mrnav::lab
+}  // namespace mrnav::metrics

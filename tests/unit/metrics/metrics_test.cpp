@@ -1,14 +1,13 @@
-#include "lab/metrics.hpp"
+#include "metrics/metrics.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <utility>
 
-#include "lab/experiment.hpp"
 #include "map/obstacle_map.hpp"
 
-namespace mrnav::lab {
+namespace mrnav::metrics {
 namespace {
 
 using geometry::AlignedBox;
@@ -222,4 +221,4 @@ TEST(Statistics, MeanStdSkipsUndefinedRuns) {
 }
 
 }  // namespace
-}  // namespace mrnav::lab
+}  // namespace mrnav::metrics

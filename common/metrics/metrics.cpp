@@ -1,4 +1,4 @@
-#include "lab/metrics.hpp"
+#include "metrics/metrics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "map/obstacle_map.hpp"
 
-namespace mrnav::lab {
+namespace mrnav::metrics {
 namespace {
 
 /// Shapes are shrunk by this much before the closed-set map query, so that a robot exactly
@@ -230,4 +230,4 @@ RunMetrics computeRunMetrics(const std::vector<RobotOutcome>& outcomes) {
   return m;
 }
 
-}  // namespace mrnav::lab
+}  // namespace mrnav::metrics
