@@ -31,7 +31,7 @@ PlannerService::PlannerService(service_kit::ServiceContext& context)
       scenario_(context.config.scenario),
       config_(context.config.stack.planner),
       robot_(context.robot()),
-      world_(scenario::buildWorld(scenario_, context.seed())),
+      world_(scenario::drawRun(scenario_, context.seed())),
       setup_(world_.robots.at(robot_.value)),
       participant_(context.options.participant_profile, context.participantOptions()),
       lifecycle_(participant_, context.spec.name, robot_),

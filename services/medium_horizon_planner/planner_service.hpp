@@ -11,7 +11,7 @@
 #include "dds/reader.hpp"
 #include "medium_horizon_planner/plan_history.hpp"
 #include "planning/planner.hpp"
-#include "scenario/world.hpp"
+#include "scenario/run_setup.hpp"
 #include "service_kit/lifecycle.hpp"
 #include "service_kit/logging.hpp"
 #include "service_kit/monitor.hpp"
@@ -63,7 +63,7 @@ class PlannerService {
   const scenario::Scenario& scenario_;
   const service_kit::PlannerStackConfig& config_;
   RobotId robot_;
-  scenario::World world_;
+  scenario::RunSetup world_;
   const scenario::RobotSetup& setup_;
   dds::Participant participant_;
   service_kit::Lifecycle lifecycle_;

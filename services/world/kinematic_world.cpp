@@ -23,7 +23,7 @@ std::chrono::nanoseconds seconds(double s) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
 }
 
-std::vector<metrics::RobotBody> bodies(const scenario::World& world) {
+std::vector<metrics::RobotBody> bodies(const scenario::RunSetup& world) {
   std::vector<metrics::RobotBody> out;
   for (const scenario::RobotSetup& r : world.robots) {
     out.push_back(metrics::RobotBody{r.task.shape, r.goal});
@@ -74,7 +74,7 @@ KinematicWorld::KinematicWorld(service_kit::ServiceContext& context, const World
       options_(options),
       scenario_(context.config.scenario),
       config_(context.config.stack.world),
-      world_(scenario::buildWorld(scenario_, context.seed())),
+      world_(scenario::drawRun(scenario_, context.seed())),
       participant_(context.options.participant_profile, context.participantOptions()),
       lifecycle_(participant_, context.spec.name, std::nullopt),
       clock_writer_(participant_, dds::topics::kClock, dds::qos::kStateWriter, context.trace),

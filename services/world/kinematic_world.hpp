@@ -10,7 +10,7 @@
 #include "dds/reader.hpp"
 #include "dds/writer.hpp"
 #include "metrics/metrics.hpp"
-#include "scenario/world.hpp"
+#include "scenario/run_setup.hpp"
 #include "service_kit/lifecycle.hpp"
 #include "service_kit/logging.hpp"
 #include "service_kit/monitor.hpp"
@@ -58,7 +58,7 @@ class RobotMotion {
 };
 
 /// The world service. Identity type. The constructor creates every DDS entity (throws
-/// dds::ProfileError / dds::DdsError) and draws the run (scenario::buildWorld).
+/// dds::ProfileError / dds::DdsError) and draws the run (scenario::drawRun).
 class KinematicWorld {
  public:
   KinematicWorld(service_kit::ServiceContext& context, const WorldOptions& options);
@@ -84,7 +84,7 @@ class KinematicWorld {
   WorldOptions options_;
   const scenario::Scenario& scenario_;
   const service_kit::WorldStackConfig& config_;
-  scenario::World world_;
+  scenario::RunSetup world_;
   dds::Participant participant_;
   service_kit::Lifecycle lifecycle_;
   service_kit::TracedWriter<msgs::Clock> clock_writer_;

@@ -75,7 +75,7 @@ void addStage(std::vector<StageStats>& stages, const planning::StageTiming& timi
 
 }  // namespace
 
-RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World& world,
+RunResult simulateRun(const scenario::Scenario& scenario, const scenario::RunSetup& world,
                       const PlannerFactory& factory, const RunOptions& options) {
   const core::Stopwatch wall;
   const std::size_t n = world.robots.size();
@@ -276,7 +276,7 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World&
 RunResult simulateRun(const scenario::Scenario& scenario, std::uint64_t seed,
                       const PlannerFactory& factory, const RunOptions& options) {
   const core::Stopwatch wall;
-  const scenario::World world = scenario::buildWorld(scenario, seed);
+  const scenario::RunSetup world = scenario::drawRun(scenario, seed);
   RunResult result = simulateRun(scenario, world, factory, options);
   result.wall_time_s = wall.elapsedS();
   return result;

@@ -12,7 +12,7 @@
 #include "metrics/metrics.hpp"
 #include "lab/planner_factory.hpp"
 #include "scenario/scenario.hpp"
-#include "scenario/world.hpp"
+#include "scenario/run_setup.hpp"
 
 namespace mrnav::lab {
 
@@ -84,10 +84,10 @@ struct RunOptions {
 /// first derivative) of the trajectories being executed, so no robot moves more than
 /// collision_sample_distance between two collision samples.
 [[nodiscard]] RunResult simulateRun(const scenario::Scenario& scenario,
-                                    const scenario::World& world, const PlannerFactory& factory,
+                                    const scenario::RunSetup& world, const PlannerFactory& factory,
                                     const RunOptions& options = RunOptions());
 
-/// Draws the world of seed `seed` (scenario::buildWorld) and simulates it.
+/// Draws the world of seed `seed` (scenario::drawRun) and simulates it.
 [[nodiscard]] RunResult simulateRun(const scenario::Scenario& scenario, std::uint64_t seed,
                                     const PlannerFactory& factory,
                                     const RunOptions& options = RunOptions());

@@ -16,7 +16,7 @@
 #include "lab/report.hpp"
 #include "scenario/desired.hpp"
 #include "scenario/scenario.hpp"
-#include "scenario/world.hpp"
+#include "scenario/run_setup.hpp"
 
 extern char** environ;
 
@@ -150,7 +150,7 @@ int validateCommand(const ValidateArgs& args) {
   e << effective;
   std::cout << e.c_str() << "\n";
   if (args.build_world) {
-    const scenario::World world = scenario::buildWorld(s, s.seed);
+    const scenario::RunSetup world = scenario::drawRun(s, s.seed);
     std::size_t fallbacks = 0;
     for (const scenario::RobotSetup& r : world.robots) {
       fallbacks += r.desired_fallback ? 1 : 0;

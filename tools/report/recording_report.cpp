@@ -5,7 +5,7 @@
 #include "metrics/metrics.hpp"
 #include "lab/report.hpp"
 #include "record/sample_json.hpp"
-#include "scenario/world.hpp"
+#include "scenario/run_setup.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -168,7 +168,7 @@ json latency(const Recording& recording, const std::vector<std::string>& trace_f
 json summarize(const service_kit::StackScenario& config, std::uint64_t seed, const std::string& scenario_file,
                const Recording& recording, const json& processes, const json& latency_json) {
   const scenario::Scenario& sc = config.scenario;
-  const scenario::World world = scenario::buildWorld(sc, seed);
+  const scenario::RunSetup world = scenario::drawRun(sc, seed);
   const std::size_t n = world.robots.size();
 
   // The world's own account of the run.

@@ -12,7 +12,7 @@
 #include "fake_planners.hpp"
 #include "lab/experiment.hpp"
 #include "lab/report.hpp"
-#include "scenario/world.hpp"
+#include "scenario/run_setup.hpp"
 
 namespace mrnav::lab {
 namespace {

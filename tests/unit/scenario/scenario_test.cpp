@@ -9,7 +9,7 @@
 
 #include "map/obstacle_map.hpp"
 #include "scenario/desired.hpp"
-#include "scenario/world.hpp"
+#include "scenario/run_setup.hpp"
 #include "search/grid_path.hpp"
 
 namespace mrnav::scenario {
@@ -262,7 +262,7 @@ TEST(DesiredTrajectory, PolylineSkipsZeroLengthPiecesAndHoldsASinglePoint) {
   EXPECT_THROW((void)polylineTrajectory(Points{Vector3::Zero()}, 0.0), std::invalid_argument);
 }
 
-TEST(World, BuildsTasksFromTheScenario) {
+TEST(RunSetup, BuildsTasksFromTheScenario) {
   const Scenario s = loadScenario(
       YAML::Load("workspace: {min: [-6, -6, 0], max: [6, 6, 3]}\n"
                  "obstacles: {kind: boxes, boxes: [{min: [-0.5, -0.5, 0], max: [0.5, 0.5, 3]}]}\n"
@@ -271,7 +271,7 @@ TEST(World, BuildsTasksFromTheScenario) {
                  "max_derivative: [2, 3, 4],"
                  " shape: {size: [0.3, 0.2, 0.1]}}\n"
                  "desired: {kind: shortest_path, speed: 1.5}"));
-  const World w = buildWorld(s, 11);
+  const RunSetup w = drawRun(s, 11);
   EXPECT_EQ(w.seed, 11U);
   EXPECT_FALSE(w.prior_is_obstacles);
   EXPECT_EQ(w.prior->size(), 0U);
@@ -289,15 +289,15 @@ TEST(World, BuildsTasksFromTheScenario) {
   }
 }
 
-TEST(World, SameSeedSameWorld) {
+TEST(RunSetup, SameSeedSameWorld) {
   const Scenario s = loadScenario(YAML::Load(
       "workspace: {min: [-8, -8, 0], max: [8, 8, 3]}\n"
       "obstacles: {kind: forest, robot_clearance: 0.5, forest: {forest_radius: 4, density: 0.15}}\n"
       "robots: {circle: {count: 4, radius: 6, height: 1.5}}\ndesired: {kind: shortest_path, "
       "grid_step: 0.5}"));
-  const World a = buildWorld(s, 3);
-  const World b = buildWorld(s, 3);
-  const World c = buildWorld(s, 4);
+  const RunSetup a = drawRun(s, 3);
+  const RunSetup b = drawRun(s, 3);
+  const RunSetup c = drawRun(s, 4);
   EXPECT_EQ(a.obstacles->boxes(), b.obstacles->boxes());
   EXPECT_NE(a.obstacles->boxes(), c.obstacles->boxes());
   EXPECT_TRUE(a.prior_is_obstacles);
@@ -341,11 +341,11 @@ TEST(CircleFormation, StartJitterIsSeededSmallAndLeavesGoalsExact) {
   s.robots.circle.count = 8;
   s.obstacles.kind = MapKind::kEmpty;
   s.prior_map.kind = MapKind::kSame;
-  const World exact = buildWorld(s, 0);
+  const RunSetup exact = drawRun(s, 0);
   s.robots.circle.start_jitter = 0.001;
-  const World a = buildWorld(s, 5);
-  const World b = buildWorld(s, 5);
-  const World c = buildWorld(s, 6);
+  const RunSetup a = drawRun(s, 5);
+  const RunSetup b = drawRun(s, 5);
+  const RunSetup c = drawRun(s, 6);
   bool differs = false;
   for (std::size_t i = 0; i < exact.robots.size(); ++i) {
     const Vector3 d = a.robots[i].start - exact.robots[i].start;

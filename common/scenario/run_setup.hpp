@@ -1,6 +1,7 @@
 #pragma once
-/// One run's instance of a scenario: the maps, robots and desired trajectories drawn from the
-/// scenario with the run's seed.
+/// One drawn run of a scenario (RunSetup): the maps, robots and desired trajectories drawn with
+/// the run's seed. Not to be confused with the world process (services/world) or the world
+/// dynamics (sim/dynamics).
 
 #include <cstdint>
 #include <memory>
@@ -23,7 +24,7 @@ struct RobotSetup {
 };
 
 /// Everything a run needs; maps are shared and immutable.
-struct World {
+struct RunSetup {
   std::uint64_t seed{0};
   std::shared_ptr<const map::ObstacleMap> obstacles;  ///< real static obstacles
   std::shared_ptr<const map::ObstacleMap> prior;      ///< map the desired trajectories used
@@ -39,6 +40,6 @@ struct World {
                                         const std::string& base_dir, const Points& keep_free = {});
 
 /// Draws the run with seed `seed`: real map, prior map, robots and desired trajectories.
-[[nodiscard]] World buildWorld(const Scenario& scenario, std::uint64_t seed);
+[[nodiscard]] RunSetup drawRun(const Scenario& scenario, std::uint64_t seed);
 
 }  // namespace mrnav::scenario

@@ -1,4 +1,4 @@
-#include "scenario/world.hpp"
+#include "scenario/run_setup.hpp"
 
 #include <random>
 #include <stdexcept>
@@ -54,7 +54,7 @@ map::ObstacleMap buildMap(const MapSource& source, std::uint64_t seed, const std
   throw std::invalid_argument("buildMap: map kind 'same' has no obstacles of its own");
 }
 
-World buildWorld(const Scenario& scenario, std::uint64_t seed) {
+RunSetup drawRun(const Scenario& scenario, std::uint64_t seed) {
   std::vector<RobotEndpoints> ends = scenario.endpoints();
   if (scenario.robots.formation == FormationKind::kCircle &&
       scenario.robots.circle.start_jitter > 0.0) {
@@ -75,7 +75,7 @@ World buildWorld(const Scenario& scenario, std::uint64_t seed) {
     keep_free.push_back(e.start);
     keep_free.push_back(e.goal);
   }
-  World world;
+  RunSetup world;
   world.seed = seed;
   world.obstacles = std::make_shared<const map::ObstacleMap>(
       buildMap(scenario.obstacles, seed, scenario.base_dir, keep_free));
