@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The README's test command: installs dependencies, configures a Release build in build/ with
-# tests and warnings-as-errors, builds with -j2, runs ctest and exits with ctest's status.
+# tests and warnings-as-errors, builds with -j2, runs ctest (system tests last) and exits non-zero
+# when any test failed.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -10,11 +11,17 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMRNAV_BUILD_TESTS=ON \
   -DMRNAV_WARNINGS_AS_ERRORS=ON "$@"
 cmake --build build -j2
 
-# A failing test is run once more before it counts as failed: the process-level tests in
-# tests/system/ start real DDS processes and are sensitive to other load on a 2-core machine.
+# Unit and integration tests run once: a unit test that needs a retry is a bug. Only the
+# process-level tests (label `system`, tests/system/) may run a second time before they count as
+# failed: they start real DDS processes and are sensitive to other load on a 2-core machine.
 # ctest's output still lists every test that needed the second attempt.
 set +e
-ctest --test-dir build --output-on-failure -j2 --timeout 600 --repeat until-pass:2
+ctest --test-dir build --output-on-failure -j2 --timeout 600 -LE system
 status=$?
+ctest --test-dir build --output-on-failure --timeout 600 -L system --repeat until-pass:2
+system_status=$?
 set -e
-exit "$status"
+if [ "$status" -ne 0 ] || [ "$system_status" -ne 0 ]; then
+  exit 1
+fi
+exit 0

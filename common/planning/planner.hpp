@@ -145,7 +145,8 @@ class Planner {
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
 
-  /// Validates the snapshot (state size and finiteness), times the call, runs doPlan(), checks
+  /// Validates the snapshot (state size, finite values everywhere, behaviour probabilities in
+  /// [0, 1] summing to at most 1), times the call, runs doPlan(), checks
   /// that a successful trajectory starts at the current state; never throws for planning failures.
   [[nodiscard]] PlanResult plan(const Snapshot& snapshot,
                                 const core::StopCondition& stop = core::StopCondition());

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "geometry/aligned_box.hpp"
+#include "planning/registry.hpp"
 
 namespace mrnav::scenario {
 namespace {
@@ -88,22 +89,6 @@ bool parseEnum(const std::string& text, DesiredKind& kind) {
   return core::parseEnumByName(text, kind, {DesiredKind::kStraight, DesiredKind::kShortestPath});
 }
 
-const char* toString(PlannerKind kind) {
-  switch (kind) {
-    case PlannerKind::kRlss:
-      return "rlss";
-    case PlannerKind::kEbvc:
-      return "ebvc";
-  }
-  return "unknown";
-}
-
-bool parseEnum(const std::string& text, PlannerKind& kind) {
-  return core::parseEnumByName(text, kind, allPlannerKinds());
-}
-
-std::vector<PlannerKind> allPlannerKinds() { return {PlannerKind::kRlss, PlannerKind::kEbvc}; }
-
 void BoxSpec::validate(core::Violations& out, const std::string& path) const {
   if ((min.array() > max.array()).any()) {
     out.add(core::joinPath(path, "max"),
@@ -162,18 +147,16 @@ void DesiredConfig::validate(core::Violations& out, const std::string& path) con
   out.require(clearance >= 0.0, core::joinPath(path, "clearance"), ">= 0", clearance);
 }
 
-const YAML::Node& PlannerChoice::params(PlannerKind kind) const {
-  switch (kind) {
-    case PlannerKind::kRlss:
-      return rlss.node;
-    case PlannerKind::kEbvc:
-      return ebvc.node;
+void PlannerChoice::validate(core::Violations& out, const std::string& path) const {
+  if (planning::findPlanner(name) == nullptr) {
+    out.add(core::joinPath(path, "name"), "unknown planner '" + name + "' (expected one of: " +
+                                              planning::plannerNameList() + ")");
   }
-  return rlss.node;
 }
 
-YAML::Node& PlannerChoice::params(PlannerKind kind) {
-  return const_cast<YAML::Node&>(static_cast<const PlannerChoice&>(*this).params(kind));
+YAML::Node PlannerChoice::params(const std::string& planner) const {
+  const auto it = sections.find(planner);
+  return it == sections.end() ? YAML::Node() : it->second;
 }
 
 void MetricsConfig::validate(core::Violations& out, const std::string& path) const {
@@ -298,11 +281,10 @@ Scenario loadScenario(const YAML::Node& node, const std::string& base_dir,
       doc.remove(key);
     }
   }
-  std::vector<std::pair<PlannerKind, YAML::Node>> sections;
+  std::vector<std::pair<std::string, YAML::Node>> sections;
   if (child(doc, "planner").IsMap()) {
     YAML::Node planner = doc["planner"];
-    for (PlannerKind kind : allPlannerKinds()) {
-      const std::string key = toString(kind);
+    for (const std::string& key : planning::plannerNames()) {
       const YAML::Node section = child(planner, key);
       if (!section.IsDefined()) {
         continue;
@@ -311,7 +293,7 @@ Scenario loadScenario(const YAML::Node& node, const std::string& base_dir,
         problems.push_back("planner." + key + ": must be a map, got " +
                            core::detail::describeNode(section));
       } else {
-        sections.emplace_back(kind, section.IsNull() ? YAML::Node() : YAML::Clone(section));
+        sections.emplace_back(key, section.IsNull() ? YAML::Node() : YAML::Clone(section));
       }
       planner.remove(key);
     }
@@ -376,8 +358,8 @@ Scenario loadScenario(const YAML::Node& node, const std::string& base_dir,
   if (!problems.empty()) {
     throw core::ConfigError(problems);
   }
-  for (auto& [kind, section] : sections) {
-    scenario.planner.params(kind) = section;
+  for (auto& [key, section] : sections) {
+    scenario.planner.sections[key] = section;
   }
   scenario.extensions = std::move(extensions);
   scenario.base_dir = dir;
@@ -456,12 +438,9 @@ Scenario loadScenarioFile(const std::string& file,
 
 YAML::Node scenarioToYaml(const Scenario& scenario) {
   YAML::Node root = YAML::Load(core::describeConfig(scenario));
-  for (PlannerKind kind : allPlannerKinds()) {
-    const YAML::Node& section = scenario.planner.params(kind);
+  for (const auto& [key, section] : scenario.planner.sections) {
     if (section.IsDefined() && !section.IsNull()) {
-      root["planner"][toString(kind)] = YAML::Clone(section);
-    } else {
-      root["planner"].remove(toString(kind));
+      root["planner"][key] = YAML::Clone(section);
     }
   }
   for (const auto& [key, section] : scenario.extensions) {

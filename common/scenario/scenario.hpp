@@ -44,16 +44,6 @@ enum class DesiredKind {
 [[nodiscard]] const char* toString(DesiredKind kind);
 [[nodiscard]] bool parseEnum(const std::string& text, DesiredKind& kind);
 
-/// The medium-horizon planner every robot runs.
-enum class PlannerKind {
-  kRlss,  ///< RLSS (Ch. 4), parameters `planner.rlss`
-  kEbvc,  ///< extended buffered Voronoi cell MPC (Sec. 4.6.3.1), parameters `planner.ebvc`
-};
-[[nodiscard]] const char* toString(PlannerKind kind);
-[[nodiscard]] bool parseEnum(const std::string& text, PlannerKind& kind);
-/// Every planner kind, in declaration order.
-[[nodiscard]] std::vector<PlannerKind> allPlannerKinds();
-
 /// Axis-aligned box given by its corners [m, world frame].
 struct BoxSpec {
   Vector3 min{Vector3::Zero()};  ///< minimum corner [m]
@@ -198,31 +188,21 @@ struct DesiredConfig {
   void validate(core::Violations& out, const std::string& path) const;
 };
 
-/// Raw YAML of one planner's parameter section; loaded strictly into the planner's own config
-/// struct by the lab's planner factory (lab/planner_factory.hpp), so this library does not
-/// depend on planner implementations. Its field list is empty on purpose.
-struct PlannerParams {
-  YAML::Node node;  ///< the section as written (null when absent)
-
-  template <class V>
-  void visitFields(V& /*v*/) {}
-};
-
-/// Planner choice and the per-planner parameter sections.
+/// Planner choice and the per-planner parameter sections. The sections stay raw YAML here and
+/// are loaded strictly into each planner's own config struct by its registry entry
+/// (planning/registry.hpp, scenario/planner_setup.hpp).
 struct PlannerChoice {
-  PlannerKind name{PlannerKind::kRlss};  ///< rlss | ebvc
-  PlannerParams rlss;                    ///< RlssConfig fields (planning/rlss/rlss_planner.hpp)
-  PlannerParams ebvc;                    ///< EbvcConfig fields (planning/bvc/ebvc_planner.hpp)
+  std::string name{"rlss"};  ///< a registered planner (planning::plannerNames())
+  /// Section `planner.<name>` as written, for every registered planner the file configures.
+  std::map<std::string, YAML::Node> sections;
 
   template <class V>
   void visitFields(V& v) {
-    v("name", name, "rlss | ebvc");
-    v("rlss", rlss, "RLSS parameters (RlssConfig)");
-    v("ebvc", ebvc, "eBVC parameters (EbvcConfig)");
+    v("name", name, "the planner every robot runs: a registered name (rlss | ebvc | ...)");
   }
-  /// The section of `kind`.
-  [[nodiscard]] const YAML::Node& params(PlannerKind kind) const;
-  [[nodiscard]] YAML::Node& params(PlannerKind kind);
+  void validate(core::Violations& out, const std::string& path) const;
+  /// The section of planner `planner` (a null node when the file has none).
+  [[nodiscard]] YAML::Node params(const std::string& planner) const;
 };
 
 /// Metric thresholds (Sec. 4.6 and Sec. 6.4.1.3).

@@ -1,7 +1,7 @@
 # Medium-horizon planner process (App. C.5): the scenario's planner over DDS (docs/deploy.md).
 mrnav_library(NAME mhp_service
   INCLUDE_ROOT ${PROJECT_SOURCE_DIR}/services
-  SOURCES plan_history.cpp planner_service.cpp
-  PUBLIC_DEPS mrnav::service mrnav::lab mrnav::planning mrnav::scenario mrnav::dds
+  SOURCES planner_service.cpp
+  PUBLIC_DEPS mrnav::service mrnav::planning mrnav::scenario mrnav::dds
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 mrnav_executable(NAME mrnav-medium-horizon-planner SOURCES main.cpp DEPS mrnav::mhp_service)

@@ -2,7 +2,8 @@
 
 #include "core/config.hpp"
 #include "dds/topics.hpp"
-#include "lab/planner_factory.hpp"
+#include "planning/teammate_inflation.hpp"
+#include "scenario/planner_setup.hpp"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -42,9 +43,9 @@ PlannerService::PlannerService(service_kit::ServiceContext& context)
       trajectory_writer_(participant_, dds::topics::kReferenceTrajectory, dds::qos::kTrajectoryWriter,
                          context.trace),
       signal_writer_(participant_, dds::topics::kPlanningSignals, dds::qos::kSignalWriter),
-      planner_(lab::plannerFactory(scenario_)(setup_.task)) {
+      planner_(scenario::plannerFactory(scenario_)(setup_.task)) {
   spdlog::info("config loaded: planner {} {}", planner_->name(),
-               oneLine(YAML::Dump(lab::describePlannerConfig(scenario_, scenario_.planner.name))));
+               oneLine(YAML::Dump(scenario::describePlannerConfig(scenario_, scenario_.planner.name))));
   spdlog::info("robot {}: start [{:.3f}, {:.3f}, {:.3f}], goal [{:.3f}, {:.3f}, {:.3f}], desired duration {:.2f} s, "
                "{} static obstacle boxes from the scenario map (in-process: no map_server yet)",
                robot_.value, setup_.start.x(), setup_.start.y(), setup_.start.z(), setup_.goal.x(), setup_.goal.y(),
@@ -91,36 +92,24 @@ void PlannerService::receive() {
 
 std::vector<planning::SensedRobot> PlannerService::sensedTeammates(double at_s, const Vector3& ego) const {
   const std::vector<double>& limits = setup_.task.max_derivative;
-  const double v_max = limits.empty() ? std::numeric_limits<double>::infinity() : limits[0];
-  const double a_max = limits.size() > 1 ? limits[1] : std::numeric_limits<double>::infinity();
-  std::vector<planning::SensedRobot> out;
+  planning::InflationConfig inflation;
+  inflation.planning_lag_s = config_.planning_lag_s;
+  inflation.teammate_timeout_s = config_.teammate_timeout_s;
+  inflation.max_speed = limits.empty() ? std::numeric_limits<double>::infinity() : limits[0];
+  inflation.max_acceleration = limits.size() > 1 ? limits[1] : std::numeric_limits<double>::infinity();
+  std::vector<planning::TeammateState> states;
   for (const auto& [id, s] : teammates_) {
-    const double age = at_s - s.header.stamp_s;
-    if (age > config_.teammate_timeout_s) {
-      continue;
-    }
-    // RLSS assumes synchronous planning (Sec. 4.4): grow the teammate by how far it can move
-    // between its state and this plan's start under the team's dynamic limits, but by at most
-    // half the gap to the ego robot, so that both robots of a pair keep disjoint room (as
-    // buffered Voronoi cells do) instead of failing to plan once they are close.
-    const double horizon = std::max(age, config_.planning_lag_s);
-    const double reach = std::min(v_max, s.velocity.norm() + a_max * horizon) * horizon;
-    const geometry::AlignedBox occupied = s.shape.translated(s.position);
-    const double gap = occupied.distance(setup_.task.shape.translated(ego));
-    planning::SensedRobot r;
-    r.id = s.header.robot_id;
-    r.position = s.position;
-    r.shape = occupied.inflated(std::min(std::isfinite(reach) ? reach : 0.0, 0.5 * gap));
-    out.push_back(r);
+    states.push_back({s.header.robot_id, s.header.stamp_s, s.shape, s.position, s.velocity});
   }
-  return out;
+  return planning::inflateTeammates(states, at_s, ego, setup_.task.shape, inflation);
 }
 
 void PlannerService::planOnce(double start_s) {
   const double activation = start_s + config_.planning_lag_s;
   const int continuity = setup_.task.continuity;
-  ProjectedState projected =
-      history_.project(*odometry_, activation, continuity, config_.projection_tolerance_m);
+  planning::ProjectedState projected = history_.project(
+      planning::MeasuredState{odometry_->header.stamp_s, odometry_->position, odometry_->velocity}, activation,
+      continuity, config_.projection_tolerance_m);
   ++stats_.projections[toString(projected.projection)];
 
   planning::Snapshot snapshot;
@@ -181,7 +170,7 @@ void PlannerService::planOnce(double start_s) {
   if (!trajectory_writer_.write(std::move(out))) {
     spdlog::warn("iteration {}: trajectory refused by Fast DDS", iteration);
   }
-  service_kit::TimedTrajectory timed{activation, iteration, std::move(result.trajectory), 0.0};
+  planning::TimedTrajectory timed{activation, iteration, std::move(result.trajectory), 0.0};
   history_.add(std::move(timed));
   dds::PlanningSignalSample signal;
   signal.header.stamp_s = finished;

@@ -9,7 +9,7 @@
 #include "dds/clock.hpp"
 #include "dds/participant.hpp"
 #include "dds/reader.hpp"
-#include "medium_horizon_planner/plan_history.hpp"
+#include "planning/plan_history.hpp"
 #include "planning/planner.hpp"
 #include "scenario/run_setup.hpp"
 #include "service_kit/lifecycle.hpp"
@@ -37,7 +37,7 @@ struct PlanningStatistics {
   std::vector<double> call_ms;  ///< wall time of every plan() call [ms]
   std::map<std::string, std::uint64_t> statuses;                  ///< by toString(PlanStatus)
   std::map<std::string, std::pair<std::uint64_t, double>> stages;  ///< calls, seconds per stage
-  std::map<std::string, std::uint64_t> projections;               ///< by toString(Projection)
+  std::map<std::string, std::uint64_t> projections;               ///< by toString(planning::Projection)
 };
 
 /// The planner service. Identity type; the constructor creates every DDS entity and the planner
@@ -77,7 +77,7 @@ class PlannerService {
   std::unique_ptr<planning::Planner> planner_;
   std::optional<dds::OdometrySample> odometry_;
   std::map<std::uint32_t, dds::TeammateShapeStateSample> teammates_;
-  PlanHistory history_;
+  planning::PlanHistory history_;
   PlanningStatistics stats_;
 };
 

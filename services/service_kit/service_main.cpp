@@ -84,7 +84,7 @@ int runService(int argc, char** argv, const ServiceSpec& spec,
       const nlohmann::json described{{"process", spec.name},
                                      {"scenario", config.scenario.name},
                                      {"robots", config.scenario.robotCount()},
-                                     {"planner", scenario::toString(config.scenario.planner.name)},
+                                     {"planner", config.scenario.planner.name},
                                      {"seed", options->seed.value_or(config.scenario.seed)},
                                      {"duration_s", config.scenario.duration},
                                      {"stack", oneLine(core::describeConfig(config.stack))}};
@@ -94,7 +94,7 @@ int runService(int argc, char** argv, const ServiceSpec& spec,
     spdlog::info("config loaded: scenario '{}' ({}), {} robots, planner {}, seed {}, domain {}, profile {}, "
                  "clock {}, profiles [{}]",
                  config.scenario.name, options->scenario_file, config.scenario.robotCount(),
-                 scenario::toString(config.scenario.planner.name),
+                 config.scenario.planner.name,
                  options->seed.value_or(config.scenario.seed), options->domain_id,
                  options->participant_profile, toString(options->clock),
                  fmt::join(options->profile_files, ", "));

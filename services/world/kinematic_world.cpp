@@ -66,7 +66,7 @@ Vector3 RobotMotion::derivative(double t, int k) const {
   if (!active_) {
     return k == 0 ? hold_ : Vector3::Zero();
   }
-  return service_kit::playback(*active_, t, k);
+  return planning::playback(*active_, t, k);
 }
 
 KinematicWorld::KinematicWorld(service_kit::ServiceContext& context, const WorldOptions& options)

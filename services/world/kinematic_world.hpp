@@ -15,7 +15,7 @@
 #include "service_kit/logging.hpp"
 #include "service_kit/monitor.hpp"
 #include "service_kit/service_main.hpp"
-#include "service_kit/timed_trajectory.hpp"
+#include "planning/timed_trajectory.hpp"
 #include "service_kit/trace.hpp"
 
 #include <cstdint>
@@ -32,7 +32,7 @@ struct WorldOptions {
   int expect_readers{0};
 };
 
-using service_kit::TimedTrajectory;
+using planning::TimedTrajectory;
 
 /// What one robot executes: the active trajectory (its end is held) or, before the first one,
 /// its start position at rest; trajectories waiting for their activation time.

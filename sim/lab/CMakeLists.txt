@@ -1,5 +1,5 @@
 mrnav_library(NAME lab
   INCLUDE_ROOT ${PROJECT_SOURCE_DIR}/sim
-  SOURCES planner_factory.cpp simulation.cpp experiment.cpp report.cpp
+  SOURCES simulation.cpp experiment.cpp report.cpp
   PUBLIC_DEPS mrnav::metrics mrnav::scenario mrnav::planning mrnav::map mrnav::core yaml-cpp
-  PRIVATE_DEPS mrnav::rlss mrnav::bvc nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json Threads::Threads)

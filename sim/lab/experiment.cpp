@@ -22,7 +22,7 @@ enum class RunState : int { kPending = 0, kActive = 1, kDone = 2 };
 }  // namespace
 
 ExperimentResult runExperiment(const scenario::Scenario& scenario, const ExperimentOptions& options,
-                               const PlannerFactory& factory) {
+                               const scenario::PlannerFactory& factory) {
   if (options.runs == 0) {
     throw std::invalid_argument("runExperiment: runs must be >= 1");
   }

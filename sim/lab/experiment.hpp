@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "metrics/metrics.hpp"
-#include "lab/planner_factory.hpp"
+#include "scenario/planner_setup.hpp"
 #include "lab/simulation.hpp"
 #include "scenario/scenario.hpp"
 
@@ -48,7 +48,7 @@ struct ExperimentResult {
 /// threads have stopped.
 [[nodiscard]] ExperimentResult runExperiment(const scenario::Scenario& scenario,
                                              const ExperimentOptions& options,
-                                             const PlannerFactory& factory);
+                                             const scenario::PlannerFactory& factory);
 
 /// Mean and sample standard deviation of a per-run quantity over the runs where it is defined.
 struct MeanStd {

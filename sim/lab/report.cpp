@@ -1,5 +1,7 @@
 #include "lab/report.hpp"
 
+#include "planning/registry.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -22,14 +24,9 @@ json meanStdJson(const MeanStd& m) {
   return json{{"mean", number(m.mean)}, {"std", number(m.stddev)}, {"runs", m.count}};
 }
 
-std::string algorithmLabel(scenario::PlannerKind kind) {
-  switch (kind) {
-    case scenario::PlannerKind::kRlss:
-      return "RLSS";
-    case scenario::PlannerKind::kEbvc:
-      return "eBVC";
-  }
-  return "?";
+std::string algorithmLabel(const std::string& planner) {
+  const planning::PlannerEntry* entry = planning::findPlanner(planner);
+  return entry != nullptr ? entry->label : planner;
 }
 
 std::string priorLabel(const scenario::Scenario& s) {
@@ -155,7 +152,7 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
   json j;
   j["scenario"] = scenario.name;
   j["scenario_file"] = context.scenario_file;
-  j["planner"] = scenario::toString(scenario.planner.name);
+  j["planner"] = scenario.planner.name;
   j["seed"] = context.seed;
   j["jobs"] = context.jobs;
   j["runs"] = s.runs;

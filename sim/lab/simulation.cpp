@@ -76,7 +76,7 @@ void addStage(std::vector<StageStats>& stages, const planning::StageTiming& timi
 }  // namespace
 
 RunResult simulateRun(const scenario::Scenario& scenario, const scenario::RunSetup& world,
-                      const PlannerFactory& factory, const RunOptions& options) {
+                      const scenario::PlannerFactory& factory, const RunOptions& options) {
   const core::Stopwatch wall;
   const std::size_t n = world.robots.size();
   const int continuity = scenario.robots.continuity;
@@ -274,7 +274,7 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::RunSet
 }
 
 RunResult simulateRun(const scenario::Scenario& scenario, std::uint64_t seed,
-                      const PlannerFactory& factory, const RunOptions& options) {
+                      const scenario::PlannerFactory& factory, const RunOptions& options) {
   const core::Stopwatch wall;
   const scenario::RunSetup world = scenario::drawRun(scenario, seed);
   RunResult result = simulateRun(scenario, world, factory, options);

@@ -10,7 +10,7 @@
 
 #include "geometry/aligned_box.hpp"
 #include "metrics/metrics.hpp"
-#include "lab/planner_factory.hpp"
+#include "scenario/planner_setup.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/run_setup.hpp"
 
@@ -84,12 +84,12 @@ struct RunOptions {
 /// first derivative) of the trajectories being executed, so no robot moves more than
 /// collision_sample_distance between two collision samples.
 [[nodiscard]] RunResult simulateRun(const scenario::Scenario& scenario,
-                                    const scenario::RunSetup& world, const PlannerFactory& factory,
+                                    const scenario::RunSetup& world, const scenario::PlannerFactory& factory,
                                     const RunOptions& options = RunOptions());
 
 /// Draws the world of seed `seed` (scenario::drawRun) and simulates it.
 [[nodiscard]] RunResult simulateRun(const scenario::Scenario& scenario, std::uint64_t seed,
-                                    const PlannerFactory& factory,
+                                    const scenario::PlannerFactory& factory,
                                     const RunOptions& options = RunOptions());
 
 }  // namespace mrnav::lab

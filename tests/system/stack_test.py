@@ -28,6 +28,11 @@ class Failure(Exception):
     pass
 
 
+# Planners that keep teammates safe under asynchronous planning and lossy links (DSHT, Ch. 5):
+# for them the stack must report no colliding robot.
+ASYNC_SAFE_PLANNERS = {"async_rlss", "async_bvc", "dream"}
+
+
 def check(cond, what):
     if not cond:
         raise Failure(what)
@@ -123,8 +128,17 @@ def run_checks(work, outcome, robots=8, expect_loss=False):
     check(stack["planners_reported"] == robots, "every planner published its final statistics")
     check(stack["robots_with_odometry"] == robots, "odometry of every robot was recorded")
     events = stack["collision_events"]
-    check(isinstance(events, int) and (events == 0 or summary["colliding_robots"] > 0),
-          f"collisions counted and reported: {events} events, {summary['colliding_robots']} colliding robots")
+    colliding = summary["colliding_robots"]
+    check(isinstance(events, int) and (events == 0) == (colliding == 0),
+          f"collisions counted and reported: {events} events, {colliding} colliding robots")
+    if summary["planner"] in ASYNC_SAFE_PLANNERS:
+        check(colliding == 0, f"{summary['planner']} keeps every pair apart under asynchrony ({colliding} colliding)")
+    else:
+        # Known gap, the DSHT issue ("DSHT: teammates stay safe under asynchronous planning and
+        # lossy links"): synchronous RLSS (Sec. 4.4) in an asynchronous stack can let teammates
+        # touch. The bound records today's behaviour; with a DSHT planner the check above applies.
+        check(colliding <= robots // 2,
+              f"[known gap, DSHT issue] synchronous {summary['planner']}: {colliding} colliding robots <= {robots // 2}")
     print(f"info: collision events {events}, colliding robots {summary['colliding_robots']}, "
           f"navigation {summary['avg_navigation_duration_s']} s, planning {summary['avg_planning_ms']} ms",
           flush=True)

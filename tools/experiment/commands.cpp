@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "lab/experiment.hpp"
-#include "lab/planner_factory.hpp"
+#include "scenario/planner_setup.hpp"
 #include "lab/report.hpp"
 #include "scenario/desired.hpp"
 #include "scenario/scenario.hpp"
@@ -33,18 +33,18 @@ scenario::Scenario loadWithOverrides(const std::string& file,
                                      const std::vector<std::string>& overrides) {
   scenario::Scenario s = scenario::loadScenarioFile(file, kForeignSections, overrides);
   if (planner) {
-    s.planner.name = lab::parsePlannerName(*planner, "--planner");
+    s.planner.name = planning::plannerEntry(*planner, "--planner").name;
   }
   if (seed) {
     s.seed = *seed;
   }
-  lab::validatePlannerSections(s);
+  scenario::validatePlannerSections(s);
   return s;
 }
 
 /// Constructs the chosen planner for robot 0 with a straight desired trajectory, so that a
 /// planner rejecting the scenario's task (e.g. continuity vs. Bezier degree) is invalid input.
-void preflight(const scenario::Scenario& s, const lab::PlannerFactory& factory) {
+void preflight(const scenario::Scenario& s, const scenario::PlannerFactory& factory) {
   const std::vector<scenario::RobotEndpoints> ends = s.endpoints();
   if (ends.empty()) {
     throw UsageError("scenario has no robots");
@@ -59,7 +59,7 @@ void preflight(const scenario::Scenario& s, const lab::PlannerFactory& factory) 
   try {
     (void)factory(task);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("planner '") + scenario::toString(s.planner.name) +
+    throw UsageError(std::string("planner '") + s.planner.name +
                      "' rejects the scenario: " + e.what());
   }
 }
@@ -88,7 +88,7 @@ std::string formatProgress(const lab::Progress& p) {
 
 int runCommand(const RunArgs& args) {
   const scenario::Scenario s = loadWithOverrides(args.scenario_file, args.planner, args.seed, args.overrides);
-  const lab::PlannerFactory factory = lab::plannerFactory(s);
+  const scenario::PlannerFactory factory = scenario::plannerFactory(s);
   preflight(s, factory);
 
   lab::ExperimentOptions options;
@@ -118,7 +118,7 @@ int runCommand(const RunArgs& args) {
   const std::string out_dir = args.out_dir.value_or("out/" + s.name);
   if (!args.quiet) {
     std::cerr << "mrnav-experiment: " << s.name << ": " << options.runs << " run(s) of "
-              << s.robotCount() << " robots with " << scenario::toString(s.planner.name)
+              << s.robotCount() << " robots with " << s.planner.name
               << ", seeds " << s.seed << ".." << s.seed + options.runs - 1 << "\n";
   }
 
@@ -138,12 +138,12 @@ int runCommand(const RunArgs& args) {
 
 int validateCommand(const ValidateArgs& args) {
   const scenario::Scenario s = loadWithOverrides(args.scenario_file, args.planner, args.seed, args.overrides);
-  preflight(s, lab::plannerFactory(s));
+  preflight(s, scenario::plannerFactory(s));
   YAML::Node effective = scenario::scenarioToYaml(s);
-  for (scenario::PlannerKind kind : scenario::allPlannerKinds()) {
-    const YAML::Node& given = s.planner.params(kind);
-    if (kind == s.planner.name || (given.IsDefined() && !given.IsNull())) {
-      effective["planner"][scenario::toString(kind)] = lab::describePlannerConfig(s, kind);
+  for (const std::string& name : planning::plannerNames()) {
+    const YAML::Node given = s.planner.params(name);
+    if (name == s.planner.name || (given.IsDefined() && !given.IsNull())) {
+      effective["planner"][name] = scenario::describePlannerConfig(s, name);
     }
   }
   YAML::Emitter e;

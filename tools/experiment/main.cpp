@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "core/config.hpp"
+#include "planning/registry.hpp"
 
 namespace {
 
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--runs", run.runs, "number of runs N (run r uses seed S + r)")
       ->check(kPositiveInteger);
   run_cmd->add_option("--seed", run.seed, "base seed S (default: the scenario's seed)");
-  run_cmd->add_option("--planner", run.planner, "override planner.name (rlss | ebvc)");
+  run_cmd->add_option("--planner", run.planner, "override planner.name (" + mrnav::planning::plannerNameList() + ")");
   run_cmd->add_option("--set", run.overrides,
                       "KEY=VALUE: set a scenario key before loading, e.g. "
                       "planner.rlss.braking_reserve=false (repeatable)");
@@ -58,7 +59,7 @@ int main(int argc, char** argv) {
   CLI::App* validate_cmd =
       app.add_subcommand("validate", "load a scenario and print its effective configuration");
   validate_cmd->add_option("scenario", validate.scenario_file, "scenario YAML file")->required();
-  validate_cmd->add_option("--planner", validate.planner, "override planner.name (rlss | ebvc)");
+  validate_cmd->add_option("--planner", validate.planner, "override planner.name (" + mrnav::planning::plannerNameList() + ")");
   validate_cmd->add_option("--set", validate.overrides,
                            "KEY=VALUE: set a scenario key before loading (repeatable)");
   validate_cmd->add_option("--seed", validate.seed, "seed used with --world");

@@ -8,3 +8,4 @@ mrnav_library(NAME rlss
     temporal_rescaling.cpp
     rlss_planner.cpp
   PUBLIC_DEPS mrnav::planning mrnav::qp mrnav::collision mrnav::map)
+set_property(GLOBAL APPEND PROPERTY MRNAV_PLANNER_TARGETS mrnav::rlss)

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "lab/planner_factory.hpp"
+#include "scenario/planner_setup.hpp"
 #include "planning/planner.hpp"
 
 namespace mrnav::lab::testing {
@@ -118,7 +118,7 @@ class RecordingPlanner final : public StraightPlanner {
 };
 
 template <class P>
-PlannerFactory factoryOf() {
+scenario::PlannerFactory factoryOf() {
   return [](const planning::RobotTask& task) { return std::make_unique<P>(task); };
 }
 

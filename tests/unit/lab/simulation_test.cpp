@@ -151,7 +151,7 @@ TEST(Simulation, WithoutSettlingTheRunLastsItsDuration) {
 TEST(Simulation, EveryRobotPlansFromTheSameSnapshot) {
   const scenario::Scenario s = forestScenario();
   auto log = std::make_shared<testing::SnapshotLog>();
-  const PlannerFactory factory = [log](const planning::RobotTask& task) {
+  const scenario::PlannerFactory factory = [log](const planning::RobotTask& task) {
     return std::make_unique<testing::RecordingPlanner>(task, log);
   };
   const RunResult run = simulateRun(s, s.seed, factory);
@@ -255,7 +255,7 @@ TEST(Experiment, ReportsProgressAndRethrowsRunFailures) {
   (void)runExperiment(swapScenario(), options, factoryOf<testing::StraightPlanner>());
   EXPECT_EQ(last_done, 3U);
 
-  const PlannerFactory broken =
+  const scenario::PlannerFactory broken =
       [](const planning::RobotTask&) -> std::unique_ptr<planning::Planner> {
     throw std::runtime_error("no planner today");
   };

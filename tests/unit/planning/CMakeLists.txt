@@ -7,6 +7,10 @@ mrnav_unit_test(NAME planning
     rlss_temporal_rescaling_test.cpp
     rlss_teammate_planes_test.cpp
     ebvc_test.cpp
+    planner_conformance_test.cpp
+    plan_history_test.cpp
+    teammate_inflation_test.cpp
   DEPS
     mrnav::rlss
-    mrnav::bvc)
+    mrnav::bvc
+    mrnav::planners)

@@ -15,24 +15,6 @@
 namespace mrnav::planning::bvc {
 namespace {
 
-struct EbvcFactory {
-  /// eBVC constrains only obstacles within its check distance, so only the executed first step
-  /// (one replanning period) is guaranteed collision-free (Sec. 4.6.3.1).
-  static constexpr double kSafeHorizonS = 0.1;
-  static std::unique_ptr<Planner> make(RobotTask task) {
-    return std::make_unique<EbvcPlanner>(std::move(task), EbvcConfig{});
-  }
-};
-
-}  // namespace
-}  // namespace mrnav::planning::bvc
-
-namespace mrnav::planning::testing {
-INSTANTIATE_TYPED_TEST_SUITE_P(Ebvc, PlannerConformance, ::testing::Types<bvc::EbvcFactory>);
-}  // namespace mrnav::planning::testing
-
-namespace mrnav::planning::bvc {
-namespace {
 
 constexpr double kTol = 1e-5;
 

@@ -15,21 +15,6 @@ using planning::testing::atRest;
 using planning::testing::makeTask;
 using planning::testing::stateAt;
 
-struct RlssFactory {
-  static std::unique_ptr<Planner> make(RobotTask task) {
-    return std::make_unique<RlssPlanner>(std::move(task), RlssConfig{});
-  }
-};
-
-}  // namespace
-}  // namespace mrnav::planning::rlss
-
-namespace mrnav::planning::testing {
-INSTANTIATE_TYPED_TEST_SUITE_P(Rlss, PlannerConformance, ::testing::Types<rlss::RlssFactory>);
-}  // namespace mrnav::planning::testing
-
-namespace mrnav::planning::rlss {
-namespace {
 
 TEST(RlssConfig, DefaultsAreTheDissertationValues) {
   const RlssConfig c;

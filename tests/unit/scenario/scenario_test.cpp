@@ -80,10 +80,9 @@ TEST(ScenarioLoading, ReportsEveryInvalidValueWithItsKey) {
 
 TEST(ScenarioLoading, RejectsWrongTypesAndUnknownEnumValues) {
   const auto v = violationsOf(
-      "seed: abc\nobstacles: {kind: jungle}\nplanner: {name: magic}\ndesired: {kind: curvy}");
+      "seed: abc\nobstacles: {kind: jungle}\ndesired: {kind: curvy}");
   EXPECT_TRUE(mentions(v, "seed: cannot be read")) << joined(v);
   EXPECT_TRUE(mentions(v, "obstacles.kind: unknown value 'jungle'")) << joined(v);
-  EXPECT_TRUE(mentions(v, "planner.name: unknown value 'magic'")) << joined(v);
   EXPECT_TRUE(mentions(v, "desired.kind: unknown value 'curvy'")) << joined(v);
 }
 
@@ -95,9 +94,9 @@ TEST(ScenarioLoading, PlannerSectionsMustBeMaps) {
 TEST(ScenarioLoading, KeepsPlannerSectionsVerbatim) {
   const Scenario s = loadScenario(
       YAML::Load("planner: {name: ebvc, rlss: {search_step: 0.5}, ebvc: {horizon_steps: 7}}"));
-  EXPECT_EQ(s.planner.name, PlannerKind::kEbvc);
-  EXPECT_DOUBLE_EQ(s.planner.params(PlannerKind::kRlss)["search_step"].as<double>(), 0.5);
-  EXPECT_EQ(s.planner.params(PlannerKind::kEbvc)["horizon_steps"].as<int>(), 7);
+  EXPECT_EQ(s.planner.name, "ebvc");
+  EXPECT_DOUBLE_EQ(s.planner.params("rlss")["search_step"].as<double>(), 0.5);
+  EXPECT_EQ(s.planner.params("ebvc")["horizon_steps"].as<int>(), 7);
 }
 
 TEST(ScenarioLoading, SameIsOnlyAPriorMapKind) {
@@ -147,7 +146,7 @@ TEST(ScenarioLoading, DescribeRoundTrips) {
   EXPECT_EQ(back.seed, 7U);
   EXPECT_EQ(back.robots.continuity, 2);
   ASSERT_EQ(back.obstacles.boxes.size(), 1U);
-  EXPECT_DOUBLE_EQ(back.planner.params(PlannerKind::kRlss)["search_step"].as<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(back.planner.params("rlss")["search_step"].as<double>(), 0.5);
 }
 
 TEST(CircleFormation, RobotsAreEvenlySpacedWithAntipodalGoals) {
@@ -372,7 +371,7 @@ TEST(ScenarioOverrides, SetNestedKeysCreatingMissingMaps) {
   EXPECT_EQ(root["planner"]["rlss"]["energy_weights"].size(), 2U);
   const Scenario s = loadScenario(root);
   EXPECT_EQ(s.seed, 7U);
-  EXPECT_FALSE(s.planner.params(PlannerKind::kRlss)["braking_reserve"].as<bool>());
+  EXPECT_FALSE(s.planner.params("rlss")["braking_reserve"].as<bool>());
 }
 
 TEST(ScenarioOverrides, MalformedAssignmentsNameThemselves) {

@@ -8,7 +8,7 @@
 
 #include <cstdint>
 
-namespace mrnav::service_kit {
+namespace mrnav::planning {
 
 /// A trajectory with the instant its local time 0 maps to.
 struct TimedTrajectory {
@@ -22,4 +22,4 @@ struct TimedTrajectory {
 /// start, after the end the end position at rest.
 [[nodiscard]] Vector3 playback(const TimedTrajectory& timed, double t, int k);
 
-}  // namespace mrnav::service_kit
+}  // namespace mrnav::planning

@@ -1,18 +1,18 @@
-#include "medium_horizon_planner/plan_history.hpp"
+#include "planning/plan_history.hpp"
 
 #include <algorithm>
 #include <utility>
 
-namespace mrnav::mhp {
+namespace mrnav::planning {
 namespace {
 
 constexpr double kTimeEpsilon = 1e-9;
 
-ProjectedState along(const service_kit::TimedTrajectory& timed, double t, int continuity) {
+ProjectedState along(const TimedTrajectory& timed, double t, int continuity) {
   ProjectedState p;
   p.projection = Projection::kOpenLoop;
   for (int k = 0; k <= continuity; ++k) {
-    p.state.push_back(service_kit::playback(timed, t, k));
+    p.state.push_back(playback(timed, t, k));
   }
   p.previous = timed.trajectory.tail(std::max(0.0, t - timed.activation_s));
   return p;
@@ -30,16 +30,16 @@ const char* toString(Projection p) {
   return "?";
 }
 
-void PlanHistory::add(service_kit::TimedTrajectory trajectory) {
+void PlanHistory::add(TimedTrajectory trajectory) {
   plans_.push_back(std::move(trajectory));
   while (plans_.size() > capacity_) {
     plans_.pop_front();
   }
 }
 
-const service_kit::TimedTrajectory* PlanHistory::inEffect(double t) const {
-  const service_kit::TimedTrajectory* found = nullptr;
-  for (const service_kit::TimedTrajectory& p : plans_) {
+const TimedTrajectory* PlanHistory::inEffect(double t) const {
+  const TimedTrajectory* found = nullptr;
+  for (const TimedTrajectory& p : plans_) {
     if (p.activation_s <= t + kTimeEpsilon) {
       found = &p;
     }
@@ -47,16 +47,16 @@ const service_kit::TimedTrajectory* PlanHistory::inEffect(double t) const {
   return found;
 }
 
-ProjectedState PlanHistory::project(const dds::OdometrySample& odometry, double activation_s, int continuity,
+ProjectedState PlanHistory::project(const MeasuredState& odometry, double activation_s, int continuity,
                                     double tolerance_m) {
-  const double stamp = odometry.header.stamp_s;
-  auto matches = [&](const service_kit::TimedTrajectory& p) {
-    return (service_kit::playback(p, stamp, 0) - odometry.position).norm() <= tolerance_m;
+  const double stamp = odometry.stamp_s;
+  auto matches = [&](const TimedTrajectory& p) {
+    return (playback(p, stamp, 0) - odometry.position).norm() <= tolerance_m;
   };
-  const service_kit::TimedTrajectory* expected = inEffect(stamp);
+  const TimedTrajectory* expected = inEffect(stamp);
   const bool consistent = !plans_.empty() && (expected == nullptr || matches(*expected));
   if (consistent) {
-    const service_kit::TimedTrajectory* next = inEffect(activation_s);
+    const TimedTrajectory* next = inEffect(activation_s);
     if (next != nullptr) {
       return along(*next, activation_s, continuity);
     }
@@ -80,4 +80,4 @@ ProjectedState PlanHistory::project(const dds::OdometrySample& odometry, double 
   return p;
 }
 
-}  // namespace mrnav::mhp
+}  // namespace mrnav::planning

@@ -1,4 +1,4 @@
-#include "lab/planner_factory.hpp"
+#include "scenario/planner_setup.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "scenario/desired.hpp"
 
-namespace mrnav::lab {
+namespace mrnav::scenario {
 namespace {
 
 std::string violations(const std::function<void()>& f) {
@@ -31,24 +31,35 @@ planning::RobotTask taskFor(const scenario::Scenario& s) {
   return task;
 }
 
-TEST(PlannerFactory, BuildsEveryPlannerByName) {
+TEST(PlannerRegistry, BuildsEveryRegisteredPlannerByName) {
   const scenario::Scenario s = scenario::loadScenario(YAML::Load("name: x"));
-  for (const char* name : {"rlss", "ebvc"}) {
-    const auto planner = makePlanner(name, taskFor(s), YAML::Node());
+  ASSERT_GE(planning::plannerRegistry().size(), 2U);
+  for (const std::string& name : planning::plannerNames()) {
+    const auto planner = loadPlanner(s, name)->create(taskFor(s));
     ASSERT_TRUE(planner);
-    EXPECT_STREQ(planner->name(), name);
+    EXPECT_EQ(planner->name(), name);
+    EXPECT_FALSE(planning::plannerEntry(name).label.empty());
   }
 }
 
-TEST(PlannerFactory, RejectsUnknownPlannerNames) {
-  const scenario::Scenario s = scenario::loadScenario(YAML::Load("name: x"));
-  const std::string what = violations([&] { (void)makePlanner("rrt", taskFor(s), YAML::Node()); });
-  EXPECT_NE(what.find("planner.name: unknown planner 'rrt' (expected one of: rlss, ebvc)"),
-            std::string::npos)
-      << what;
+TEST(PlannerRegistry, NamesAreUnique) {
+  std::vector<std::string> names = planning::plannerNames();
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end());
 }
 
-TEST(PlannerFactory, SectionErrorsNameTheDottedKey) {
+TEST(PlannerRegistry, RejectsUnknownPlannerNames) {
+  const std::string what = violations([&] { (void)planning::plannerEntry("rrt"); });
+  EXPECT_NE(what.find("planner.name: unknown planner 'rrt' (expected one of: " +
+                      planning::plannerNameList() + ")"),
+            std::string::npos)
+      << what;
+  const std::string in_file =
+      violations([&] { (void)scenario::loadScenario(YAML::Load("planner: {name: rrt}")); });
+  EXPECT_NE(in_file.find("planner.name: unknown planner 'rrt'"), std::string::npos) << in_file;
+}
+
+TEST(PlannerSetup, SectionErrorsNameTheDottedKey) {
   const scenario::Scenario s = scenario::loadScenario(
       YAML::Load("planner: {name: rlss, rlss: {serch_step: 1}, ebvc: {horizon_steps: 0}}"));
   const std::string what = violations([&] { validatePlannerSections(s); });
@@ -56,12 +67,10 @@ TEST(PlannerFactory, SectionErrorsNameTheDottedKey) {
   EXPECT_NE(what.find("planner.ebvc.horizon_steps"), std::string::npos) << what;
 }
 
-TEST(PlannerFactory, ReplanningPeriodIsOwnedByTheScenario) {
+TEST(PlannerSetup, ReplanningPeriodIsOwnedByTheScenario) {
   const scenario::Scenario s = scenario::loadScenario(
       YAML::Load("replanning_period: 0.2\nplanner: {rlss: {safety_duration: 0.25}}"));
-  EXPECT_DOUBLE_EQ(
-      effectivePlannerParams(s, scenario::PlannerKind::kRlss)["replanning_period"].as<double>(),
-      0.2);
+  EXPECT_DOUBLE_EQ(describePlannerConfig(s, "rlss")["replanning_period"].as<double>(), 0.2);
   const scenario::Scenario bad = scenario::loadScenario(
       YAML::Load("replanning_period: 0.2\nplanner: {rlss: {replanning_period: 0.1}}"));
   const std::string what = violations([&] { validatePlannerSections(bad); });
@@ -70,16 +79,16 @@ TEST(PlannerFactory, ReplanningPeriodIsOwnedByTheScenario) {
       << what;
 }
 
-TEST(PlannerFactory, DescribesTheEffectiveConfig) {
+TEST(PlannerSetup, DescribesTheEffectiveConfig) {
   const scenario::Scenario s =
       scenario::loadScenario(YAML::Load("planner: {rlss: {search_step: 0.5}}"));
-  const YAML::Node rlss = describePlannerConfig(s, scenario::PlannerKind::kRlss);
+  const YAML::Node rlss = describePlannerConfig(s, "rlss");
   EXPECT_DOUBLE_EQ(rlss["search_step"].as<double>(), 0.5);
   EXPECT_TRUE(rlss["bezier_degree"].IsDefined());
-  EXPECT_TRUE(describePlannerConfig(s, scenario::PlannerKind::kEbvc)["horizon_steps"].IsDefined());
+  EXPECT_TRUE(describePlannerConfig(s, "ebvc")["horizon_steps"].IsDefined());
 }
 
-TEST(PlannerFactory, EveryShippedScenarioBuildsItsPlanners) {
+TEST(PlannerSetup, EveryShippedScenarioBuildsItsPlanners) {
   std::vector<std::filesystem::path> files;
   const std::filesystem::path data(MRNAV_TEST_DATA_DIR);
   for (const auto& dir : {data / "scenarios", data / ".." / ".." / "deploy" / "scenarios"}) {
@@ -96,12 +105,12 @@ TEST(PlannerFactory, EveryShippedScenarioBuildsItsPlanners) {
     SCOPED_TRACE(file.string());
     scenario::Scenario s = scenario::loadScenarioFile(file.string(), {"stack"});
     EXPECT_NO_THROW(validatePlannerSections(s));
-    for (scenario::PlannerKind kind : scenario::allPlannerKinds()) {
-      s.planner.name = kind;
-      EXPECT_NO_THROW((void)plannerFactory(s)(taskFor(s))) << scenario::toString(kind);
+    for (const std::string& name : planning::plannerNames()) {
+      s.planner.name = name;
+      EXPECT_NO_THROW((void)plannerFactory(s)(taskFor(s))) << name;
     }
   }
 }
 
 }  // namespace
-}  // namespace mrnav::lab
+}  // namespace mrnav::scenario

@@ -1,0 +1,121 @@
+#include "planning/registry.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include "core/config.hpp"
+#include "planning/bvc/ebvc_planner.hpp"
+#include "planning/rlss/rlss_planner.hpp"
+
+namespace mrnav::planning {
+namespace {
+
+/// Whether Config has a `replanning_period` member the run owns.
+template <class Config, class = void>
+struct HasReplanningPeriod : std::false_type {};
+template <class Config>
+struct HasReplanningPeriod<Config, std::void_t<decltype(std::declval<Config&>().replanning_period)>>
+    : std::true_type {};
+
+/// Fills the keys the run owns into the section (or checks an explicit value against them).
+template <class Config>
+YAML::Node withContext(const YAML::Node& given, const std::string& path,
+                       const PlannerContext& context) {
+  YAML::Node params =
+      given.IsDefined() && !given.IsNull() ? YAML::Clone(given) : YAML::Node(YAML::NodeType::Map);
+  if constexpr (HasReplanningPeriod<Config>::value) {
+    const YAML::Node& const_params = params;
+    const YAML::Node period = const_params["replanning_period"];
+    if (!period.IsDefined()) {
+      params["replanning_period"] = context.replanning_period;
+    } else {
+      double value = 0.0;
+      const bool numeric = period.IsScalar() && YAML::convert<double>::decode(period, value);
+      if (numeric && std::abs(value - context.replanning_period) > 1e-12) {
+        std::ostringstream msg;
+        msg << path << ".replanning_period: must equal replanning_period ("
+            << context.replanning_period << ") or be omitted, got " << value;
+        throw core::ConfigError({msg.str()});
+      }
+    }
+  }
+  return params;
+}
+
+template <class Config, class PlannerType>
+class Loaded final : public LoadedPlanner {
+ public:
+  explicit Loaded(Config config) : config_(std::move(config)) {}
+  std::unique_ptr<Planner> create(RobotTask task) const override {
+    return std::make_unique<PlannerType>(std::move(task), config_);
+  }
+  YAML::Node describe() const override { return YAML::Load(core::describeConfig(config_)); }
+
+ private:
+  Config config_;
+};
+
+/// The registry entry of a planner type constructed from (RobotTask, Config).
+template <class Config, class PlannerType>
+PlannerEntry entry(std::string name, std::string label, std::string description,
+                   double obstacle_guarantee_s = std::numeric_limits<double>::infinity()) {
+  PlannerEntry e;
+  e.name = std::move(name);
+  e.label = std::move(label);
+  e.description = std::move(description);
+  e.obstacle_guarantee_s = obstacle_guarantee_s;
+  e.load = [](const YAML::Node& params, const std::string& path, const PlannerContext& context) {
+    const YAML::Node effective = withContext<Config>(params, path, context);
+    return std::shared_ptr<const LoadedPlanner>(
+        std::make_shared<Loaded<Config, PlannerType>>(core::loadConfig<Config>(effective, path)));
+  };
+  return e;
+}
+
+}  // namespace
+
+const std::vector<PlannerEntry>& plannerRegistry() {
+  static const std::vector<PlannerEntry> entries = {
+      entry<rlss::RlssConfig, rlss::RlssPlanner>(
+          "rlss", "RLSS", "buffered-SVM planning without communication (Ch. 4)"),
+      entry<bvc::EbvcConfig, bvc::EbvcPlanner>(
+          "ebvc", "eBVC", "extended buffered Voronoi cell MPC baseline (Sec. 4.6.3.1)", 0.1),
+  };
+  return entries;
+}
+
+std::vector<std::string> plannerNames() {
+  std::vector<std::string> names;
+  for (const PlannerEntry& e : plannerRegistry()) {
+    names.push_back(e.name);
+  }
+  return names;
+}
+
+std::string plannerNameList() {
+  std::string list;
+  for (const PlannerEntry& e : plannerRegistry()) {
+    list += (list.empty() ? "" : ", ") + e.name;
+  }
+  return list;
+}
+
+const PlannerEntry* findPlanner(const std::string& name) {
+  for (const PlannerEntry& e : plannerRegistry()) {
+    if (e.name == name) {
+      return &e;
+    }
+  }
+  return nullptr;
+}
+
+const PlannerEntry& plannerEntry(const std::string& name, const std::string& path) {
+  if (const PlannerEntry* e = findPlanner(name)) {
+    return *e;
+  }
+  throw core::ConfigError(
+      {path + ": unknown planner '" + name + "' (expected one of: " + plannerNameList() + ")"});
+}
+
+}  // namespace mrnav::planning

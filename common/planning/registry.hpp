@@ -1,0 +1,66 @@
+#pragma once
+/// The one list of medium-horizon planners (conventions: "Where kinds multiply, register them
+/// once"). Every caller that needs a planner by name — scenario loading, `mrnav-experiment
+/// validate`, reports, the lab and the planner service — asks this registry; nothing else
+/// switches on a planner kind. Adding a planner is one folder under common/planning and one line
+/// in registry.cpp.
+
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planning/planner.hpp"
+
+namespace mrnav::planning {
+
+/// What the run gives a planner besides its own parameter section.
+struct PlannerContext {
+  /// The scenario's replanning period [s]: planners whose config has `replanning_period` take
+  /// this value (an explicit, different value in the section is a core::ConfigError).
+  double replanning_period{0.1};
+};
+
+/// A planner with its parameters loaded: creates one planner per robot, each with a copy of the
+/// same config.
+class LoadedPlanner {
+ public:
+  virtual ~LoadedPlanner() = default;
+  /// Builds the planner of one robot; throws std::invalid_argument when it rejects the task.
+  [[nodiscard]] virtual std::unique_ptr<Planner> create(RobotTask task) const = 0;
+  /// The effective config (every field, defaults filled in) as YAML.
+  [[nodiscard]] virtual YAML::Node describe() const = 0;
+};
+
+/// One registered planner kind.
+struct PlannerEntry {
+  std::string name;         ///< key in scenario files (`planner.name`, section `planner.<name>`)
+  std::string label;        ///< how tables name it ("RLSS", "eBVC")
+  std::string description;  ///< one line for --help and docs
+  /// Obstacle avoidance is guaranteed for this prefix of a plan [s] (infinity = the whole plan;
+  /// eBVC constrains obstacles only within its check distance, so only its executed first step).
+  double obstacle_guarantee_s{std::numeric_limits<double>::infinity()};
+  /// Loads `params` (a map, or null for defaults) strictly into the planner's config; violations
+  /// are reported under `path` (e.g. "planner.rlss") in one core::ConfigError.
+  std::function<std::shared_ptr<const LoadedPlanner>(const YAML::Node& params,
+                                                     const std::string& path,
+                                                     const PlannerContext& context)>
+      load;
+};
+
+/// Every registered planner, in registration order.
+[[nodiscard]] const std::vector<PlannerEntry>& plannerRegistry();
+/// The registered names, in registration order.
+[[nodiscard]] std::vector<std::string> plannerNames();
+/// The names joined by ", " (for messages).
+[[nodiscard]] std::string plannerNameList();
+/// The entry called `name`, or null.
+[[nodiscard]] const PlannerEntry* findPlanner(const std::string& name);
+/// The entry called `name`; throws core::ConfigError on `path` listing the known names.
+[[nodiscard]] const PlannerEntry& plannerEntry(const std::string& name,
+                                               const std::string& path = "planner.name");
+
+}  // namespace mrnav::planning
