@@ -1,0 +1,3 @@
+mrnav_library(NAME dsht
+  SOURCES mutual_separation.cpp dsht_config.cpp hyperplane_trajectories.cpp
+  PUBLIC_DEPS mrnav::planning mrnav::collision mrnav::core)
