@@ -288,9 +288,10 @@ OwnSuccess HyperplaneTrajectories::onOwnPlanSuccess(double stamp, double now) {
     return out;
   }
   const Frame frame = frameOf(stamp);
-  // Remark 3: planning start (information) time points strictly increase; a stamp beyond every
-  // information frame handed out would let teammates discard planes this plan never saw.
-  if (frame <= own_stamp_ || !any_information_ || frame > newest_information_) {
+  // Remark 3: planning start times strictly increase, so their information frames never
+  // decrease (two plans started within one frame share it); a stamp beyond every information
+  // frame handed out would let teammates discard planes this plan never saw.
+  if (frame < own_stamp_ || !any_information_ || frame > newest_information_) {
     ++stats_.own_rejected;
     return out;
   }

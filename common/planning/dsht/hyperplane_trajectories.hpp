@@ -86,8 +86,9 @@ struct ActiveSet {
 
 /// Result of onOwnPlanSuccess().
 struct OwnSuccess {
-  /// False when the stamp does not strictly increase (Remark 3) or was never handed out as an
-  /// information_time; nothing is to be broadcast then.
+  /// False when the stamp is older than the previous one (Remark 3) or was never handed out as
+  /// an information_time; nothing is to be broadcast then. A stamp equal to the previous one is
+  /// accepted (two plans started within one frame); its signal is stale at the receivers.
   bool accepted{false};
   SuccessSignal signal;  ///< to broadcast to every teammate when accepted
   /// The plan completed more than U after the previous successful plan's stamp: the ego broke

@@ -10,3 +10,9 @@ mrnav_unit_test(NAME planning
   DEPS
     mrnav::rlss
     mrnav::bvc)
+mrnav_unit_test(NAME dsht
+  SOURCES
+    dsht_test.cpp
+    dsht_property_test.cpp
+  DEPS
+    mrnav::dsht)
