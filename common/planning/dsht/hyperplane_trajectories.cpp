@@ -69,15 +69,26 @@ const char* toString(ActiveSetStatus status) {
   return "unknown";
 }
 
+HyperplaneTrajectories::RunRing::RunRing(int capacity)
+    : storage_(static_cast<std::size_t>(std::min(capacity, 16))), capacity_(capacity) {}
+
 void HyperplaneTrajectories::RunRing::pushBack(const Run& run) {
   MRNAV_DEMAND(!full(), "RunRing::pushBack on a full ring");
+  if (size_ == static_cast<int>(storage_.size())) {
+    std::vector<Run> grown(std::min(2 * storage_.size(), static_cast<std::size_t>(capacity_)));
+    for (int i = 0; i < size_; ++i) {
+      grown[static_cast<std::size_t>(i)] = at(i);
+    }
+    storage_ = std::move(grown);
+    head_ = 0;
+  }
   storage_[index(size_)] = run;
   ++size_;
 }
 
 void HyperplaneTrajectories::RunRing::popFront() {
   MRNAV_DEMAND(!empty(), "RunRing::popFront on an empty ring");
-  head_ = (head_ + 1) % storage_.size();
+  head_ = index(1);
   --size_;
 }
 

@@ -120,8 +120,8 @@ struct DshtStats {
 /// points T_ij (Sec. 5.5.3), sampled on the shared frame clock (Sec. 5.6.2). Inputs: samples
 /// (time, teammate, shapes) at the detection rate, success signals (j, tau) from teammates, and
 /// the ego's own plan successes; output: the active set. Frames are stored as runs of identical
-/// planes in a fixed-capacity ring per teammate, so memory is bounded by
-/// capacity_per_teammate runs per teammate. Pure bookkeeping: no I/O, no clock, no threads; one
+/// planes in a ring per teammate that never holds more than capacity_per_teammate runs (48 bytes
+/// each). Pure bookkeeping: no I/O, no clock, no threads; one
 /// instance per robot, used by the lab's asynchronous simulation and the planner service alike.
 /// Not thread-safe. Throws core::ConfigError for an invalid config and std::invalid_argument for
 /// a non-finite start time.
@@ -185,13 +185,14 @@ class HyperplaneTrajectories {
     Frame last{0};
     geometry::Hyperplane plane;
   };
-  // Fixed-capacity ring of runs, oldest at head_.
+  // Ring of at most `capacity` runs, oldest at head_; storage grows by doubling up to the
+  // capacity, so short trajectories use little memory and a full one exactly `capacity` runs.
   class RunRing {
    public:
-    explicit RunRing(int capacity) : storage_(static_cast<std::size_t>(capacity)) {}
+    explicit RunRing(int capacity);
     [[nodiscard]] int size() const { return size_; }
     [[nodiscard]] bool empty() const { return size_ == 0; }
-    [[nodiscard]] bool full() const { return size_ == static_cast<int>(storage_.size()); }
+    [[nodiscard]] bool full() const { return size_ == capacity_; }
     [[nodiscard]] Run& at(int i) { return storage_[index(i)]; }
     [[nodiscard]] const Run& at(int i) const { return storage_[index(i)]; }
     [[nodiscard]] Run& front() { return at(0); }
@@ -204,9 +205,11 @@ class HyperplaneTrajectories {
 
    private:
     [[nodiscard]] std::size_t index(int i) const {
-      return (head_ + static_cast<std::size_t>(i)) % storage_.size();
+      const std::size_t k = head_ + static_cast<std::size_t>(i);
+      return k < storage_.size() ? k : k - storage_.size();
     }
     std::vector<Run> storage_;
+    int capacity_{0};
     std::size_t head_{0};
     int size_{0};
   };

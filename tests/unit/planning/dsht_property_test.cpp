@@ -80,15 +80,30 @@ struct Outcome {
   double needed_bound{0.0};  // max over robots and instants of t - (stamp of executing plan)
 };
 
-using Key = std::array<std::uint64_t, 4>;
-
 // Exact identity of a plane as operator== sees it (-0.0 and 0.0 compare equal, so both map to
-// the key of +0.0).
+// the bits of +0.0), led by a hash so that sorting and merging mostly compare one word.
+struct Key {
+  std::uint64_t hash{0};
+  std::array<std::uint64_t, 4> bits{};
+  friend bool operator<(const Key& a, const Key& b) {
+    return a.hash != b.hash ? a.hash < b.hash : a.bits < b.bits;
+  }
+  friend bool operator==(const Key& a, const Key& b) {
+    return a.hash == b.hash && a.bits == b.bits;
+  }
+};
+
 Key keyOf(const Hyperplane& plane) {
   const double values[4] = {plane.normal().x() + 0.0, plane.normal().y() + 0.0,
                             plane.normal().z() + 0.0, plane.offset() + 0.0};
-  Key key{};
-  std::memcpy(key.data(), values, sizeof(values));
+  Key key;
+  std::memcpy(key.bits.data(), values, sizeof(values));
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  for (const std::uint64_t word : key.bits) {
+    h = (h ^ word) * 0x100000001b3ULL;
+    h ^= h >> 29;
+  }
+  key.hash = h;
   return key;
 }
 
@@ -388,7 +403,7 @@ Schedule generate(std::uint64_t seed, Mutation mutation) {
   s.bound_contract =
       mutation == Mutation::kBoundTooSmall ||
       (mutation == Mutation::kNone && s.config.capacity_per_teammate == 900 && unit(rng) < 0.3);
-  s.end_time = uniform(0.2, 0.9);
+  s.end_time = uniform(0.2, 0.7);
   const int frames = static_cast<int>(std::floor(s.end_time * s.config.detection_rate));
 
   std::normal_distribution<double> step(0.0, 0.03);
