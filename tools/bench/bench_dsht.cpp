@@ -73,8 +73,9 @@ void frameUpdate(dsht::HyperplaneTrajectories& book, long frame) {
                        boxes[static_cast<std::size_t>(j)]));
     // Teammate j's signals arrive at frames = j (mod 30), phase-shifted across the team.
     if (frame % kFramesPerSignal == j % kFramesPerSignal && frame >= kSignalAge) {
-      benchmark::DoNotOptimize(book.onSuccessSignal(
-          {RobotId{static_cast<std::uint32_t>(j)}, static_cast<double>(frame - kSignalAge) / kRate}));
+      benchmark::DoNotOptimize(
+          book.onSuccessSignal({RobotId{static_cast<std::uint32_t>(j)},
+                                static_cast<double>(frame - kSignalAge) / kRate}));
     }
   }
 }

@@ -98,7 +98,8 @@ HyperplaneTrajectories::Track::Track(RobotId teammate, int capacity, Frame start
 HyperplaneTrajectories::HyperplaneTrajectories(RobotId self, DshtConfig config, double start_time)
     : self_(self), config_(validated(config)), start_(0), own_stamp_(0), newest_information_(0) {
   if (!std::isfinite(start_time) || std::abs(start_time) > kMaxAbsTime) {
-    throw std::invalid_argument("HyperplaneTrajectories: start_time must be finite and within 1e9 s");
+    throw std::invalid_argument(
+        "HyperplaneTrajectories: start_time must be finite and within 1e9 s");
   }
   start_ = frameOf(start_time);
   own_stamp_ = start_ - 1;

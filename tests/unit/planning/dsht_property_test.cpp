@@ -156,7 +156,9 @@ bool shareAPlane(const PlaneSets& sa, std::size_t b, const PlaneSets& sb, std::s
   return false;
 }
 
-AlignedBox shapeAt(const Vector3& p) { return AlignedBox::fromCenterSize(p, Vector3::Constant(0.3)); }
+AlignedBox shapeAt(const Vector3& p) {
+  return AlignedBox::fromCenterSize(p, Vector3::Constant(0.3));
+}
 
 std::string describe(const Schedule& s, const std::vector<Event>& events) {
   std::ostringstream out;
@@ -357,8 +359,8 @@ std::vector<Event> shrink(const Schedule& s, std::vector<Event> events) {
     bool reduced = false;
     for (std::size_t c = 0; c * size < events.size() && !reduced; ++c) {
       const auto first = events.begin() + static_cast<std::ptrdiff_t>(c * size);
-      const auto last = events.begin() +
-                        static_cast<std::ptrdiff_t>(std::min(events.size(), (c + 1) * size));
+      const auto last =
+          events.begin() + static_cast<std::ptrdiff_t>(std::min(events.size(), (c + 1) * size));
       std::vector<Event> subset(first, last);
       std::vector<Event> complement(events.begin(), first);
       complement.insert(complement.end(), last, events.end());
@@ -414,6 +416,15 @@ Schedule generate(std::uint64_t seed, Mutation mutation) {
     moving[static_cast<std::size_t>(i)] = unit(rng) < 0.8;  // stationary robots merge runs
   }
   int next_id = 0;
+  const auto push = [&](Kind kind, double time, int robot) -> Event& {
+    Event e;
+    e.kind = kind;
+    e.time = time;
+    e.robot = robot;
+    e.id = next_id++;
+    s.events.push_back(e);
+    return s.events.back();
+  };
   for (int k = 0; k <= frames; ++k) {
     for (int i = 0; i < n; ++i) {
       if (moving[static_cast<std::size_t>(i)] && k > 0) {
@@ -421,12 +432,7 @@ Schedule generate(std::uint64_t seed, Mutation mutation) {
       }
     }
     s.positions.push_back(p);
-    Event e;
-    e.kind = Kind::kFrame;
-    e.time = k / s.config.detection_rate;
-    e.frame = k;
-    e.id = next_id++;
-    s.events.push_back(e);
+    push(Kind::kFrame, k / s.config.detection_rate, 0).frame = k;
   }
 
   const double mean_delay = unit(rng) < 0.2 ? 0.0 : uniform(0.0, 0.4);
@@ -439,24 +445,16 @@ Schedule generate(std::uint64_t seed, Mutation mutation) {
       if (unit(rng) < 0.2) {  // start exactly on a frame instant
         t = std::ceil(t * s.config.detection_rate) / s.config.detection_rate;
       }
-      Event start;
-      start.kind = Kind::kPlanStart;
-      start.time = t;
-      start.robot = i;
-      start.id = next_id++;
-      s.events.push_back(start);
+      push(Kind::kPlanStart, t, i);
       const double end = t + uniform(0.005, 0.2);
       if (end > s.end_time) {
         break;
       }
-      Event finish;
-      finish.kind = Kind::kPlanEnd;
-      finish.time = end;
-      finish.robot = i;
-      finish.success = unit(rng) < success_rate;
-      finish.id = next_id++;
-      s.events.push_back(finish);
-      if (finish.success) {
+      const bool success = unit(rng) < success_rate;
+      Event& finish = push(Kind::kPlanEnd, end, i);  // only valid until the next push
+      finish.success = success;
+      const int finish_id = finish.id;
+      if (success) {
         for (int j = 0; j < n; ++j) {
           if (j == i) {
             continue;
@@ -470,14 +468,9 @@ Schedule generate(std::uint64_t seed, Mutation mutation) {
             if (arrival > s.end_time) {
               continue;
             }
-            Event deliver;
-            deliver.kind = Kind::kDeliver;
-            deliver.time = arrival;
-            deliver.robot = j;
+            Event& deliver = push(Kind::kDeliver, arrival, j);
             deliver.from = i;
-            deliver.plan_end = finish.id;
-            deliver.id = next_id++;
-            s.events.push_back(deliver);
+            deliver.plan_end = finish_id;
           }
         }
       }
@@ -501,8 +494,8 @@ Schedule generate(std::uint64_t seed, Mutation mutation) {
     }
     s.config.max_success_interval = std::max(bound, 1e-3);
     s.config.capacity_per_teammate = std::max(
-        900, static_cast<int>(std::ceil(s.config.max_success_interval * s.config.detection_rate)) +
-                 2);
+        900,
+        static_cast<int>(std::ceil(s.config.max_success_interval * s.config.detection_rate)) + 2);
   }
   return s;
 }

@@ -109,7 +109,9 @@ TEST_P(DshtOmega, RejectsEqualRobotIds) {
 
 INSTANTIATE_TEST_SUITE_P(Kinds, DshtOmega,
                          ::testing::Values(SeparatorKind::kVoronoi, SeparatorKind::kSvm),
-                         [](const auto& param_info) { return std::string(toString(param_info.param)); });
+                         [](const auto& param_info) {
+                           return std::string(toString(param_info.param));
+                         });
 
 TEST(DshtVoronoi, EqualRadiiGiveTheBisectorOfTheCentres) {
   const Vector3 ca(1.0, -2.0, 0.5);
