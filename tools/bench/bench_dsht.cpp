@@ -62,7 +62,16 @@ dsht::DshtConfig benchConfig(dsht::SeparatorKind separator) {
   return config;
 }
 
-// One detection frame: every teammate's sample, then the success signals due at this frame.
+// Teammate j's signal, stamped kSignalAge frames ago, arrives at frames = j (mod 30): the
+// arrivals are phase-shifted across the team.
+void deliverSignal(dsht::HyperplaneTrajectories& book, long frame, int j) {
+  if (frame % kFramesPerSignal == j % kFramesPerSignal && frame >= kSignalAge) {
+    benchmark::DoNotOptimize(book.onSuccessSignal(
+        {RobotId{static_cast<std::uint32_t>(j)}, static_cast<double>(frame - kSignalAge) / kRate}));
+  }
+}
+
+// One detection frame: every teammate's sample and the success signals due at this frame.
 void frameUpdate(dsht::HyperplaneTrajectories& book, long frame) {
   const std::vector<AlignedBox>& boxes =
       world().boxes[static_cast<std::size_t>(frame % kFramesPerPool)];
@@ -71,12 +80,7 @@ void frameUpdate(dsht::HyperplaneTrajectories& book, long frame) {
     benchmark::DoNotOptimize(
         book.addSample(time, RobotId{static_cast<std::uint32_t>(j)}, boxes[0],
                        boxes[static_cast<std::size_t>(j)]));
-    // Teammate j's signals arrive at frames = j (mod 30), phase-shifted across the team.
-    if (frame % kFramesPerSignal == j % kFramesPerSignal && frame >= kSignalAge) {
-      benchmark::DoNotOptimize(
-          book.onSuccessSignal({RobotId{static_cast<std::uint32_t>(j)},
-                                static_cast<double>(frame - kSignalAge) / kRate}));
-    }
+    deliverSignal(book, frame, j);
   }
 }
 
@@ -132,11 +136,7 @@ void BM_DshtBookkeeping(benchmark::State& state) {
     for (int j = 1; j <= kTeammates; ++j) {
       benchmark::DoNotOptimize(book.addPlane(time, RobotId{static_cast<std::uint32_t>(j)},
                                              frame_planes[static_cast<std::size_t>(j - 1)]));
-      if (frame % kFramesPerSignal == j % kFramesPerSignal && frame >= kSignalAge) {
-        benchmark::DoNotOptimize(book.onSuccessSignal(
-            {RobotId{static_cast<std::uint32_t>(j)},
-             static_cast<double>(frame - kSignalAge) / kRate}));
-      }
+      deliverSignal(book, frame, j);
     }
     ++frame;
   };
