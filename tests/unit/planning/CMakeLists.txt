@@ -14,3 +14,9 @@ mrnav_unit_test(NAME planning
     mrnav::rlss
     mrnav::bvc
     mrnav::planners)
+mrnav_unit_test(NAME dsht
+  SOURCES
+    dsht_test.cpp
+    dsht_property_test.cpp
+  DEPS
+    mrnav::dsht)
