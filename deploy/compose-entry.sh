@@ -13,9 +13,12 @@ role="$1"
 out="${MRNAV_RUN_DIR:-/out}"
 mkdir -p "$out/logs" "$out/pids" "$out/status"
 qos="$(mktemp -d)"
-listing="$(python3 "$repo/deploy/lib/write_profiles.py" "$MRNAV_LINK_PROFILE" "$qos" "${MRNAV_PEERS:-}")"
+# MRNAV_LINK_PROFILE is the radio between robots; on-board traffic stays on clean UDP
+# (docs/links.md, "Radio and on-board links").
+onboard=mrnav_link_clean_udp
+listing="$(python3 "$repo/deploy/lib/write_profiles.py" "$onboard,$MRNAV_LINK_PROFILE" "$qos" "${MRNAV_PEERS:-}")"
 mapfile -t files <<< "$listing"
-args=(--profile "$MRNAV_LINK_PROFILE" --domain "${MRNAV_DOMAIN:-7}")
+args=(--profile "$onboard" --radio-profile "$MRNAV_LINK_PROFILE" --domain "${MRNAV_DOMAIN:-7}")
 for f in "${files[@]}"; do
   args+=(--profile-file "$f")
 done

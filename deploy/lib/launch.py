@@ -69,12 +69,16 @@ def parse_args(argv):
     p.add_argument("--peers", default="",
                    help="comma-separated initial peer addresses replacing 127.0.0.1 in the profiles")
     a = p.parse_args(argv)
+    # --link names the inter-robot radio (the planning-success signals). Everything else is
+    # on-board or a sensing mock (odometry, teammate shapes, trajectories to the vehicle) and uses
+    # the clean profile of the transport (docs/links.md, "Radio and on-board links").
     if (a.link, a.transport) in LINKS:
-        a.profile = LINKS[(a.link, a.transport)]
+        a.radio_profile = LINKS[(a.link, a.transport)]
     elif a.link in ("lossy", "lossy_fast"):
         raise UsageError(f"--link {a.link} impairs UDP only: use --transport udp")
     else:
-        a.profile = a.link
+        a.radio_profile = a.link
+    a.profile = LINKS[("clean", a.transport)]
     if a.duration < 0:
         raise UsageError("--duration must be >= 0")
     return a
@@ -89,11 +93,15 @@ def profile_file(profile):
     raise UsageError(f"no participant profile '{profile}' in deploy/qos")
 
 
-def write_profiles(profile, peers, qos_out):
-    """Copies the QoS classes and the participant profile's file into qos_out, replacing every
-    initial peer list by `peers` when given (multi-host runs)."""
+def write_profiles(profiles, peers, qos_out):
+    """Copies the QoS classes and the files of the participant profiles into qos_out, replacing
+    every initial peer list by `peers` when given (multi-host runs)."""
     qos_out.mkdir(parents=True, exist_ok=True)
-    files = [QOS_DIR / "qos_classes.xml", profile_file(profile)]
+    files = [QOS_DIR / "qos_classes.xml"]
+    for profile in profiles:
+        f = profile_file(profile)
+        if f not in files:
+            files.append(f)
     out = []
     ET.register_namespace("", NS)
     for f in files:
@@ -266,7 +274,7 @@ def main(argv):
         stale.unlink()
     peers = [p for p in a.peers.split(",") if p]
     try:
-        profiles = write_profiles(a.profile, peers, out / "qos")
+        profiles = write_profiles([a.profile, a.radio_profile], peers, out / "qos")
     except UsageError as e:
         log(str(e))
         return 2
@@ -287,12 +295,14 @@ def main(argv):
     signal.signal(signal.SIGTERM, on_signal)
 
     env = dict(os.environ, MRNAV_BIN=str(bindir), MRNAV_RUN_DIR=str(out))
-    common = ["--profile", a.profile, "--domain", str(domain), "--log-level", a.log_level]
+    common = ["--profile", a.profile, "--radio-profile", a.radio_profile, "--domain", str(domain),
+              "--log-level", a.log_level]
     for f in profiles:
         common += ["--profile-file", str(f)]
     if a.seed is not None:
         common += ["--seed", str(a.seed)]
-    log(f"scenario {scenario.name}: {count} robots, profile {a.profile}, domain {domain}, out {out}")
+    log(f"scenario {scenario.name}: {count} robots, on-board profile {a.profile}, radio {a.radio_profile}, "
+        f"domain {domain}, out {out}")
 
     units = {}
     samples = {}
@@ -346,7 +356,7 @@ def main(argv):
     elif failures or end_reason not in ("world_finished", "duration_limit"):
         status, code = "failed", 1
     outcome = {"status": status, "exit_code": code, "end_reason": end_reason, "failures": failures,
-               "scenario": str(scenario), "robots": count, "profile": a.profile, "link": a.link,
+               "scenario": str(scenario), "robots": count, "profile": a.profile, "radio_profile": a.radio_profile, "link": a.link,
                "transport": a.transport, "domain": domain, "peers": peers, "world_netns": a.world_netns,
                "robot_netns": robot_ns, "wall_time_s": time.monotonic() - t0,
                "exit_codes": {n: u.rc for n, u in units.items()}, "shm": shm, "report_exit_code": report_rc}

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""Writes the QoS classes and the file of one participant profile into a directory, with every
+"""Writes the QoS classes and the files of participant profiles into a directory, with every
 initial peer list replaced by the given peers; prints the written paths, one per line. Peers may
 be host names (compose service names): each is resolved to an IPv4 address, waiting up to 60 s
 for names whose containers are not up yet.
 
-  write_profiles.py PROFILE OUT_DIR [PEER,PEER,...]
+  write_profiles.py PROFILE[,PROFILE...] OUT_DIR [PEER,PEER,...]
 """
 
 import socket
@@ -36,7 +36,7 @@ def main(argv):
     if None in peers:
         return 1
     try:
-        for f in launch.write_profiles(argv[0], peers, Path(argv[1])):
+        for f in launch.write_profiles([p for p in argv[0].split(",") if p], peers, Path(argv[1])):
             print(f)
     except launch.UsageError as e:
         print(f"write_profiles: {e}", file=sys.stderr)

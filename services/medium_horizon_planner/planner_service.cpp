@@ -20,6 +20,17 @@ namespace {
 
 constexpr auto kWaitSlice = std::chrono::milliseconds(100);
 
+/// A participant on the radio profile when it differs from the on-board one.
+std::unique_ptr<dds::Participant> radioParticipant(const service_kit::ServiceContext& context) {
+  const std::string& radio = context.options.radio_profile;
+  if (radio.empty() || radio == context.options.participant_profile) {
+    return nullptr;
+  }
+  dds::ParticipantOptions options = context.participantOptions();
+  options.name += "/radio";
+  return std::make_unique<dds::Participant>(radio, options);
+}
+
 std::string oneLine(std::string text) {
   std::replace(text.begin(), text.end(), '\n', ' ');
   return text;
@@ -35,6 +46,7 @@ PlannerService::PlannerService(service_kit::ServiceContext& context)
       world_(scenario::drawRun(scenario_, context.seed())),
       setup_(world_.robots.at(robot_.value)),
       participant_(context.options.participant_profile, context.participantOptions()),
+      radio_(radioParticipant(context)),
       lifecycle_(participant_, context.spec.name, robot_),
       clock_(context.makeClock(participant_)),
       odometry_reader_(participant_, dds::topics::kOdometry, dds::qos::kStateReader, context.validation()),
@@ -42,7 +54,7 @@ PlannerService::PlannerService(service_kit::ServiceContext& context)
                        context.validation()),
       trajectory_writer_(participant_, dds::topics::kReferenceTrajectory, dds::qos::kTrajectoryWriter,
                          context.trace),
-      signal_writer_(participant_, dds::topics::kPlanningSignals, dds::qos::kSignalWriter),
+      signal_writer_(radio_ ? *radio_ : participant_, dds::topics::kPlanningSignals, dds::qos::kSignalWriter),
       planner_(scenario::plannerFactory(scenario_)(setup_.task)) {
   spdlog::info("config loaded: planner {} {}", planner_->name(),
                oneLine(YAML::Dump(scenario::describePlannerConfig(scenario_, scenario_.planner.name))));
@@ -50,6 +62,10 @@ PlannerService::PlannerService(service_kit::ServiceContext& context)
                "{} static obstacle boxes from the scenario map (in-process: no map_server yet)",
                robot_.value, setup_.start.x(), setup_.start.y(), setup_.start.z(), setup_.goal.x(), setup_.goal.y(),
                setup_.goal.z(), setup_.task.desired.duration(), world_.obstacles->boxes().size());
+  if (radio_) {
+    spdlog::info("radio participant '{}'{} carries {}", radio_->profile(),
+                 radio_->impaired() ? " (impaired link)" : "", dds::topics::kPlanningSignals);
+  }
   spdlog::info("entities created: participant '{}' on domain {}{}, readers {} {} {}, writers {} {} {}",
                participant_.profile(), participant_.domainId(), participant_.impaired() ? " (impaired link)" : "",
                dds::topics::kClock, dds::topics::kOdometry, dds::topics::kTeammateShapesStates,
@@ -181,6 +197,14 @@ void PlannerService::planOnce(double start_s) {
   signal_writer_.write(std::move(signal));
 }
 
+nlohmann::json PlannerService::radioStatistics() const {
+  const dds::Participant& radio = radio_ ? *radio_ : participant_;
+  const dds::LinkStatistics l = radio.linkStatistics();
+  return {{"profile", radio.profile()},   {"impaired", radio.impaired()}, {"datagrams", l.datagrams},
+          {"dropped", l.dropped},         {"delayed", l.delayed},         {"sent", l.sent},
+          {"delay_sum_s", l.delay_sum_s}, {"overflow", l.overflow}};
+}
+
 std::string PlannerService::statisticsDetail() const {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& [name, cs] : stats_.stages) {
@@ -199,7 +223,8 @@ std::string PlannerService::statisticsDetail() const {
                          {"projections", stats_.projections},
                          {"stages", stages},
                          {"call_ms", calls},
-                         {"rejected_samples", monitor_.rejectedTotal()}};
+                         {"rejected_samples", monitor_.rejectedTotal()},
+                         {"radio", radioStatistics()}};
   return j.dump();
 }
 
@@ -234,7 +259,8 @@ int PlannerService::run() {
   lifecycle_.report(dds::LifecycleState::kStopped, statisticsDetail());
   // Give the reliable lifecycle sample time to reach the recorder before the participant goes;
   // on an impaired link its repair may take several heartbeat rounds.
-  std::this_thread::sleep_for(participant_.impaired() ? std::chrono::seconds(3) : std::chrono::seconds(1));
+  const bool impaired = participant_.impaired() || (radio_ && radio_->impaired());
+  std::this_thread::sleep_for(impaired ? std::chrono::seconds(3) : std::chrono::seconds(1));
   return service_kit::kExitOk;
 }
 

@@ -18,6 +18,8 @@
 #include "service_kit/service_main.hpp"
 #include "service_kit/trace.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -58,6 +60,8 @@ class PlannerService {
   /// Teammates as RLSS sees them at `at_s`, inflated for asynchrony; `ego` is the own position.
   [[nodiscard]] std::vector<planning::SensedRobot> sensedTeammates(double at_s, const Vector3& ego) const;
   [[nodiscard]] std::string statisticsDetail() const;
+  /// Link counters of the participant that carries the planning signals.
+  [[nodiscard]] nlohmann::json radioStatistics() const;
 
   service_kit::ServiceContext& context_;
   const scenario::Scenario& scenario_;
@@ -66,6 +70,8 @@ class PlannerService {
   scenario::RunSetup world_;
   const scenario::RobotSetup& setup_;
   dds::Participant participant_;
+  /// The inter-robot radio (planning signals) when it is not the on-board link; null otherwise.
+  std::unique_ptr<dds::Participant> radio_;
   service_kit::Lifecycle lifecycle_;
   std::unique_ptr<dds::Clock> clock_;
   dds::Reader<msgs::Odometry> odometry_reader_;

@@ -30,6 +30,8 @@ std::optional<ServiceOptions> parseOptions(int argc, char** argv, const ServiceS
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--profile", o.participant_profile, "participant profile name")->capture_default_str();
+  app.add_option("--radio-profile", o.radio_profile,
+                 "participant profile of the inter-robot radio (default: --profile)");
   app.add_option("--domain", o.domain_id, "DDS domain id [0, 232]")->capture_default_str()->check(CLI::Range(0, 232));
   std::uint64_t seed = 0;
   CLI::Option* seed_option = app.add_option("--seed", seed, "run seed (default: scenario seed)");

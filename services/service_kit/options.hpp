@@ -43,6 +43,9 @@ struct ServiceOptions {
   std::optional<RobotId> robot;               ///< --robot: robot id served
   std::vector<std::string> profile_files;     ///< --profile-file: QoS XML files, loaded in order
   std::string participant_profile{"mrnav_link_clean"};  ///< --profile: participant profile
+  /// --radio-profile: participant profile of the inter-robot radio, the link the planning-success
+  /// signals cross (docs/links.md, "Radio and on-board links"); empty = `participant_profile`.
+  std::string radio_profile;
   std::uint32_t domain_id{0};                 ///< --domain: DDS domain id, in [0, 232]
   std::optional<std::uint64_t> seed;          ///< --seed: run seed (default: the scenario's)
   std::string log_level{"info"};              ///< --log-level: trace|debug|info|warn|error

@@ -153,10 +153,19 @@ def run_checks(work, outcome, robots=8, expect_loss=False):
     seqs = sorted(l["sample"]["header"]["seq"] for l in lines if l["topic"] == "mrnav/odometry")
     ratio = len(seqs) / (seqs[-1] - seqs[0] + 1)
     print(f"info: odometry delivery to the recorder {ratio:.3f}", flush=True)
+    # Odometry is on-board: clean whatever the radio does (docs/links.md, "Radio and on-board links").
+    check(ratio > 0.95, f"the on-board link delivered odometry (delivery {ratio:.3f})")
+    radios = [json.loads(l["sample"]["detail"])["radio"] for l in lines
+              if l["topic"] == "mrnav/lifecycle_events" and l["sample"]["state"] == "stopped"
+              and l["sample"]["process"] == PLANNER]
+    dropped = sum(r["dropped"] for r in radios)
+    offered = sum(r["datagrams"] for r in radios)
+    print(f"info: planner radios dropped {dropped} of {offered} datagrams", flush=True)
     if expect_loss:
-        check(ratio < 0.9, f"the lossy link dropped odometry (delivery {ratio:.3f})")
+        check(all(r["impaired"] for r in radios) and dropped > 0,
+              f"the lossy radio dropped planning-signal traffic ({dropped} of {offered})")
     else:
-        check(ratio > 0.95, f"the clean link delivered odometry (delivery {ratio:.3f})")
+        check(not any(r["impaired"] for r in radios) and dropped == 0, "the clean radio dropped nothing")
     return summary
 
 
