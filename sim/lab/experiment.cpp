@@ -58,6 +58,9 @@ ExperimentResult runExperiment(const scenario::Scenario& scenario, const Experim
       try {
         RunOptions run_options = options.run;
         run_options.progress = [&sim_times, r](double t) { sim_times[r].store(t); };
+        if (options.observer_for_run) {
+          run_options.observer = options.observer_for_run(r, options.seed + r);
+        }
         RunResult run = simulateRun(scenario, options.seed + r, factory, run_options);
         run.index = r;
         result.runs[r] = std::move(run);

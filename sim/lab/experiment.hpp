@@ -33,6 +33,9 @@ struct ExperimentOptions {
   /// Called about every `progress_interval_s` and once after every finished run.
   std::function<void(const Progress&)> on_progress;
   double progress_interval_s{2.0};  ///< seconds between periodic progress reports
+  /// When set, gives run r (index, seed) its observer (not owned; it must outlive the run, and
+  /// the call may come from any worker thread); null for none.
+  std::function<RunObserver*(std::size_t run, std::uint64_t seed)> observer_for_run;
 };
 
 /// What an experiment produced.

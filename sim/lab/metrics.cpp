@@ -21,6 +21,16 @@ bool overlapOpen(const geometry::AlignedBox& a, const geometry::AlignedBox& b) {
 
 }  // namespace
 
+const char* toString(CollisionKind kind) {
+  switch (kind) {
+    case CollisionKind::kTeammate:
+      return "teammate";
+    case CollisionKind::kStaticObstacle:
+      return "static_obstacle";
+  }
+  return "?";
+}
+
 MetricsRecorder::MetricsRecorder(std::vector<RobotBody> robots, const map::ObstacleMap* obstacles,
                                  scenario::MetricsConfig config)
     : robots_(std::move(robots)), obstacles_(obstacles), config_(config), tracks_(robots_.size()) {
@@ -61,6 +71,7 @@ void MetricsRecorder::record(double t, const Points& positions) {
     }
   }
   detectCollisions(positions);
+  updateEvents(t);
   for (Track& track : tracks_) {
     const CollisionState& now = track.now;
     track.ever.static_obstacle = track.ever.static_obstacle || now.static_obstacle;
@@ -91,17 +102,48 @@ void MetricsRecorder::detectCollisions(const Points& positions) {
     boxes.push_back(robots_[i].shape.translated(positions[i]));
     tracks_[i].now = CollisionState{};
   }
+  contacts_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       if (overlapOpen(boxes[i], boxes[j])) {
         tracks_[i].now.teammate = true;
         tracks_[j].now.teammate = true;
+        contacts_.emplace_back(i, j);
       }
     }
     if (obstacles_ != nullptr && obstacles_->anyIntersecting(boxes[i].inflated(-kTouchTolerance))) {
       tracks_[i].now.static_obstacle = true;
     }
   }
+}
+
+void MetricsRecorder::updateEvents(double t) {
+  const std::size_t n = robots_.size();
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> still_open;
+  auto touch = [&](std::size_t i, std::size_t j, CollisionKind kind) {
+    const auto key = std::make_pair(i, j);
+    const auto it = open_.find(key);
+    if (it != open_.end()) {
+      events_[it->second].end_s = t;
+      still_open.emplace(key, it->second);
+      return;
+    }
+    still_open.emplace(key, events_.size());
+    events_.push_back(CollisionEvent{kind, static_cast<std::uint32_t>(i),
+                                     static_cast<std::uint32_t>(j == n ? i : j), t, t});
+  };
+  // Pairs come in (i, j) order and static contacts after robot i's pairs: events that start at
+  // the same sample are ordered by robot, then other.
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (; c < contacts_.size() && contacts_[c].first == i; ++c) {
+      touch(i, contacts_[c].second, CollisionKind::kTeammate);
+    }
+    if (tracks_[i].now.static_obstacle) {
+      touch(i, n, CollisionKind::kStaticObstacle);
+    }
+  }
+  open_ = std::move(still_open);
 }
 
 bool MetricsRecorder::atGoal(std::size_t i) const { return tracks_.at(i).at_goal; }

@@ -3,8 +3,10 @@
 /// Sec. 4.6.3.3 (Table 4.3) and Sec. 6.4.1.3 (see docs/lab.md for the exact rules).
 
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <limits>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -27,6 +29,22 @@ struct CollisionState {
   bool dynamic_obstacle{false};  ///< overlaps a dynamic obstacle (none are simulated yet)
   bool teammate{false};          ///< overlaps another robot
   [[nodiscard]] bool any() const { return static_obstacle || dynamic_obstacle || teammate; }
+};
+
+/// What a collision event is between.
+enum class CollisionKind { kTeammate, kStaticObstacle };
+/// "teammate" or "static_obstacle" (the names of the world's collision events).
+[[nodiscard]] const char* toString(CollisionKind kind);
+
+/// One contact: a maximal run of consecutive samples in which a robot pair (kTeammate) or a
+/// robot and the static map (kStaticObstacle) overlap. Times are those of the first and the last
+/// sample in contact, so a contact seen at one sample only has start_s == end_s.
+struct CollisionEvent {
+  CollisionKind kind{CollisionKind::kTeammate};
+  std::uint32_t robot{0};  ///< the robot (the lower id of a teammate pair)
+  std::uint32_t other{0};  ///< the teammate (the higher id); unused for kStaticObstacle
+  double start_s{0.0};     ///< first sample in contact [s]
+  double end_s{0.0};       ///< last sample in contact [s]
 };
 
 /// A robot as the metrics see it: its true shape at the origin and its goal.
@@ -93,6 +111,9 @@ class MetricsRecorder {
   [[nodiscard]] bool settled() const;
   /// Collisions of robot i at the last sample.
   [[nodiscard]] const CollisionState& collisions(std::size_t i) const;
+  /// Every contact so far, in order of start (then robot, other); open contacts end at the last
+  /// sample.
+  [[nodiscard]] const std::vector<CollisionEvent>& collisionEvents() const { return events_; }
   /// The outcomes at the last sample (planning counters left zero).
   [[nodiscard]] std::vector<RobotOutcome> outcomes() const;
 
@@ -112,6 +133,7 @@ class MetricsRecorder {
     std::deque<std::pair<double, Vector3>> window;
   };
   void detectCollisions(const Points& positions);
+  void updateEvents(double t);
 
   std::vector<RobotBody> robots_;
   const map::ObstacleMap* obstacles_;
@@ -119,6 +141,9 @@ class MetricsRecorder {
   std::vector<Track> tracks_;
   double time_{0.0};
   bool started_{false};
+  std::vector<std::pair<std::size_t, std::size_t>> contacts_;  // teammate pairs now, i < j
+  std::vector<CollisionEvent> events_;
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> open_;  // contact -> event; j = n: static
 };
 
 /// Evaluates hand-made executed trajectories: robot i follows `executed[i]` (absolute time from

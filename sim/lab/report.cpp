@@ -230,6 +230,7 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
 
   json runs = json::array();
   json robots = json::array();
+  json events = json::array();
   for (const RunResult& run : result.runs) {
     const RunMetrics m = computeRunMetrics(run.robots);
     runs.push_back(
@@ -259,9 +260,19 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
     for (const RobotOutcome& o : run.robots) {
       robots.push_back(robotJson(run.index, o));
     }
+    for (const CollisionEvent& e : run.collision_events) {
+      json robots_of = e.kind == CollisionKind::kTeammate ? json::array({e.robot, e.other})
+                                                          : json::array({e.robot});
+      events.push_back(json{{"run", run.index},
+                            {"kind", toString(e.kind)},
+                            {"robots", robots_of},
+                            {"start_s", e.start_s},
+                            {"end_s", e.end_s}});
+    }
   }
   j["per_run"] = runs;
   j["per_robot"] = robots;
+  j["collision_events"] = events;
   j["files"] = json{{"robots", "robots.csv"},
                     {"runs", "runs.csv"},
                     {"failures", "failures.csv"},

@@ -123,6 +123,10 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World&
   }
 
   MetricsRecorder recorder(bodies, world.obstacles.get(), scenario.metrics);
+  RunObserver* const observer = options.observer;
+  if (observer != nullptr) {
+    observer->started(world);
+  }
   std::vector<std::size_t> iterations(n, 0);
   std::vector<std::size_t> failures(n, 0);
   std::vector<std::size_t> fallbacks(n, 0);
@@ -155,6 +159,9 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World&
   };
 
   recorder.record(0.0, positionsAt(0.0));
+  if (observer != nullptr) {
+    observer->sampled(0.0, positions, recorder);
+  }
   const core::StopCondition no_limit;
   std::size_t k = 0;
   double t = 0.0;
@@ -208,6 +215,9 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World&
         addStage(result.planning.stages, stage);
       }
       ++status_counts[planning::toString(plan.status)];
+      if (observer != nullptr) {
+        observer->planned(static_cast<std::uint32_t>(i), t, plan);
+      }
       if (plan.ok() && plan.fallback) {
         ++failures[i];
         ++fallbacks[i];
@@ -241,6 +251,9 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World&
                             ? t_next
                             : t + period * static_cast<double>(j) / static_cast<double>(substeps);
       recorder.record(tj, positionsAt(tj));
+      if (observer != nullptr) {
+        observer->sampled(tj, positions, recorder);
+      }
     }
     ++k;
     if (options.progress) {
@@ -269,7 +282,11 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::World&
     result.robots[i].desired_fallback = world.robots[i].desired_fallback;
   }
   result.planning.status_counts.assign(status_counts.begin(), status_counts.end());
+  result.collision_events = recorder.collisionEvents();
   result.wall_time_s = wall.elapsedS();
+  if (observer != nullptr) {
+    observer->finished(result);
+  }
   return result;
 }
 

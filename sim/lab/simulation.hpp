@@ -62,11 +62,30 @@ struct RunResult {
   std::vector<RobotOutcome> robots;  ///< outcomes with planning counters, by robot id
   PlanningStats planning;
   std::vector<PlanFailure> failures;       ///< every failed call, in call order
+  std::vector<CollisionEvent> collision_events;  ///< every contact (MetricsRecorder), by start
   std::vector<TrajectorySample> executed;  ///< executed positions every output period
   std::vector<TrajectorySample> desired;   ///< desired-trajectory waypoints with their times
   std::vector<geometry::AlignedBox> obstacle_boxes;  ///< real map (when recorded)
   std::vector<geometry::AlignedBox> prior_boxes;     ///< prior map unless it is the real one
   bool prior_is_obstacles{true};                     ///< the prior map is the real map
+};
+
+/// Watches a run as it is simulated (scene recordings, sim/lab/scene_recording.hpp). Called from
+/// the run's thread, in this order: started, then per iteration planned() for every robot and
+/// sampled() for every collision sample, then finished().
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  /// The drawn world, before the first iteration.
+  virtual void started(const scenario::World& world) = 0;
+  /// Robot `robot` planned at time t; a successful `plan` (fallbacks included) is executed from
+  /// t, a failed one leaves the previous trajectory.
+  virtual void planned(std::uint32_t robot, double t, const planning::PlanResult& plan) = 0;
+  /// A collision sample at time t (t = 0 first, every period's end included): every robot's
+  /// position and the metrics after the sample.
+  virtual void sampled(double t, const Points& positions, const MetricsRecorder& metrics) = 0;
+  /// The run ended with `result`.
+  virtual void finished(const RunResult& result) = 0;
 };
 
 /// What a run records besides its metrics.
@@ -75,6 +94,8 @@ struct RunOptions {
   bool record_maps{true};          ///< fill RunResult::obstacle_boxes and ::prior_boxes
   /// Called after every iteration with the simulated time reached [s] (from the run's thread).
   std::function<void(double)> progress;
+  /// Watches the run when set (not owned; must outlive the run).
+  RunObserver* observer{nullptr};
 };
 
 /// Simulates one run of `scenario` on the drawn `world` with planners from `factory`.

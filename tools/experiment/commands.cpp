@@ -8,12 +8,14 @@
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <vector>
 
 #include "lab/experiment.hpp"
 #include "lab/planner_factory.hpp"
 #include "lab/report.hpp"
+#include "lab/scene_recording.hpp"
 #include "scenario/desired.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/world.hpp"
@@ -122,6 +124,13 @@ int runCommand(const RunArgs& args) {
               << ", seeds " << s.seed << ".." << s.seed + options.runs - 1 << "\n";
   }
 
+  std::unique_ptr<lab::SceneRecorders> scenes;
+  if (args.mcap) {
+    scenes = std::make_unique<lab::SceneRecorders>(s, out_dir, true);
+    options.observer_for_run = [&scenes](std::size_t run, std::uint64_t seed) {
+      return scenes->forRun(run, seed);
+    };
+  }
   const lab::ExperimentResult result = lab::runExperiment(s, options, factory);
   const lab::Summary summary = lab::summarize(result);
   lab::ReportContext context;

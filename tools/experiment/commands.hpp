@@ -26,6 +26,7 @@ struct RunArgs {
   unsigned jobs{0};                    ///< 0 = hardware concurrency
   bool quiet{false};                   ///< no progress lines
   bool record_trajectories{true};      ///< write executed trajectories
+  bool mcap{false};                    ///< write DIR/scene_<r>.mcap and scene_<r>.json per run
   double progress_interval_s{0.0};     ///< 0 = 1 s on a terminal, 10 s otherwise
 };
 

@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--jobs", run.jobs, "worker threads (default: hardware concurrency)")
       ->check(kPositiveInteger);
   run_cmd->add_flag("--quiet", run.quiet, "no progress lines on stderr");
+  run_cmd->add_flag("--mcap", run.mcap,
+                    "also write every run's scene: DIR/scene_<r>.mcap (Foxglove) and "
+                    "DIR/scene_<r>.json (tools/viewer)");
   run_cmd->add_flag("!--no-trajectories", run.record_trajectories,
                     "do not record executed trajectories");
   run_cmd
