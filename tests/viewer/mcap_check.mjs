@@ -3,8 +3,10 @@
 // channels, message counts and the time range against expectations:
 //
 //   node mcap_check.mjs FILE [--topic NAME=COUNT]... [--start SECONDS] [--end SECONDS]
-//                            [--scene-schema] [--json]
+//                            [--scene-schema] [--json] [--scene-json FILE]
 //
+// --scene-json: a lab scene: /mrnav/scene/static has 1 message, /mrnav/scene one per frame of
+// the scene_<r>.json written with it, from t = 0 to its last frame (implies --scene-schema).
 // --topic: the channel exists with exactly COUNT messages (COUNT "+" = at least one);
 // --start/--end: the first/last log time (1 us tolerance); --scene-schema: every channel whose
 // topic starts with /mrnav/scene has schema foxglove.SceneUpdate (jsonschema, json) and every
@@ -42,6 +44,14 @@ for (let i = 1; i < args.length; ++i) {
   else if (a === "--end") end = Number(args[++i]);
   else if (a === "--scene-schema") sceneSchema = true;
   else if (a === "--json") parseJson = true;
+  else if (a === "--scene-json") {
+    const frames = JSON.parse(readFileSync(args[++i], "utf8")).frames.t;
+    topics.set("/mrnav/scene/static", "1");
+    topics.set("/mrnav/scene", String(frames.length));
+    start = 0;
+    end = frames[frames.length - 1];
+    sceneSchema = true;
+  }
   else fail(`unknown argument ${a}`);
 }
 

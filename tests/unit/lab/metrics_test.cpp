@@ -223,3 +223,63 @@ TEST(Statistics, MeanStdSkipsUndefinedRuns) {
 
 }  // namespace
 }  // namespace mrnav::lab
+
+namespace mrnav::lab {
+namespace {
+
+/// Sample spacing of the event tests: event times are exact to one spacing (a boundary sample
+/// may fall on either side of the exact contact instant in floating point).
+constexpr double kSample = 0.0101;
+
+TEST(Metrics, CollisionEventsAreContactIntervals) {
+  // Head-on at 2 m/s closing speed: 0.2 m cubes overlap for |dx| < 0.2, t in (2.9, 3.1).
+  const auto a = timed({{0.0, Vector3(-3, 0, 1)}, {6.0, Vector3(3, 0, 1)}});
+  const auto b = timed({{0.0, Vector3(3, 0, 1)}, {6.0, Vector3(-3, 0, 1)}});
+  // A third robot passes through a pillar at x in (-0.6, 0.6), i.e. t in (2.4, 3.6).
+  const auto c = timed({{0.0, Vector3(-3, 5, 1)}, {6.0, Vector3(3, 5, 1)}});
+  map::ObstacleMap m(0.5);
+  m.addBox(AlignedBox(Vector3(-0.5, 4.5, 0.0), Vector3(0.5, 5.5, 3.0)));
+  MetricsRecorder recorder({body(Vector3(3, 0, 1)), body(Vector3(-3, 0, 1)), body(Vector3(3, 5, 1))},
+                           &m, defaults());
+  const std::vector<splines::PiecewiseBezier> paths{a, b, c};
+  for (int j = 0; j <= 800; ++j) {
+    const double t = 0.01 * j;
+    Points p;
+    for (const auto& path : paths) {
+      p.push_back(path.eval(t));
+    }
+    recorder.record(t, p);
+  }
+  const auto& events = recorder.collisionEvents();
+  ASSERT_EQ(events.size(), 2U);
+  EXPECT_EQ(events[0].kind, CollisionKind::kStaticObstacle);
+  EXPECT_EQ(events[0].robot, 2U);
+  EXPECT_NEAR(events[0].start_s, 2.41, kSample);
+  EXPECT_NEAR(events[0].end_s, 3.59, kSample);
+  EXPECT_EQ(events[1].kind, CollisionKind::kTeammate);
+  EXPECT_EQ(events[1].robot, 0U);
+  EXPECT_EQ(events[1].other, 1U);
+  EXPECT_NEAR(events[1].start_s, 2.91, kSample);
+  EXPECT_NEAR(events[1].end_s, 3.09, kSample);
+  EXPECT_STREQ(toString(events[1].kind), "teammate");
+}
+
+TEST(Metrics, ARepeatedContactIsASecondEvent) {
+  // Robot 1 sits at the origin; robot 0 passes through it, turns round and passes again.
+  const auto a = timed({{0.0, Vector3(-1, 0, 1)}, {2.0, Vector3(1, 0, 1)}, {4.0, Vector3(-1, 0, 1)}});
+  const auto b = timed({{0.0, Vector3(0, 0, 1)}, {4.0, Vector3(0, 0, 1)}});
+  MetricsRecorder recorder({body(Vector3(-1, 0, 1)), body(Vector3(0, 0, 1))}, nullptr, defaults());
+  for (int j = 0; j <= 400; ++j) {
+    const double t = 0.01 * j;
+    recorder.record(t, Points{a.eval(t), b.eval(t)});
+  }
+  const auto& events = recorder.collisionEvents();
+  ASSERT_EQ(events.size(), 2U);
+  EXPECT_NEAR(events[0].start_s, 0.81, kSample);
+  EXPECT_NEAR(events[0].end_s, 1.19, kSample);
+  EXPECT_NEAR(events[1].start_s, 2.81, kSample);
+  EXPECT_NEAR(events[1].end_s, 3.19, kSample);
+}
+
+}  // namespace
+}  // namespace mrnav::lab
