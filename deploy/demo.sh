@@ -5,7 +5,8 @@
 #
 #   ./deploy/demo.sh [SCENARIO.yaml] [extra mrnav-experiment flags...]
 #
-# Output goes to out/demo/ (summary.json, per-robot CSVs, trajectories.png).
+# Output goes to out/demo/ (summary.json, per-robot CSVs, trajectories.png, scene_0.mcap for
+# Foxglove and scene_0.json for the replay page, docs/viewer.md).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -24,6 +25,8 @@ mkdir -p "$out"
 # PATH (pyenv, venv) may not.
 python="${MRNAV_PYTHON:-/usr/bin/python3}"
 [ -x "$python" ] || python=python3
-./build/bin/mrnav-experiment run "$scenario" --runs 1 --out "$out" "$@"
+./build/bin/mrnav-experiment run "$scenario" --runs 1 --mcap --out "$out" "$@"
 "$python" tools/plot/plot_trajectories.py "$out" -o "$out/trajectories.png"
 echo "demo: table above; results in $out/summary.json, plot in $out/trajectories.png"
+echo "demo: replay it in a browser:  tools/viewer/serve.sh $out   (then open http://127.0.0.1:8765/?run=0)"
+echo "demo: open it in Foxglove:      $out/scene_0.mcap"

@@ -16,7 +16,13 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # plots and process-level tests
   python3 python3-matplotlib python3-numpy iproute2 procps
+  # replay page tests (headless)
+  chromium
 )
+# The replay page (tools/viewer) needs node and npm; Debian's when none is installed.
+if ! command -v node > /dev/null || ! command -v npm > /dev/null; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -25,8 +31,14 @@ for p in "${packages[@]}"; do
   fi
 done
 
+viewer_packages() {
+  # three.js and the page's test tools from tools/viewer/package-lock.json (npm ci when missing).
+  "$(dirname "${BASH_SOURCE[0]}")/../tools/viewer/install.sh"
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
+  viewer_packages
   exit 0
 fi
 
@@ -42,3 +54,4 @@ if ! $SUDO apt-get install -y --no-install-recommends "${missing[@]}"; then
   $SUDO apt-get update
   $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
 fi
+viewer_packages
