@@ -53,7 +53,7 @@ class Viewer {
     const diagonal = hi.clone().sub(lo).length();
     this.camera = new THREE.PerspectiveCamera(45, view.clientWidth / view.clientHeight, 0.05, 20 * diagonal);
     this.camera.up.set(0, 0, 1);
-    this.camera.position.copy(this.center).add(new THREE.Vector3(0.15, -0.75, 0.65).multiplyScalar(diagonal));
+    this.camera.position.copy(this.center).add(new THREE.Vector3(0.1, -0.58, 0.5).multiplyScalar(diagonal));
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.target.copy(this.center);
     this.controls.update();
