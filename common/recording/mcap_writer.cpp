@@ -143,9 +143,7 @@ std::uint16_t McapWriter::addSchema(const std::string& name, const std::string& 
   }
   schemas_.push_back(SchemaInfo{name, encoding, std::string(data)});
   const auto id = static_cast<std::uint16_t>(schemas_.size());
-  Bytes s;
-  s.u16(id).str(name).str(encoding).str(data);
-  emit(record(kSchema, s), true);
+  emit(schemaRecord(id), true);
   return id;
 }
 
@@ -164,10 +162,22 @@ std::uint16_t McapWriter::addChannel(std::uint16_t schema_id, const std::string&
   }
   const auto id = static_cast<std::uint16_t>(channels_.size());
   channels_.push_back(ChannelInfo{schema_id, topic, message_encoding, metadata, 0});
-  Bytes c;
-  c.u16(id).u16(schema_id).str(topic).str(message_encoding).str(stringMap(metadata).data());
-  emit(record(kChannel, c), true);
+  emit(channelRecord(id), true);
   return id;
+}
+
+std::string McapWriter::schemaRecord(std::uint16_t id) const {
+  const SchemaInfo& info = schemas_.at(id - 1U);
+  Bytes s;
+  s.u16(id).str(info.name).str(info.encoding).str(info.data);
+  return record(kSchema, s);
+}
+
+std::string McapWriter::channelRecord(std::uint16_t id) const {
+  const ChannelInfo& ch = channels_.at(id);
+  Bytes c;
+  c.u16(id).u16(ch.schema_id).str(ch.topic).str(ch.encoding).str(stringMap(ch.metadata).data());
+  return record(kChannel, c);
 }
 
 void McapWriter::write(std::uint16_t channel_id, McapTime log_time, McapTime publish_time,
@@ -264,24 +274,12 @@ void McapWriter::close() {
   };
   std::vector<std::string> records;
   for (std::size_t i = 0; i < schemas_.size(); ++i) {
-    Bytes s;
-    s.u16(static_cast<std::uint16_t>(i + 1))
-        .str(schemas_[i].name)
-        .str(schemas_[i].encoding)
-        .str(schemas_[i].data);
-    records.push_back(record(kSchema, s));
+    records.push_back(schemaRecord(static_cast<std::uint16_t>(i + 1)));
   }
   group(kSchema, records);
   records.clear();
   for (std::size_t i = 0; i < channels_.size(); ++i) {
-    const ChannelInfo& ch = channels_[i];
-    Bytes c;
-    c.u16(static_cast<std::uint16_t>(i))
-        .u16(ch.schema_id)
-        .str(ch.topic)
-        .str(ch.encoding)
-        .str(stringMap(ch.metadata).data());
-    records.push_back(record(kChannel, c));
+    records.push_back(channelRecord(static_cast<std::uint16_t>(i)));
   }
   group(kChannel, records);
   records.clear();

@@ -100,6 +100,8 @@ class McapWriter {
   };
 
   void emit(std::string_view bytes, bool data_section);
+  [[nodiscard]] std::string schemaRecord(std::uint16_t id) const;
+  [[nodiscard]] std::string channelRecord(std::uint16_t id) const;
   void flushChunk();
 
   std::ostream& out_;

@@ -63,6 +63,8 @@ def parse_args(argv):
     p.add_argument("--trace", action="store_true",
                    help="write publication traces (latency figures in summary.json)")
     p.add_argument("--no-record", action="store_true", help="run without the recorder")
+    p.add_argument("--record-format", default="jsonl", choices=["jsonl", "jsonl,mcap"],
+                   help="recorder outputs; jsonl,mcap adds recording.mcap and scene_0.json (docs/viewer.md)")
     p.add_argument("--world-netns", default="", help="network namespace of the world and recorder")
     p.add_argument("--robot-netns", default="",
                    help="comma-separated namespaces; robot i runs in entry i mod count")
@@ -301,7 +303,8 @@ def main(argv):
     try:
         if not a.no_record:
             units["recorder"] = Unit("recorder", [str(bindir / "mrnav-record"), "--scenario", str(scenario),
-                                                  "--out", str(out / "recording.jsonl")] + common,
+                                                  "--out", str(out / "recording.jsonl"),
+                                                  "--format", a.record_format] + common,
                                      out / "logs" / "recorder.log", env, a.world_netns)
             (out / "pids" / "recorder.recorder.pid").write_text(str(units["recorder"].proc.pid))
         trace = (lambda name: ["--trace", str(out / "traces" / f"{name}.jsonl")]) if a.trace else (lambda name: [])

@@ -3,17 +3,43 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <string>
+#include <vector>
 
 int main(int argc, char** argv) {
   namespace kit = mrnav::service_kit;
   std::string out_file = "recording.jsonl";
-  const kit::ServiceSpec spec{"recorder", kit::RobotArgument::kNone, [&](CLI::App& app) {
-                                app.add_option("--out", out_file, "JSON-lines recording to write")
-                                    ->capture_default_str();
-                              }};
+  std::vector<std::string> formats{"jsonl"};
+  const kit::ServiceSpec spec{
+      "recorder", kit::RobotArgument::kNone, [&](CLI::App& app) {
+        app.add_option("--out", out_file,
+                       "recording to write; with --format mcap the MCAP file is this path with "
+                       "the extension .mcap, and scene_0.json (the replay page's input) goes "
+                       "beside it")
+            ->capture_default_str();
+        app.add_option("--format", formats, "jsonl, mcap, or both (jsonl,mcap)")
+            ->delimiter(',')
+            ->check(CLI::IsMember({"jsonl", "mcap"}))
+            ->capture_default_str();
+      }};
   return kit::runService(argc, argv, spec, [&](kit::ServiceContext& context) {
-    mrnav::record::Recorder recorder(context, out_file);
+    namespace rec = mrnav::record;
+    std::vector<std::unique_ptr<rec::RecordingSink>> sinks;
+    std::string description;
+    const std::filesystem::path out(out_file);
+    for (const std::string& format : formats) {
+      if (format == "jsonl") {
+        sinks.push_back(rec::makeJsonlSink(out_file));
+        description += (description.empty() ? "" : " and ") + out_file;
+      } else {
+        const std::string mcap = std::filesystem::path(out).replace_extension(".mcap").string();
+        const std::string scene = (out.parent_path() / "scene_0.json").string();
+        sinks.push_back(rec::makeMcapSink(mcap, scene, context.config.scenario, context.seed()));
+        description += (description.empty() ? "" : " and ") + mcap + " (+ " + scene + ")";
+      }
+    }
+    mrnav::record::Recorder recorder(context, rec::fanOut(std::move(sinks)), description);
     return recorder.run();
   });
 }

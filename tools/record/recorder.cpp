@@ -24,17 +24,13 @@ class Tap final : public TopicTap {
       const dds::ValidationContext& validation, std::shared_ptr<dds::Notifier> notifier)
       : reader_(participant, topic, profile, validation, dds::ReaderOptions{16384, std::move(notifier)}) {}
 
-  std::size_t drain(std::ostream& out, double recv_wall_s, double& latest_sim_s) override {
+  std::size_t drain(RecordingSink& sink, double recv_wall_s, double& latest_sim_s) override {
     std::size_t n = 0;
     for (const auto& sample : reader_.take()) {
       if constexpr (std::is_same_v<Msg, msgs::Clock>) {
         latest_sim_s = std::max(latest_sim_s, sample.header.stamp_s);
       }
-      const json line{{"topic", reader_.topic()},
-                      {"recv_wall_s", recv_wall_s},
-                      {"recv_sim_s", latest_sim_s},
-                      {"sample", toJson(sample)}};
-      out << line.dump() << '\n';
+      sink.sample(reader_.topic(), recv_wall_s, latest_sim_s, toJson(sample));
       ++n;
     }
     return n;
@@ -67,16 +63,13 @@ class Tap final : public TopicTap {
 
 }  // namespace
 
-Recorder::Recorder(service_kit::ServiceContext& context, const std::string& out_file)
+Recorder::Recorder(service_kit::ServiceContext& context, std::unique_ptr<RecordingSink> sink,
+                   std::string description)
     : context_(context),
-      out_file_(out_file),
-      out_(out_file, std::ios::out | std::ios::trunc),
+      sink_(std::move(sink)),
+      description_(std::move(description)),
       participant_(context.options.participant_profile, context.participantOptions()),
       notifier_(std::make_shared<dds::Notifier>()) {
-  if (!out_) {
-    throw std::runtime_error(out_file + ": cannot open the recording for writing");
-  }
-  out_.imbue(std::locale::classic());
   namespace t = dds::topics;
   namespace q = dds::qos;
   const dds::ValidationContext v = context.validation();
@@ -102,7 +95,7 @@ Recorder::Recorder(service_kit::ServiceContext& context, const std::string& out_
   add(std::common_type<msgs::LifecycleEvent>{}, t::kLifecycle, q::kEventReader);
   spdlog::info("entities created: participant '{}' on domain {}{}, {} readers; recording to {}",
                participant_.profile(), participant_.domainId(), participant_.impaired() ? " (impaired link)" : "",
-               taps_.size(), out_file_);
+               taps_.size(), description_);
 }
 
 Recorder::~Recorder() = default;
@@ -111,7 +104,7 @@ std::size_t Recorder::drainAll() {
   const double wall = service_kit::wallNow();
   std::size_t n = 0;
   for (const auto& tap : taps_) {
-    n += tap->drain(out_, wall, latest_sim_s_);
+    n += tap->drain(*sink_, wall, latest_sim_s_);
   }
   lines_ += n;
   return n;
@@ -127,7 +120,7 @@ int Recorder::run() {
       tap->observe(monitor_);
     }
     if (std::chrono::steady_clock::now() - last_flush > std::chrono::seconds(1)) {
-      out_.flush();
+      sink_->flush();
       last_flush = std::chrono::steady_clock::now();
     }
   }
@@ -136,13 +129,8 @@ int Recorder::run() {
   for (const auto& tap : taps_) {
     statistics[tap->topic()] = tap->statistics();
   }
-  out_ << json{{"topic", "mrnav/recorder"}, {"recv_wall_s", service_kit::wallNow()}, {"statistics", statistics}}.dump()
-       << '\n';
-  out_.flush();
-  if (!out_) {
-    throw std::runtime_error(out_file_ + ": write failed");
-  }
-  spdlog::info("recorded {} samples to {}", lines_, out_file_);
+  sink_->finish(service_kit::wallNow(), statistics);
+  spdlog::info("recorded {} samples to {}", lines_, description_);
   return service_kit::kExitOk;
 }
 

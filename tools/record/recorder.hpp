@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "record/sinks.hpp"
+
 #include <fstream>
 #include <memory>
 #include <string>
@@ -24,8 +26,8 @@ namespace mrnav::record {
 class TopicTap {
  public:
   virtual ~TopicTap() = default;
-  /// Appends a line per queued sample to `out`; returns how many.
-  virtual std::size_t drain(std::ostream& out, double recv_wall_s, double& latest_sim_s) = 0;
+  /// Passes every queued sample to `sink`; returns how many.
+  virtual std::size_t drain(RecordingSink& sink, double recv_wall_s, double& latest_sim_s) = 0;
   /// Counters of the tap's reader as JSON.
   [[nodiscard]] virtual nlohmann::json statistics() const = 0;
   /// Checks the reader's counters (first match, rejections).
@@ -34,10 +36,11 @@ class TopicTap {
 };
 
 /// The recorder service. Identity type; the constructor creates the participant and one reader
-/// per topic and opens `out_file` (throws std::runtime_error when it cannot).
+/// per topic; `sink` receives the samples (`description` names it in the log).
 class Recorder {
  public:
-  Recorder(service_kit::ServiceContext& context, const std::string& out_file);
+  Recorder(service_kit::ServiceContext& context, std::unique_ptr<RecordingSink> sink,
+           std::string description);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
@@ -49,8 +52,8 @@ class Recorder {
   std::size_t drainAll();
 
   service_kit::ServiceContext& context_;
-  std::string out_file_;
-  std::ofstream out_;
+  std::unique_ptr<RecordingSink> sink_;
+  std::string description_;
   dds::Participant participant_;
   std::shared_ptr<dds::Notifier> notifier_;
   std::vector<std::unique_ptr<TopicTap>> taps_;

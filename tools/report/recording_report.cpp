@@ -226,6 +226,7 @@ json summarize(const service_kit::StackScenario& config, std::uint64_t seed, con
   run.wall_time_s = recording.last_wall_s - recording.first_wall_s;
   run.prior_is_obstacles = world.prior_is_obstacles;
   run.robots = metrics.outcomes();
+  run.collision_events = metrics.collisionEvents();
   std::map<std::string, std::size_t> statuses;
   std::map<std::string, lab::StageStats> stages;
   for (std::size_t i = 0; i < n; ++i) {
