@@ -55,7 +55,22 @@ PlannerService::PlannerService(service_kit::ServiceContext& context)
       trajectory_writer_(participant_, dds::topics::kReferenceTrajectory, dds::qos::kTrajectoryWriter,
                          context.trace),
       signal_writer_(radio_ ? *radio_ : participant_, dds::topics::kPlanningSignals, dds::qos::kSignalWriter),
+      signal_reader_(radio_ ? *radio_ : participant_, dds::topics::kPlanningSignals, dds::qos::kSignalReader,
+                     context.validation()),
       planner_(scenario::plannerFactory(scenario_)(setup_.task)) {
+  const planning::PlannerEntry& entry = planning::plannerEntry(scenario_.planner.name);
+  if (entry.dsht_separator) {
+    // The frames are the world's publication stamps of teammate shapes, so both robots of a pair
+    // sample the same instants (docs/deploy.md, "DSHT in the stack").
+    planning::dsht::DshtConfig dsht = config_.dsht;
+    dsht.separator = *entry.dsht_separator;
+    dsht.detection_rate = 1.0 / context.config.stack.world.odometry_period_s;
+    dsht_.emplace(robot_, dsht, 0.0);
+    spdlog::info("DSHT: separator {}, detection rate {:.1f} Hz (world publication period), capacity {} per "
+                 "teammate, U {} s",
+                 planning::dsht::toString(dsht.separator), dsht.detection_rate, dsht.capacity_per_teammate,
+                 dsht.max_success_interval);
+  }
   spdlog::info("config loaded: planner {} {}", planner_->name(),
                oneLine(YAML::Dump(scenario::describePlannerConfig(scenario_, scenario_.planner.name))));
   spdlog::info("robot {}: start [{:.3f}, {:.3f}, {:.3f}], goal [{:.3f}, {:.3f}, {:.3f}], desired duration {:.2f} s, "
@@ -91,6 +106,16 @@ void PlannerService::receive() {
     }
   }
   for (dds::TeammateShapeStateSample& s : teammate_reader_.take()) {
+    if (dsht_) {
+      const std::int64_t frame = std::llround(s.header.stamp_s * dsht_->config().detection_rate);
+      if (frame > last_frame_) {
+        planning::SensedRobot r;
+        r.id = s.header.robot_id;
+        r.position = s.position;
+        r.shape = s.shape.translated(s.position);
+        frames_[frame].push_back(r);
+      }
+    }
     if (s.header.robot_id == robot_) {
       continue;
     }
@@ -101,8 +126,20 @@ void PlannerService::receive() {
       it->second = std::move(s);
     }
   }
+  for (const dds::PlanningSignalSample& signal : signal_reader_.take()) {
+    if (!dsht_ || signal.header.robot_id == robot_) {
+      continue;
+    }
+    const planning::dsht::SignalOutcome outcome =
+        dsht_->onSuccessSignal({signal.header.robot_id, signal.planning_start_s});
+    if (outcome != planning::dsht::SignalOutcome::kRejected) {
+      ++stats_.signals_received;
+    }
+  }
+  recordFrames();
   monitor_.observe(odometry_reader_);
   monitor_.observe(teammate_reader_);
+  monitor_.observe(signal_reader_);
   monitor_.observe(trajectory_writer_.writer());
 }
 
@@ -120,6 +157,45 @@ std::vector<planning::SensedRobot> PlannerService::sensedTeammates(double at_s, 
   return planning::inflateTeammates(states, at_s, ego, setup_.task.shape, inflation);
 }
 
+void PlannerService::recordFrames() {
+  if (!dsht_ || frames_.size() < 2) {
+    return;
+  }
+  // A frame is complete once a newer stamp has arrived (the world publishes every robot's state
+  // of one stamp together); a teammate missing from a complete frame is a gap the DSHT handles.
+  const double rate = dsht_->config().detection_rate;
+  while (frames_.size() > 1) {
+    auto it = frames_.begin();
+    const std::vector<planning::SensedRobot>& robots = it->second;
+    const auto self = std::find_if(robots.begin(), robots.end(),
+                                   [&](const planning::SensedRobot& r) { return r.id == robot_; });
+    if (self != robots.end()) {
+      (void)dsht_->addFrame(double(it->first) / rate, self->shape, robots);
+    }
+    last_frame_ = it->first;
+    frames_.erase(it);
+  }
+}
+
+void PlannerService::releaseSignals(double now_s) {
+  auto it = pending_signals_.begin();
+  while (it != pending_signals_.end() && it->activation_s <= now_s) {
+    const planning::dsht::OwnSuccess own = dsht_->onOwnPlanSuccess(it->stamp_s, it->activation_s);
+    if (own.accepted) {
+      dds::PlanningSignalSample signal;
+      signal.header.stamp_s = now_s;
+      signal.header.time_source = clock_->source();
+      signal.header.robot_id = robot_;
+      signal.planning_start_s = own.signal.stamp;
+      signal.iteration = it->iteration;
+      if (signal_writer_.write(std::move(signal))) {
+        ++stats_.signals_sent;
+      }
+    }
+    it = pending_signals_.erase(it);
+  }
+}
+
 void PlannerService::planOnce(double start_s) {
   const double activation = start_s + config_.planning_lag_s;
   const int continuity = setup_.task.continuity;
@@ -134,6 +210,19 @@ void PlannerService::planOnce(double start_s) {
   snapshot.robots = sensedTeammates(activation, snapshot.state.front());
   snapshot.obstacles = world_.obstacles.get();
   snapshot.previous = std::move(projected.previous);
+  double information_time = 0.0;
+  if (dsht_) {
+    planning::dsht::ActiveSet active = dsht_->activeSet(start_s);
+    if (!active.ready()) {
+      // Sec. 5.5 / docs/dsht.md "Holding": keep executing the current plan.
+      ++stats_.dsht_holds;
+      return;
+    }
+    information_time = active.information_time;
+    for (const planning::dsht::TeammatePlane& c : active.constraints) {
+      snapshot.teammate_constraints.push_back({c.teammate, c.plane});
+    }
+  }
   const double limit = scenario_.simulation.planning_time_limit;
   const core::StopCondition stop =
       limit > 0.0 ? core::StopCondition::after(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -188,13 +277,20 @@ void PlannerService::planOnce(double start_s) {
   }
   planning::TimedTrajectory timed{activation, iteration, std::move(result.trajectory), 0.0};
   history_.add(std::move(timed));
-  dds::PlanningSignalSample signal;
-  signal.header.stamp_s = finished;
-  signal.header.time_source = clock_->source();
-  signal.header.robot_id = robot_;
-  signal.planning_start_s = start_s;
-  signal.iteration = iteration;
-  signal_writer_.write(std::move(signal));
+  if (dsht_) {
+    pending_signals_.push_back({information_time, activation, iteration});
+  } else {
+    // Without DSHTs the signal only reports the success (recorded, not used by the planners).
+    dds::PlanningSignalSample signal;
+    signal.header.stamp_s = finished;
+    signal.header.time_source = clock_->source();
+    signal.header.robot_id = robot_;
+    signal.planning_start_s = start_s;
+    signal.iteration = iteration;
+    if (signal_writer_.write(std::move(signal))) {
+      ++stats_.signals_sent;
+    }
+  }
 }
 
 nlohmann::json PlannerService::radioStatistics() const {
@@ -224,7 +320,10 @@ std::string PlannerService::statisticsDetail() const {
                          {"stages", stages},
                          {"call_ms", calls},
                          {"rejected_samples", monitor_.rejectedTotal()},
-                         {"radio", radioStatistics()}};
+                         {"radio", radioStatistics()},
+                         {"dsht_holds", stats_.dsht_holds},
+                         {"signals_sent", stats_.signals_sent},
+                         {"signals_received", stats_.signals_received}};
   return j.dump();
 }
 
@@ -238,9 +337,15 @@ int PlannerService::run() {
     const double start = double(k) * period;
     if (!clock_->waitUntil(start, kWaitSlice)) {
       receive();
+      if (dsht_) {
+        releaseSignals(clock_->now());
+      }
       continue;
     }
     receive();
+    if (dsht_) {
+      releaseSignals(clock_->now());
+    }
     if (!odometry_) {
       if (!waiting_logged) {
         spdlog::info("waiting for own odometry before planning");

@@ -9,6 +9,7 @@
 #include "dds/clock.hpp"
 #include "dds/participant.hpp"
 #include "dds/reader.hpp"
+#include "planning/dsht/hyperplane_trajectories.hpp"
 #include "planning/plan_history.hpp"
 #include "planning/planner.hpp"
 #include "scenario/run_setup.hpp"
@@ -40,6 +41,18 @@ struct PlanningStatistics {
   std::map<std::string, std::uint64_t> statuses;                  ///< by toString(PlanStatus)
   std::map<std::string, std::pair<std::uint64_t, double>> stages;  ///< calls, seconds per stage
   std::map<std::string, std::uint64_t> projections;               ///< by toString(planning::Projection)
+  std::uint64_t dsht_holds{0};     ///< iterations skipped because the DSHT active set said hold
+  std::uint64_t signals_sent{0};   ///< own planning-success signals published
+  std::uint64_t signals_received{0};  ///< teammates' signals applied or found stale
+};
+
+/// A successful plan whose success signal goes out when the plan takes effect (Sec. 5.5.3: a
+/// teammate may discard the hyperplanes older than the stamp only once this robot executes the
+/// plan made with them).
+struct PendingSignal {
+  double stamp_s{0.0};       ///< information time of the plan's active set [s]
+  double activation_s{0.0};  ///< when the plan takes effect [s]
+  std::uint64_t iteration{0};
 };
 
 /// The planner service. Identity type; the constructor creates every DDS entity and the planner
@@ -56,6 +69,10 @@ class PlannerService {
 
  private:
   void receive();
+  /// Feeds the DSHT one detection frame per world publication stamp that is complete.
+  void recordFrames();
+  /// Publishes the success signals of plans that have taken effect by `now_s`.
+  void releaseSignals(double now_s);
   void planOnce(double start_s);
   /// Teammates as RLSS sees them at `at_s`, inflated for asynchrony; `ego` is the own position.
   [[nodiscard]] std::vector<planning::SensedRobot> sensedTeammates(double at_s, const Vector3& ego) const;
@@ -78,6 +95,7 @@ class PlannerService {
   dds::Reader<msgs::TeammateShapeState> teammate_reader_;
   service_kit::TracedWriter<msgs::Trajectory> trajectory_writer_;
   dds::Writer<msgs::PlanningSignal> signal_writer_;
+  dds::Reader<msgs::PlanningSignal> signal_reader_;
   service_kit::EndpointMonitor monitor_;
   service_kit::RateLimiter failure_log_;
   std::unique_ptr<planning::Planner> planner_;
@@ -85,6 +103,12 @@ class PlannerService {
   std::map<std::uint32_t, dds::TeammateShapeStateSample> teammates_;
   planning::PlanHistory history_;
   PlanningStatistics stats_;
+  /// DSHT bookkeeping (Sec. 5.5) for planners registered with a separator; empty otherwise.
+  std::optional<planning::dsht::HyperplaneTrajectories> dsht_;
+  /// Shapes of every robot (self included) by world publication stamp, until the frame is fed.
+  std::map<std::int64_t, std::vector<planning::SensedRobot>> frames_;
+  std::int64_t last_frame_{-1};
+  std::vector<PendingSignal> pending_signals_;
 };
 
 }  // namespace mrnav::mhp
