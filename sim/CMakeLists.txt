@@ -1,4 +1,4 @@
-foreach(component IN ITEMS lab world)
+foreach(component IN ITEMS dynamics lab world)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

@@ -19,15 +19,52 @@ bool overlapOpen(const geometry::AlignedBox& a, const geometry::AlignedBox& b) {
   return (a.min().array() < b.max().array()).all() && (b.min().array() < a.max().array()).all();
 }
 
+constexpr std::size_t kNoEpisode = static_cast<std::size_t>(-1);
+
 }  // namespace
+
+const char* toString(CollisionKind kind) {
+  switch (kind) {
+    case CollisionKind::kStaticObstacle:
+      return "static_obstacle";
+    case CollisionKind::kDynamicObstacle:
+      return "dynamic_obstacle";
+    case CollisionKind::kTeammate:
+      return "teammate";
+  }
+  return "?";
+}
 
 MetricsRecorder::MetricsRecorder(std::vector<RobotBody> robots, const map::ObstacleMap* obstacles,
                                  scenario::MetricsConfig config)
-    : robots_(std::move(robots)), obstacles_(obstacles), config_(config), tracks_(robots_.size()) {
+    : robots_(std::move(robots)),
+      obstacles_(obstacles),
+      config_(config),
+      tracks_(robots_.size()),
+      open_episodes_(robots_.size(), {kNoEpisode, kNoEpisode, kNoEpisode}) {
   core::validateConfig(config_, "metrics");
 }
 
-void MetricsRecorder::record(double t, const Points& positions) {
+void MetricsRecorder::updateEpisodes(std::size_t robot, const CollisionState& before, double t) {
+  const CollisionState& now = tracks_[robot].now;
+  const std::array<std::pair<bool, bool>, 3> flags{{{before.static_obstacle, now.static_obstacle},
+                                                     {before.dynamic_obstacle, now.dynamic_obstacle},
+                                                     {before.teammate, now.teammate}}};
+  for (std::size_t k = 0; k < flags.size(); ++k) {
+    const auto [was, is] = flags[k];
+    std::size_t& open = open_episodes_[robot][k];
+    if (is && !was) {
+      open = episodes_.size();
+      episodes_.push_back(CollisionEpisode{robot, static_cast<CollisionKind>(k), t, kNotAvailable});
+    } else if (was && !is && open != kNoEpisode) {
+      episodes_[open].end_s = t;
+      open = kNoEpisode;
+    }
+  }
+}
+
+void MetricsRecorder::record(double t, const Points& positions,
+                             const std::vector<geometry::AlignedBox>& dynamic_obstacles) {
   if (positions.size() != robots_.size()) {
     throw std::invalid_argument("MetricsRecorder::record: expected " +
                                 std::to_string(robots_.size()) + " positions, got " +
@@ -60,7 +97,15 @@ void MetricsRecorder::record(double t, const Points& positions) {
       track.window.pop_front();
     }
   }
-  detectCollisions(positions);
+  std::vector<CollisionState> before;
+  before.reserve(tracks_.size());
+  for (const Track& track : tracks_) {
+    before.push_back(track.now);
+  }
+  detectCollisions(positions, dynamic_obstacles);
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    updateEpisodes(i, before[i], t);
+  }
   for (Track& track : tracks_) {
     const CollisionState& now = track.now;
     track.ever.static_obstacle = track.ever.static_obstacle || now.static_obstacle;
@@ -83,7 +128,8 @@ void MetricsRecorder::record(double t, const Points& positions) {
   started_ = true;
 }
 
-void MetricsRecorder::detectCollisions(const Points& positions) {
+void MetricsRecorder::detectCollisions(const Points& positions,
+                                       const std::vector<geometry::AlignedBox>& dynamic_obstacles) {
   const std::size_t n = robots_.size();
   std::vector<geometry::AlignedBox> boxes;
   boxes.reserve(n);
@@ -100,6 +146,12 @@ void MetricsRecorder::detectCollisions(const Points& positions) {
     }
     if (obstacles_ != nullptr && obstacles_->anyIntersecting(boxes[i].inflated(-kTouchTolerance))) {
       tracks_[i].now.static_obstacle = true;
+    }
+    for (const geometry::AlignedBox& obstacle : dynamic_obstacles) {
+      if (overlapOpen(boxes[i], obstacle)) {
+        tracks_[i].now.dynamic_obstacle = true;
+        break;
+      }
     }
   }
 }

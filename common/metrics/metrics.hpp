@@ -2,6 +2,8 @@
 /// Per-robot and per-run metrics shared by the batch lab and the world processes, with the definitions of Sec. 4.6 /
 /// Sec. 4.6.3.3 (Table 4.3) and Sec. 6.4.1.3 (see docs/lab.md for the exact rules).
 
+#include <array>
+#include <cmath>
 #include <cstddef>
 #include <deque>
 #include <limits>
@@ -24,9 +26,23 @@ inline constexpr double kNotAvailable = std::numeric_limits<double>::quiet_NaN()
 /// What a robot touches at one sample (true shapes, open sets: touching is not a collision).
 struct CollisionState {
   bool static_obstacle{false};   ///< overlaps an obstacle box of the real map
-  bool dynamic_obstacle{false};  ///< overlaps a dynamic obstacle (none are simulated yet)
+  bool dynamic_obstacle{false};  ///< overlaps a dynamic obstacle given to record()
   bool teammate{false};          ///< overlaps another robot
   [[nodiscard]] bool any() const { return static_obstacle || dynamic_obstacle || teammate; }
+};
+
+/// What a collision episode is with.
+enum class CollisionKind { kStaticObstacle, kDynamicObstacle, kTeammate };
+[[nodiscard]] const char* toString(CollisionKind kind);
+
+/// One uninterrupted stretch of samples in which a robot overlaps something of one kind: from
+/// the first sample in collision to the first sample free again (end NaN while it lasts).
+struct CollisionEpisode {
+  std::size_t robot{0};
+  CollisionKind kind{CollisionKind::kStaticObstacle};
+  double start_s{kNotAvailable};  ///< [s]
+  double end_s{kNotAvailable};    ///< [s], NaN while ongoing
+  [[nodiscard]] bool ongoing() const { return std::isnan(end_s); }
 };
 
 /// A robot as the metrics see it: its true shape at the origin and its goal.
@@ -78,8 +94,10 @@ class MetricsRecorder {
                   scenario::MetricsConfig config);
 
   /// Adds the sample at time `t` (strictly increasing; the first call is the initial state).
+  /// `dynamic_obstacles` are the regions the dynamic obstacles occupy at t (world frame).
   /// Throws std::invalid_argument when `positions` has the wrong size or t does not increase.
-  void record(double t, const Points& positions);
+  void record(double t, const Points& positions,
+              const std::vector<geometry::AlignedBox>& dynamic_obstacles = {});
 
   [[nodiscard]] std::size_t size() const { return robots_.size(); }
   [[nodiscard]] double time() const { return time_; }
@@ -93,6 +111,9 @@ class MetricsRecorder {
   [[nodiscard]] bool settled() const;
   /// Collisions of robot i at the last sample.
   [[nodiscard]] const CollisionState& collisions(std::size_t i) const;
+  /// Every collision episode so far, in the order they started (robots in index order within
+  /// one sample; static, dynamic, teammate within one robot).
+  [[nodiscard]] const std::vector<CollisionEpisode>& episodes() const { return episodes_; }
   /// The outcomes at the last sample (planning counters left zero).
   [[nodiscard]] std::vector<RobotOutcome> outcomes() const;
 
@@ -111,12 +132,16 @@ class MetricsRecorder {
     double path_length{0.0};
     std::deque<std::pair<double, Vector3>> window;
   };
-  void detectCollisions(const Points& positions);
+  void detectCollisions(const Points& positions, const std::vector<geometry::AlignedBox>& dynamic_obstacles);
+  void updateEpisodes(std::size_t robot, const CollisionState& before, double t);
 
   std::vector<RobotBody> robots_;
   const map::ObstacleMap* obstacles_;
   scenario::MetricsConfig config_;
   std::vector<Track> tracks_;
+  std::vector<CollisionEpisode> episodes_;
+  /// Per robot and kind: index into episodes_ of the ongoing episode, or npos.
+  std::vector<std::array<std::size_t, 3>> open_episodes_;
   double time_{0.0};
   bool started_{false};
 };

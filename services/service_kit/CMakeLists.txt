@@ -11,7 +11,6 @@ mrnav_library(NAME service
     monitor.cpp
     lifecycle.cpp
     trace.cpp
-    timed_trajectory.cpp
     service_main.cpp
-  PUBLIC_DEPS mrnav::dds mrnav::scenario mrnav::core spdlog::spdlog
+  PUBLIC_DEPS mrnav::dds mrnav::scenario mrnav::dynamics mrnav::core spdlog::spdlog
   PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,18 +1,29 @@
 #include "service_kit/stack_config.hpp"
 
+#include <string>
 #include <vector>
 
 namespace mrnav::service_kit {
 
 void WorldStackConfig::validate(core::Violations& out, const std::string& path) const {
   out.require(step_s > 0.0, core::joinPath(path, "step_s"), "> 0", step_s);
-  out.require(real_time_factor > 0.0, core::joinPath(path, "real_time_factor"), "> 0", real_time_factor);
+  out.require(real_time_factor > 0.0 || (real_time_factor == 0.0 && lock_step),
+              core::joinPath(path, "real_time_factor"), "> 0 (0 only with lock_step)", real_time_factor);
+  out.require(!lock_step || dynamics == sim::DynamicsKind::kRigidBody, core::joinPath(path, "lock_step"),
+              "only with dynamics rigid_body", lock_step);
+  out.require(lock_step_timeout_s > 0.0, core::joinPath(path, "lock_step_timeout_s"), "> 0", lock_step_timeout_s);
+  out.require(dynamics != sim::DynamicsKind::kRigidBody || step_s >= rigid_body.step_s - 1e-12,
+              core::joinPath(path, "step_s"), ">= rigid_body.step_s", step_s);
   out.require(odometry_period_s >= step_s, core::joinPath(path, "odometry_period_s"), ">= step_s",
               odometry_period_s);
   out.require(start_timeout_s > 0.0, core::joinPath(path, "start_timeout_s"), "> 0", start_timeout_s);
   out.require(trajectory_topic == "reference" || trajectory_topic == "active",
               core::joinPath(path, "trajectory_topic"), "reference or active", trajectory_topic);
   out.require(end_linger_s >= 0.0, core::joinPath(path, "end_linger_s"), ">= 0", end_linger_s);
+}
+
+sim::DynamicsSetup WorldStackConfig::dynamicsSetup() const {
+  return sim::DynamicsSetup{dynamics, rigid_body, dynamic_obstacles};
 }
 
 void PlannerStackConfig::validate(core::Violations& out, const std::string& path) const {
@@ -41,6 +52,11 @@ StackScenario loadStackScenario(const std::string& file) {
         violations.push_back(file + ": " + v);
       }
     }
+  }
+  const std::size_t vehicles = result.stack.world.rigid_body.vehicles.size();
+  if (violations.empty() && vehicles != 0 && vehicles != result.scenario.robotCount()) {
+    violations.push_back(file + ": stack.world.rigid_body.vehicles: must have one entry per robot (" +
+                         std::to_string(result.scenario.robotCount()) + "), got " + std::to_string(vehicles));
   }
   if (!violations.empty()) {
     throw core::ConfigError(violations);

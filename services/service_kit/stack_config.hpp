@@ -4,33 +4,54 @@
 /// (common/scenario) shared with the batch lab. Keys are documented in docs/deploy.md.
 
 #include "core/config.hpp"
+#include "dynamics/make_dynamics.hpp"
 #include "scenario/scenario.hpp"
 
 #include <string>
 
 namespace mrnav::service_kit {
 
-/// Kinematic world process (services/world).
+/// World process (services/world).
 struct WorldStackConfig {
-  double step_s{0.01};               ///< simulation step [s], > 0
-  double real_time_factor{1.0};      ///< requested sim-time rate / wall-time rate, > 0
+  /// Dynamics the world runs: `kinematic` (robots follow their trajectories exactly) or
+  /// `rigid_body` (Bullet quadrotors driven by motor speed commands), docs/physics.md.
+  sim::DynamicsKind dynamics{sim::DynamicsKind::kKinematic};
+  double step_s{0.01};               ///< world loop step (clock and metrics) [s], > 0
+  /// Requested sim-time rate / wall-time rate, >= 0; 0 = as fast as the processes allow (only
+  /// with lock_step).
+  double real_time_factor{1.0};
+  /// rigid_body only: after every odometry publication wait until every robot not in its safe
+  /// descent has sent a motor command stamped at or after it (lock-step on the clock).
+  bool lock_step{false};
+  /// Longest wall time one lock-step wait lasts [s], > 0; robots still silent are not waited for
+  /// in that step (their command timeout then applies in sim time).
+  double lock_step_timeout_s{1.0};
   double odometry_period_s{0.02};    ///< odometry and teammate publication period [s], >= step
   double start_timeout_s{60.0};      ///< wall time to wait for every planner to match [s], > 0
   /// Topic whose trajectories the robots follow: `reference` (medium_horizon_planner output,
   /// until the commander exists) or `active` (commander output).
   std::string trajectory_topic{"reference"};
   double end_linger_s{1.0};          ///< wall time the world keeps running after the end [s], >= 0
+  sim::RigidBodyConfig rigid_body;   ///< rigid_body dynamics parameters and vehicles
+  sim::DynamicObstaclesConfig dynamic_obstacles;  ///< simulated dynamic obstacles (both dynamics)
 
   template <class V>
   void visitFields(V& v) {
-    v("step_s", step_s, "simulation step [s], > 0");
-    v("real_time_factor", real_time_factor, "sim-time rate / wall-time rate, > 0");
+    v("dynamics", dynamics, "kinematic | rigid_body");
+    v("step_s", step_s, "world loop step [s], > 0");
+    v("real_time_factor", real_time_factor, "sim-time rate / wall-time rate, >= 0 (0 = as fast as possible)");
+    v("lock_step", lock_step, "rigid_body: wait for every robot's motor command each odometry period");
+    v("lock_step_timeout_s", lock_step_timeout_s, "longest lock-step wait [s], > 0");
     v("odometry_period_s", odometry_period_s, "odometry publication period [s], >= step_s");
     v("start_timeout_s", start_timeout_s, "wall time to wait for every planner [s], > 0");
     v("trajectory_topic", trajectory_topic, "reference | active");
     v("end_linger_s", end_linger_s, "wall time to keep publishing after the end [s], >= 0");
+    v("rigid_body", rigid_body, "rigid-body dynamics (dynamics rigid_body)");
+    v("dynamic_obstacles", dynamic_obstacles, "simulated dynamic obstacles");
   }
   void validate(core::Violations& out, const std::string& path) const;
+  /// The dynamics selection as sim::makeDynamics takes it.
+  [[nodiscard]] sim::DynamicsSetup dynamicsSetup() const;
 };
 
 /// Medium-horizon planner process (services/medium_horizon_planner).
@@ -62,7 +83,7 @@ struct StackConfig {
 
   template <class V>
   void visitFields(V& v) {
-    v("world", world, "kinematic world process");
+    v("world", world, "world process");
     v("planner", planner, "medium-horizon planner processes");
   }
 };
@@ -76,7 +97,9 @@ struct StackScenario {
 
 /// Loads `file` strictly: everything but `stack:` through scenario::loadScenarioFile (which keeps
 /// `stack:` as an extension section; relative paths resolve against the file's directory), then
-/// `stack:` into StackConfig. Throws one core::ConfigError listing every violation of both parts.
+/// `stack:` into StackConfig, then checks the parts against each other (one entry of
+/// stack.world.rigid_body.vehicles per robot when given). Throws one core::ConfigError listing
+/// every violation.
 [[nodiscard]] StackScenario loadStackScenario(const std::string& file);
 
 }  // namespace mrnav::service_kit

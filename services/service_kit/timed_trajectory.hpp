@@ -1,25 +1,12 @@
 #pragma once
-/// Trajectory playback shared by the world (which executes trajectories) and the planners (which
-/// predict what the world executes): a trajectory starts at its activation time, holds its end
-/// position at rest afterwards (App. C.5.2).
+/// The services' names for trajectory playback (splines/timed_trajectory.hpp): the world executes
+/// trajectories through its dynamics (sim/dynamics), the planners predict what it executes.
 
-#include "core/types.hpp"
-#include "splines/piecewise_bezier.hpp"
-
-#include <cstdint>
+#include "splines/timed_trajectory.hpp"
 
 namespace mrnav::service_kit {
 
-/// A trajectory with the instant its local time 0 maps to.
-struct TimedTrajectory {
-  double activation_s{0.0};               ///< [s], clock of the run
-  std::uint64_t plan_id{0};               ///< planner iteration that produced it
-  splines::PiecewiseBezier trajectory;    ///< non-empty
-  double speed_bound{0.0};                ///< control-point bound of |velocity| [m/s]
-};
-
-/// Derivative k >= 0 of the played-back position at time t [m/s^k]: before the activation the
-/// start, after the end the end position at rest.
-[[nodiscard]] Vector3 playback(const TimedTrajectory& timed, double t, int k);
+using splines::playback;
+using splines::TimedTrajectory;
 
 }  // namespace mrnav::service_kit

@@ -1,5 +1,5 @@
 #include "service_kit/service_main.hpp"
-#include "world/kinematic_world.hpp"
+#include "world/world_service.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
                                                "recorders to wait for before starting the clock");
                               }};
   return kit::runService(argc, argv, spec, [&](kit::ServiceContext& context) {
-    mrnav::world::KinematicWorld world(context, world_options);
+    mrnav::world::WorldService world(context, world_options);
     return world.run();
   });
 }

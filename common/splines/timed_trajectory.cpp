@@ -1,8 +1,8 @@
-#include "service_kit/timed_trajectory.hpp"
+#include "splines/timed_trajectory.hpp"
 
 #include <algorithm>
 
-namespace mrnav::service_kit {
+namespace mrnav::splines {
 
 Vector3 playback(const TimedTrajectory& timed, double t, int k) {
   const double local = t - timed.activation_s;
@@ -12,4 +12,4 @@ Vector3 playback(const TimedTrajectory& timed, double t, int k) {
   return timed.trajectory.derivative(std::clamp(local, 0.0, timed.trajectory.duration()), k);
 }
 
-}  // namespace mrnav::service_kit
+}  // namespace mrnav::splines

@@ -1,0 +1,134 @@
+#include "dynamics/dynamic_obstacles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "prediction/behavior_models.hpp"
+
+namespace mrnav::sim {
+namespace {
+
+constexpr double kTimeEpsilon = 1e-9;
+constexpr const char* kMovementNames[] = {"goal_attractive", "constant_velocity", "rotating"};
+
+Vector3 uniformIn(std::mt19937_64& rng, const Vector3& lo, const Vector3& hi) {
+  Vector3 v;
+  for (int a = 0; a < 3; ++a) {
+    v[a] = std::uniform_real_distribution<double>(lo[a], std::nextafter(hi[a], hi[a] + 1.0))(rng);
+  }
+  return v;
+}
+
+Vector3 unitDirection(std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (;;) {
+    const Vector3 v(normal(rng), normal(rng), normal(rng));
+    if (v.norm() > 1e-9) {
+      return v.normalized();
+    }
+  }
+}
+
+}  // namespace
+
+void DynamicObstaclesConfig::validate(core::Violations& out, const std::string& path) const {
+  out.require(count >= 0, core::joinPath(path, "count"), ">= 0", count);
+  for (int a = 0; a < 3; ++a) {
+    out.require(size_min[a] > 0.0, core::joinPath(path, "size_min"), "> 0 per axis", size_min[a]);
+    out.require(size_max[a] >= size_min[a], core::joinPath(path, "size_max"), ">= size_min per axis", size_max[a]);
+  }
+  out.require(!movements.empty(), core::joinPath(path, "movements"), "non-empty", movements.size());
+  for (const std::string& m : movements) {
+    const bool known = std::find(std::begin(kMovementNames), std::end(kMovementNames), m) != std::end(kMovementNames);
+    out.require(known, core::joinPath(path, "movements"), "goal_attractive | constant_velocity | rotating", m);
+  }
+  out.require(desired_speed >= 0.0, core::joinPath(path, "desired_speed"), ">= 0", desired_speed);
+  out.require(repulsion_strength >= 0.0, core::joinPath(path, "repulsion_strength"), ">= 0", repulsion_strength);
+  out.require(decision_period_min > 0.0, core::joinPath(path, "decision_period_min"), "> 0", decision_period_min);
+  out.require(decision_period_max >= decision_period_min, core::joinPath(path, "decision_period_max"),
+              ">= decision_period_min", decision_period_max);
+  out.require(max_speed > 0.0, core::joinPath(path, "max_speed"), "> 0", max_speed);
+}
+
+ObstacleSwarm::ObstacleSwarm(const DynamicObstaclesConfig& config, std::uint64_t seed, const Points& robot_positions)
+    : config_(config), rng_(seed + static_cast<std::uint64_t>(static_cast<std::int64_t>(config.seed_offset))) {
+  core::validateConfig(config_, "dynamic_obstacles");
+  const Points at_rest(robot_positions.size(), Vector3::Zero());
+  const std::shared_ptr<const planning::InteractionModel> interaction =
+      config_.repulsion_strength > 0.0 ? std::make_shared<prediction::RepulsiveInteraction>(config_.repulsion_strength)
+                                       : nullptr;
+  for (int i = 0; i < config_.count; ++i) {
+    ObstacleState s;
+    s.id = static_cast<std::uint32_t>(i);
+    const Vector3 size = uniformIn(rng_, config_.size_min, config_.size_max);
+    s.shape = geometry::AlignedBox(-size / 2.0, size / 2.0);
+    s.position = uniformIn(rng_, config_.spawn.min, config_.spawn.max);
+    const std::string& kind = config_.movements[std::uniform_int_distribution<std::size_t>(
+        0, config_.movements.size() - 1)(rng_)];
+    Agent agent;
+    if (kind == "goal_attractive") {
+      agent.movement = std::make_shared<prediction::GoalAttractiveMovement>(
+          uniformIn(rng_, config_.goals.min, config_.goals.max), config_.desired_speed);
+    } else if (kind == "constant_velocity") {
+      agent.movement = std::make_shared<prediction::ConstantVelocityMovement>(unitDirection(rng_) *
+                                                                              config_.desired_speed);
+    } else {
+      agent.movement = std::make_shared<prediction::RotatingMovement>(
+          uniformIn(rng_, config_.rotation_centers.min, config_.rotation_centers.max), config_.desired_speed);
+    }
+    agent.interaction = interaction;
+    states_.push_back(s);
+    agents_.push_back(std::move(agent));
+  }
+  for (std::size_t i = 0; i < states_.size(); ++i) {
+    decide(i, 0.0, robot_positions, at_rest);
+  }
+}
+
+void ObstacleSwarm::decide(std::size_t i, double t, const Points& robot_positions, const Points& robot_velocities) {
+  Agent& agent = agents_[i];
+  Vector3 v = prediction::interactWithRobots(*agent.movement, agent.interaction.get(), states_[i].position,
+                                             robot_positions, robot_velocities);
+  const double speed = v.norm();
+  if (!std::isfinite(speed)) {
+    v = Vector3::Zero();
+  } else if (speed > config_.max_speed) {
+    v *= config_.max_speed / speed;
+  }
+  states_[i].velocity = v;
+  agent.next_decision =
+      t + std::uniform_real_distribution<double>(config_.decision_period_min, config_.decision_period_max)(rng_);
+}
+
+void ObstacleSwarm::advanceTo(double t, const Points& robot_positions, const Points& robot_velocities) {
+  if (!(t >= time_)) {
+    throw std::invalid_argument("ObstacleSwarm::advanceTo: time must not decrease");
+  }
+  for (std::size_t i = 0; i < states_.size(); ++i) {
+    double cursor = time_;
+    while (agents_[i].next_decision <= t + kTimeEpsilon) {
+      const double at = std::max(cursor, agents_[i].next_decision);
+      states_[i].position += states_[i].velocity * (at - cursor);
+      cursor = at;
+      decide(i, at, robot_positions, robot_velocities);
+    }
+    states_[i].position += states_[i].velocity * (t - cursor);
+  }
+  time_ = t;
+}
+
+double ObstacleSwarm::maxSpeed() const {
+  double v = 0.0;
+  for (const ObstacleState& s : states_) {
+    v = std::max(v, s.velocity.norm());
+  }
+  return v;
+}
+
+planning::BehaviorHypothesis ObstacleSwarm::behavior(std::size_t i) const {
+  const Agent& agent = agents_.at(i);
+  return planning::BehaviorHypothesis{agent.movement, agent.interaction, 1.0};
+}
+
+}  // namespace mrnav::sim

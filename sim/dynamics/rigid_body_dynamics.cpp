@@ -1,0 +1,300 @@
+#include "dynamics/rigid_body_dynamics.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace mrnav::sim {
+namespace {
+
+constexpr double kTimeEpsilon = 1e-9;
+
+// Collision filter groups: obstacles (static and kinematic) only ever touch robots, so the
+// broadphase never pairs two obstacles.
+constexpr int kRobotGroup = 1;
+constexpr int kStaticGroup = 2;
+constexpr int kDynamicGroup = 4;
+
+btVector3 toBullet(const Vector3& v) { return btVector3(v.x(), v.y(), v.z()); }
+Vector3 fromBullet(const btVector3& v) { return Vector3(v.x(), v.y(), v.z()); }
+
+RotorSpeeds equalSpeeds(double w) { return RotorSpeeds{w, w, w, w}; }
+
+}  // namespace
+
+void RigidBodyConfig::validate(core::Violations& out, const std::string& path) const {
+  out.require(step_s > 0.0 && step_s <= 0.01, core::joinPath(path, "step_s"), "in (0, 0.01]", step_s);
+  out.require(command_timeout_s > 0.0, core::joinPath(path, "command_timeout_s"), "> 0", command_timeout_s);
+  out.require(ramp_down_s >= 0.0, core::joinPath(path, "ramp_down_s"), ">= 0", ramp_down_s);
+  out.require(descent_thrust_ratio >= 0.0 && descent_thrust_ratio < 1.0, core::joinPath(path, "descent_thrust_ratio"),
+              "in [0, 1)", descent_thrust_ratio);
+  out.require(collision_margin > 0.0 && collision_margin <= 0.04, core::joinPath(path, "collision_margin"),
+              "in (0, 0.04]", collision_margin);
+  out.require(friction >= 0.0, core::joinPath(path, "friction"), ">= 0", friction);
+  out.require(restitution >= 0.0 && restitution <= 1.0, core::joinPath(path, "restitution"), "in [0, 1]",
+              restitution);
+}
+
+const control::QuadrotorParams& RigidBodyConfig::vehicleOf(std::size_t i) const {
+  return vehicles.empty() ? vehicle : vehicles.at(i);
+}
+
+struct RigidBodyDynamics::Impl {
+  struct Vehicle {
+    Vehicle(RigidBodyRobot r, const RotorSpeeds& initial)
+        : robot(std::move(r)), motors(robot.params, initial), command(initial) {}
+    RigidBodyRobot robot;
+    MotorSet motors;
+    RotorSpeeds command{};       ///< last command (or hover before the first)
+    double last_command_s{0.0};  ///< time of the last command [s]
+    bool descending{false};
+    double descent_start_s{0.0};
+    RotorSpeeds ramp_from{};
+    double descent_speed{0.0};
+    double max_acceleration{0.0};  ///< full thrust / mass + g [m/s^2]
+    Vector3 previous_velocity{Vector3::Zero()};
+    Vector3 acceleration{Vector3::Zero()};
+    std::unique_ptr<btCollisionShape> shape;
+    std::unique_ptr<btCollisionShape> child;  ///< box inside a compound when the shape is offset
+    std::unique_ptr<btRigidBody> body;
+  };
+  struct Kinematic {
+    std::unique_ptr<btBoxShape> shape;
+    std::unique_ptr<btDefaultMotionState> motion;
+    std::unique_ptr<btRigidBody> body;
+  };
+  struct Fixed {
+    std::unique_ptr<btCollisionShape> shape;
+    std::unique_ptr<btRigidBody> body;
+  };
+
+  RigidBodyConfig config;
+  btDefaultCollisionConfiguration collision_config;
+  btCollisionDispatcher dispatcher{&collision_config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+  std::vector<Vehicle> vehicles;
+  std::vector<Kinematic> kinematic;
+  std::vector<Fixed> fixed;
+  ObstacleSwarm obstacles;
+  std::int64_t steps{0};
+
+  explicit Impl(const RigidBodyConfig& c) : config(c) { world.setGravity(btVector3(0, 0, 0)); }
+
+  ~Impl() {
+    for (Vehicle& v : vehicles) {
+      world.removeRigidBody(v.body.get());
+    }
+    for (Kinematic& k : kinematic) {
+      world.removeRigidBody(k.body.get());
+    }
+    for (Fixed& f : fixed) {
+      world.removeRigidBody(f.body.get());
+    }
+  }
+
+  [[nodiscard]] double time() const { return static_cast<double>(steps) * config.step_s; }
+
+  void addFixed(std::unique_ptr<btCollisionShape> shape, const btTransform& pose) {
+    shape->setMargin(config.collision_margin);
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get());
+    info.m_startWorldTransform = pose;
+    info.m_friction = config.friction;
+    info.m_restitution = config.restitution;
+    Fixed f{std::move(shape), std::make_unique<btRigidBody>(info)};
+    world.addRigidBody(f.body.get(), kStaticGroup, kRobotGroup);
+    fixed.push_back(std::move(f));
+  }
+
+  void addVehicle(RigidBodyRobot robot) {
+    const control::QuadrotorParams& p = robot.params;
+    const double hover = hoverSpeed(p);
+    Vehicle v(robot, equalSpeeds(hover));
+    v.descent_speed = std::sqrt(config.descent_thrust_ratio * p.mass * p.gravity / (4.0 * p.thrust_coefficient));
+    v.max_acceleration = 4.0 * p.thrust_coefficient * p.max_rotor_speed * p.max_rotor_speed / p.mass + p.gravity;
+    const Vector3 half = robot.shape.size() / 2.0;
+    const Vector3 center = robot.shape.center();
+    if (center.norm() > 0.0) {
+      v.child = std::make_unique<btBoxShape>(toBullet(half));
+      v.child->setMargin(config.collision_margin);
+      auto compound = std::make_unique<btCompoundShape>();
+      btTransform offset;
+      offset.setIdentity();
+      offset.setOrigin(toBullet(center));
+      compound->addChildShape(offset, v.child.get());
+      v.shape = std::move(compound);
+    } else {
+      v.shape = std::make_unique<btBoxShape>(toBullet(half));
+      v.shape->setMargin(config.collision_margin);
+    }
+    btRigidBody::btRigidBodyConstructionInfo info(p.mass, nullptr, v.shape.get(), toBullet(p.inertia_diagonal));
+    info.m_startWorldTransform.setIdentity();
+    info.m_startWorldTransform.setOrigin(toBullet(robot.start));
+    info.m_friction = config.friction;
+    info.m_restitution = config.restitution;
+    v.body = std::make_unique<btRigidBody>(info);
+    v.body->setFlags(v.body->getFlags() | BT_DISABLE_WORLD_GRAVITY);
+    v.body->setGravity(btVector3(0, 0, -p.gravity));
+    v.body->setDamping(0.0, 0.0);
+    v.body->setActivationState(DISABLE_DEACTIVATION);
+    world.addRigidBody(v.body.get(), kRobotGroup, kRobotGroup | kStaticGroup | kDynamicGroup);
+    vehicles.push_back(std::move(v));
+  }
+
+  void addKinematic(const ObstacleState& s) {
+    Kinematic k;
+    k.shape = std::make_unique<btBoxShape>(toBullet(s.shape.size() / 2.0));
+    k.shape->setMargin(config.collision_margin);
+    k.motion = std::make_unique<btDefaultMotionState>(pose(s));
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, k.motion.get(), k.shape.get());
+    info.m_friction = config.friction;
+    info.m_restitution = config.restitution;
+    k.body = std::make_unique<btRigidBody>(info);
+    k.body->setCollisionFlags(k.body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    k.body->setActivationState(DISABLE_DEACTIVATION);
+    world.addRigidBody(k.body.get(), kDynamicGroup, kRobotGroup);
+    kinematic.push_back(std::move(k));
+  }
+
+  static btTransform pose(const ObstacleState& s) {
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(toBullet(s.position + s.shape.center()));
+    return t;
+  }
+
+  [[nodiscard]] RobotState state(std::size_t i) const {
+    const Vehicle& v = vehicles[i];
+    const btTransform& pose = v.body->getWorldTransform();
+    const btQuaternion q = pose.getRotation();
+    RobotState s;
+    s.position = fromBullet(pose.getOrigin());
+    s.velocity = fromBullet(v.body->getLinearVelocity());
+    s.acceleration = v.acceleration;
+    s.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized();
+    s.angular_velocity = s.orientation.conjugate() * fromBullet(v.body->getAngularVelocity());
+    return s;
+  }
+};
+
+RigidBodyDynamics::RigidBodyDynamics(const RigidBodyConfig& config, std::vector<RigidBodyRobot> robots,
+                                     const StaticScene& scene, ObstacleSwarm obstacles)
+    : Dynamics(robots.size()), impl_(std::make_unique<Impl>(config)) {
+  core::validateConfig(config, "rigid_body");
+  if (obstacles.time() != 0.0) {
+    throw std::invalid_argument("RigidBodyDynamics: the obstacle swarm must start at t = 0");
+  }
+  for (const geometry::AlignedBox& b : scene.boxes) {
+    btTransform pose;
+    pose.setIdentity();
+    pose.setOrigin(toBullet(b.center()));
+    impl_->addFixed(std::make_unique<btBoxShape>(toBullet(b.size() / 2.0)), pose);
+  }
+  if (scene.floor) {
+    btTransform pose;
+    pose.setIdentity();
+    impl_->addFixed(std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), scene.floor_z), pose);
+  }
+  for (RigidBodyRobot& r : robots) {
+    core::validateConfig(r.params, "vehicle");
+    impl_->addVehicle(std::move(r));
+  }
+  impl_->obstacles = std::move(obstacles);
+  for (const ObstacleState& s : impl_->obstacles.states()) {
+    impl_->addKinematic(s);
+  }
+}
+
+RigidBodyDynamics::~RigidBodyDynamics() = default;
+
+double RigidBodyDynamics::time() const { return impl_->time(); }
+
+const std::vector<ObstacleState>& RigidBodyDynamics::obstacles() const { return impl_->obstacles.states(); }
+
+double RigidBodyDynamics::speedBound(double until) const {
+  const double horizon = std::max(0.0, until - time());
+  double bound = impl_->obstacles.maxSpeed();
+  for (const Impl::Vehicle& v : impl_->vehicles) {
+    bound = std::max(bound, double(v.body->getLinearVelocity().length()) + v.max_acceleration * horizon);
+  }
+  return bound;
+}
+
+const RotorSpeeds& RigidBodyDynamics::motorSpeeds(std::size_t i) const { return impl_->vehicles.at(i).motors.speeds(); }
+
+bool RigidBodyDynamics::commandsTimedOut(std::size_t i) const { return impl_->vehicles.at(i).descending; }
+
+std::int64_t RigidBodyDynamics::steps() const { return impl_->steps; }
+
+const RigidBodyConfig& RigidBodyDynamics::config() const { return impl_->config; }
+
+CommandOutcome RigidBodyDynamics::doCommand(std::size_t robot, RobotCommand command) {
+  Impl::Vehicle& v = impl_->vehicles[robot];
+  v.command = std::get<MotorSpeedsCommand>(command).speeds;
+  v.last_command_s = time();
+  if (v.descending) {
+    v.descending = false;
+    ++counters_.command_resumes;
+    notify(DynamicsNotice{DynamicsNotice::Kind::kCommandResumed, robot, time()});
+  }
+  return CommandOutcome::kAccepted;
+}
+
+void RigidBodyDynamics::doAdvanceTo(double t) {
+  Impl& m = *impl_;
+  const double dt = m.config.step_s;
+  Points positions(m.vehicles.size());
+  Points velocities(m.vehicles.size());
+  while (static_cast<double>(m.steps + 1) * dt <= t + kTimeEpsilon) {
+    const double now = m.time();
+    for (std::size_t i = 0; i < m.vehicles.size(); ++i) {
+      Impl::Vehicle& v = m.vehicles[i];
+      if (!v.descending && now - v.last_command_s > m.config.command_timeout_s + kTimeEpsilon) {
+        v.descending = true;
+        v.descent_start_s = now;
+        v.ramp_from = v.command;
+        ++counters_.command_timeouts;
+        notify(DynamicsNotice{DynamicsNotice::Kind::kCommandTimeout, i, now});
+      }
+      RotorSpeeds command = v.command;
+      if (v.descending) {
+        const double s = m.config.ramp_down_s > 0.0
+                             ? std::min(1.0, (now - v.descent_start_s) / m.config.ramp_down_s)
+                             : 1.0;
+        for (std::size_t k = 0; k < command.size(); ++k) {
+          command[k] = v.ramp_from[k] + (v.descent_speed - v.ramp_from[k]) * s;
+        }
+      }
+      v.motors.step(command, dt);
+      const btTransform& pose = v.body->getWorldTransform();
+      const btMatrix3x3& rotation = pose.getBasis();
+      const Vector3 body_velocity = fromBullet(v.body->getLinearVelocity() * rotation);  // R^T v
+      const BodyWrench w = rotorWrench(v.robot.params, v.motors.speeds(), body_velocity);
+      v.body->applyCentralForce(rotation * toBullet(w.force));
+      v.body->applyTorque(rotation * toBullet(w.torque));
+      positions[i] = fromBullet(pose.getOrigin());
+      velocities[i] = fromBullet(v.body->getLinearVelocity());
+      v.previous_velocity = velocities[i];
+    }
+    const double next = static_cast<double>(m.steps + 1) * dt;
+    if (m.obstacles.size() > 0) {
+      m.obstacles.advanceTo(next, positions, velocities);
+      for (std::size_t j = 0; j < m.kinematic.size(); ++j) {
+        m.kinematic[j].motion->setWorldTransform(Impl::pose(m.obstacles.states()[j]));
+      }
+    }
+    m.world.stepSimulation(dt, 1, dt);
+    ++m.steps;
+    for (Impl::Vehicle& v : m.vehicles) {
+      v.acceleration = (fromBullet(v.body->getLinearVelocity()) - v.previous_velocity) / dt;
+    }
+  }
+}
+
+RobotState RigidBodyDynamics::doRobot(std::size_t i) const { return impl_->state(i); }
+
+}  // namespace mrnav::sim
