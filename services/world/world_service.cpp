@@ -157,7 +157,7 @@ void WorldService::receiveCommands(double t) {
     for (dds::TrajectorySample& s : trajectory_reader_->take()) {
       ++plans_received_;
       const std::uint32_t robot = s.header.robot_id.value;
-      splines::TimedTrajectory timed{s.activation_time_s, s.plan_id, std::move(s.trajectory), 0.0};
+      planning::TimedTrajectory timed{s.activation_time_s, s.plan_id, std::move(s.trajectory), 0.0};
       timed.speed_bound = timed.trajectory.maxDerivativeNormBound(1);
       const sim::CommandOutcome outcome = dynamics_->command(robot, std::move(timed));
       if (outcome == sim::CommandOutcome::kLate && late_log_.allow()) {

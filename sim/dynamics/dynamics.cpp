@@ -59,13 +59,13 @@ const char* toString(DynamicsNotice::Kind kind) {
 
 CommandOutcome Dynamics::command(std::size_t robot, RobotCommand command) {
   const CommandKind given =
-      std::holds_alternative<splines::TimedTrajectory>(command) ? CommandKind::kTrajectory : CommandKind::kMotorSpeeds;
+      std::holds_alternative<planning::TimedTrajectory>(command) ? CommandKind::kTrajectory : CommandKind::kMotorSpeeds;
   CommandOutcome outcome = CommandOutcome::kAccepted;
   if (robot >= robot_count_) {
     outcome = CommandOutcome::kInvalid;
   } else if (given != commandKind()) {
     outcome = CommandOutcome::kWrongKind;
-  } else if (const auto* trajectory = std::get_if<splines::TimedTrajectory>(&command);
+  } else if (const auto* trajectory = std::get_if<planning::TimedTrajectory>(&command);
              trajectory != nullptr &&
              (trajectory->trajectory.empty() || !std::isfinite(trajectory->activation_s))) {
     outcome = CommandOutcome::kInvalid;

@@ -16,7 +16,7 @@
 
 #include "core/types.hpp"
 #include "geometry/aligned_box.hpp"
-#include "splines/timed_trajectory.hpp"
+#include "planning/timed_trajectory.hpp"
 
 namespace mrnav::sim {
 
@@ -55,7 +55,7 @@ struct MotorSpeedsCommand {
 
 /// A command to one robot: the trajectory it is to follow (kinematic) or its motor speeds
 /// (rigid body).
-using RobotCommand = std::variant<splines::TimedTrajectory, MotorSpeedsCommand>;
+using RobotCommand = std::variant<planning::TimedTrajectory, MotorSpeedsCommand>;
 
 /// What a dynamics consumes.
 enum class CommandKind { kTrajectory, kMotorSpeeds };

@@ -28,7 +28,7 @@ double KinematicDynamics::speedBound(double until) const {
 }
 
 CommandOutcome KinematicDynamics::doCommand(std::size_t robot, RobotCommand command) {
-  auto& trajectory = std::get<splines::TimedTrajectory>(command);
+  auto& trajectory = std::get<planning::TimedTrajectory>(command);
   if (trajectory.activation_s < time_ - kTimeEpsilon) {
     return CommandOutcome::kLate;
   }

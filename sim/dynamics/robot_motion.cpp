@@ -9,15 +9,15 @@ namespace {
 constexpr double kTimeEpsilon = 1e-9;
 }  // namespace
 
-void RobotMotion::enqueue(splines::TimedTrajectory trajectory) {
+void RobotMotion::enqueue(planning::TimedTrajectory trajectory) {
   pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
-                                [&](const splines::TimedTrajectory& p) {
+                                [&](const planning::TimedTrajectory& p) {
                                   return p.activation_s >= trajectory.activation_s - kTimeEpsilon;
                                 }),
                  pending_.end());
   pending_.push_back(std::move(trajectory));
   std::sort(pending_.begin(), pending_.end(),
-            [](const splines::TimedTrajectory& a, const splines::TimedTrajectory& b) {
+            [](const planning::TimedTrajectory& a, const planning::TimedTrajectory& b) {
               return a.activation_s < b.activation_s;
             });
 }
@@ -39,12 +39,12 @@ Vector3 RobotMotion::derivative(double t, int k) const {
   if (!active_) {
     return k == 0 ? hold_ : Vector3::Zero();
   }
-  return splines::playback(*active_, t, k);
+  return planning::playback(*active_, t, k);
 }
 
 double RobotMotion::speedBound(double until) const {
   double bound = speedBound();
-  for (const splines::TimedTrajectory& p : pending_) {
+  for (const planning::TimedTrajectory& p : pending_) {
     if (p.activation_s <= until + kTimeEpsilon) {
       bound = std::max(bound, p.speed_bound);
     }

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/types.hpp"
-#include "splines/timed_trajectory.hpp"
+#include "planning/timed_trajectory.hpp"
 
 namespace mrnav::sim {
 
@@ -18,7 +18,7 @@ class RobotMotion {
   explicit RobotMotion(const Vector3& start) : hold_(start) {}
   /// Queues a trajectory; drops the queued ones it supersedes (activation at or after its own,
   /// up to 1e-9 s): a newer plan for the same or an earlier instant replaces them.
-  void enqueue(splines::TimedTrajectory trajectory);
+  void enqueue(planning::TimedTrajectory trajectory);
   /// Activates the newest queued trajectory whose activation time is <= t (+1e-9 s) and drops
   /// the older due ones; true when one was activated.
   bool activate(double t);
@@ -29,14 +29,14 @@ class RobotMotion {
   /// Largest speed bound of the active trajectory and of the queued ones due by `until` [m/s].
   [[nodiscard]] double speedBound(double until) const;
   /// The active trajectory; empty before the first activation.
-  [[nodiscard]] const std::optional<splines::TimedTrajectory>& active() const { return active_; }
+  [[nodiscard]] const std::optional<planning::TimedTrajectory>& active() const { return active_; }
   /// Queued trajectories, by activation time.
-  [[nodiscard]] const std::vector<splines::TimedTrajectory>& pending() const { return pending_; }
+  [[nodiscard]] const std::vector<planning::TimedTrajectory>& pending() const { return pending_; }
 
  private:
   Vector3 hold_;
-  std::optional<splines::TimedTrajectory> active_;
-  std::vector<splines::TimedTrajectory> pending_;
+  std::optional<planning::TimedTrajectory> active_;
+  std::vector<planning::TimedTrajectory> pending_;
 };
 
 }  // namespace mrnav::sim

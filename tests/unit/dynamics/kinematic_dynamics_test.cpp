@@ -52,7 +52,7 @@ TEST(KinematicDynamics, RejectsAndCountsBadCommands) {
   KinematicDynamics d(Points{Vector3::Zero()});
   EXPECT_EQ(d.command(1, straight(Vector3::Zero(), Vector3(1, 0, 0), 1.0, 0.0)), CommandOutcome::kInvalid);
   EXPECT_EQ(d.command(0, MotorSpeedsCommand{}), CommandOutcome::kWrongKind);
-  EXPECT_EQ(d.command(0, splines::TimedTrajectory{}), CommandOutcome::kInvalid);
+  EXPECT_EQ(d.command(0, planning::TimedTrajectory{}), CommandOutcome::kInvalid);
   EXPECT_EQ(d.counters().invalid, 2u);
   EXPECT_EQ(d.counters().wrong_kind, 1u);
   EXPECT_THROW(d.robot(1), std::out_of_range);

@@ -140,7 +140,7 @@ TEST(RigidBodyDynamics, RejectsBadMotorCommands) {
   EXPECT_EQ(d.command(0, MotorSpeedsCommand{{1, std::nan(""), 1, 1}}), CommandOutcome::kInvalid);
   EXPECT_EQ(d.command(0, MotorSpeedsCommand{{1, -1, 1, 1}}), CommandOutcome::kInvalid);
   EXPECT_EQ(d.command(3, MotorSpeedsCommand{}), CommandOutcome::kInvalid);
-  EXPECT_EQ(d.command(0, splines::TimedTrajectory{}), CommandOutcome::kWrongKind);
+  EXPECT_EQ(d.command(0, planning::TimedTrajectory{}), CommandOutcome::kWrongKind);
   RigidBodyConfig bad;
   bad.step_s = 0.0;
   EXPECT_THROW(RigidBodyDynamics(bad, {robotAt(Vector3::Zero())}, StaticScene{}), core::ConfigError);
