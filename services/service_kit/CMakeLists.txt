@@ -12,5 +12,5 @@ mrnav_library(NAME service
     lifecycle.cpp
     trace.cpp
     service_main.cpp
-  PUBLIC_DEPS mrnav::dds mrnav::scenario mrnav::core spdlog::spdlog
+  PUBLIC_DEPS mrnav::dds mrnav::scenario mrnav::dynamics mrnav::core spdlog::spdlog
   PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json)
