@@ -6,4 +6,7 @@ if(MRNAV_BUILD_BENCHMARKS)
     endif()
   endforeach()
   mrnav_executable(NAME mrnav-bench-kernel SOURCES ${MRNAV_BENCH_SOURCES} DEPS mrnav::qp mrnav::map mrnav::collision benchmark::benchmark benchmark::benchmark_main)
+  # Controller, safety filter and world dynamics (docs/results/control.md).
+  mrnav_executable(NAME mrnav-bench-control SOURCES bench_control.cpp
+    DEPS mrnav::control benchmark::benchmark benchmark::benchmark_main)
 endif()
