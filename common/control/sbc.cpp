@@ -91,6 +91,35 @@ BarrierTerms barrierTerms(const Vector3& dp, const Vector3& dv, double a, double
   return t;
 }
 
+std::vector<SbcNeighbour> coveringSpheres(const Vector3& min_corner, const Vector3& max_corner, double min_edge,
+                                          int max_spheres) {
+  const Vector3 size = (max_corner - min_corner).cwiseMax(0.0);
+  double edge = std::max(size.minCoeff(), min_edge);
+  Eigen::Vector3i cells = Eigen::Vector3i::Ones();
+  while (true) {
+    for (int i = 0; i < 3; ++i) {
+      cells[i] = std::max(1, static_cast<int>(std::ceil(size[i] / edge - 1e-9)));
+    }
+    if (cells.prod() <= std::max(1, max_spheres)) {
+      break;
+    }
+    edge *= 1.25;
+  }
+  const Vector3 cell = size.cwiseQuotient(cells.cast<double>());
+  const double radius = 0.5 * cell.norm();
+  std::vector<SbcNeighbour> out;
+  out.reserve(static_cast<std::size_t>(cells.prod()));
+  for (int i = 0; i < cells.x(); ++i) {
+    for (int j = 0; j < cells.y(); ++j) {
+      for (int k = 0; k < cells.z(); ++k) {
+        const Vector3 centre = min_corner + cell.cwiseProduct(Vector3(i + 0.5, j + 0.5, k + 0.5));
+        out.push_back({NeighbourKind::kStaticObstacle, centre, Vector3::Zero(), radius, 0.0});
+      }
+    }
+  }
+  return out;
+}
+
 SafetyBarrierFilter::SafetyBarrierFilter(const SbcConfig& config) : config_(config) {
   core::validateConfig(config_, "sbc");
   solver_ = makeBackend(config_.solver);

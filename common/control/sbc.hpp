@@ -38,7 +38,10 @@ struct SbcConfig {
   double gamma{0.2};
   /// Added to the sum of the two bounding-sphere radii to give D_s [m], >= 0.
   double margin{0.1};
-  /// Neighbours farther than this beyond D_s (|dp| - D_s) get no row [m], > 0.
+  /// Neighbours farther than this beyond D_s (|dp| - D_s) get no row [m], > 0. It must exceed
+  /// the stopping distance v_close^2 / (2 a) of the fastest closing speed, or h is already
+  /// negative when a neighbour comes into range (5 m covers 4.4 m/s against a static obstacle
+  /// and 6.3 m/s between two teammates at alpha = 2).
   double sensing_range{5.0};
   /// QP solver: `active_set` (exact dual active set for 3 variables, projection_qp.hpp) or a
   /// qp::Backend name (mrnav_ipm, alglib_dense_ipm, ...) through the project's QP layer.
@@ -94,6 +97,14 @@ struct BarrierTerms {
   /// approaching further and lets the pair separate.
   bool inside{false};
 };
+
+/// Bounding spheres covering the box [min_corner, max_corner] (static obstacles): the box is cut
+/// into equal cells along each axis, as close to cubes of its smallest edge as possible (edges
+/// below `min_edge` [m] count as `min_edge`), at most `max_spheres` cells (cells grow when more
+/// would be needed), and each cell gives its bounding sphere. A cube gives one sphere; a
+/// 0.4 x 0.4 x 4 m pillar gives 10 of radius 0.35 m instead of one of radius 2.02 m.
+[[nodiscard]] std::vector<SbcNeighbour> coveringSpheres(const Vector3& min_corner, const Vector3& max_corner,
+                                                        double min_edge = 0.1, int max_spheres = 512);
 
 /// h and b of Wang et al. for dp = p_i - p_j, dv = v_i - v_j; requires |dp| > 0.
 [[nodiscard]] BarrierTerms barrierTerms(const Vector3& dp, const Vector3& dv, double a, double safety_distance,

@@ -13,5 +13,5 @@ mrnav_library(NAME service
     trace.cpp
     timed_trajectory.cpp
     service_main.cpp
-  PUBLIC_DEPS mrnav::dds mrnav::scenario mrnav::core spdlog::spdlog
+  PUBLIC_DEPS mrnav::dds mrnav::scenario mrnav::control mrnav::core spdlog::spdlog
   PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json)

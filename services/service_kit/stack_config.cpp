@@ -23,6 +23,12 @@ void PlannerStackConfig::validate(core::Violations& out, const std::string& path
               teammate_timeout_s);
 }
 
+void ControllerStackConfig::validate(core::Violations& out, const std::string& path) const {
+  out.require(reference == "reference" || reference == "active" || reference == "desired",
+              core::joinPath(path, "reference"), "reference, active or desired", reference);
+  out.require(neighbour_timeout_s > 0.0, core::joinPath(path, "neighbour_timeout_s"), "> 0", neighbour_timeout_s);
+}
+
 StackScenario loadStackScenario(const std::string& file) {
   StackScenario result;
   result.file = file;

@@ -3,6 +3,8 @@
 /// (world pacing, planner asynchrony margins). The rest of the file is an ordinary scenario
 /// (common/scenario) shared with the batch lab. Keys are documented in docs/deploy.md.
 
+#include "control/lee_controller.hpp"
+#include "control/sbc.hpp"
 #include "core/config.hpp"
 #include "scenario/scenario.hpp"
 
@@ -55,15 +57,42 @@ struct PlannerStackConfig {
   void validate(core::Violations& out, const std::string& path) const;
 };
 
+/// Safe controller process (services/safe_controller): Lee controller + SBC (App. C.6).
+struct ControllerStackConfig {
+  /// Safety barrier filter on the desired acceleration (Fig. 7.3); false flies the Lee controller
+  /// alone (the short-horizon ablation of Table 7.1).
+  bool sbc{true};
+  /// Trajectory the controller tracks: `reference` (medium_horizon_planner output, activated at
+  /// its activation time by the controller while no commander exists), `active` (commander
+  /// output) or `desired` (the scenario's desired trajectory, planner bypassed).
+  std::string reference{"reference"};
+  control::ControllerConfig lee;  ///< controller gains and rate
+  control::SbcConfig safety;      ///< barrier parameters
+  /// Teammate and dynamic obstacle states older than this are not avoided [s], > 0.
+  double neighbour_timeout_s{0.5};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("sbc", sbc, "safety barrier filter on (false = Lee controller alone)");
+    v("reference", reference, "reference | active | desired");
+    v("lee", lee, "Lee controller gains and rate");
+    v("safety", safety, "safety barrier certificate parameters");
+    v("neighbour_timeout_s", neighbour_timeout_s, "teammate/obstacle states older than this are ignored [s], > 0");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
 /// The `stack:` section.
 struct StackConfig {
   WorldStackConfig world;
   PlannerStackConfig planner;
+  ControllerStackConfig controller;
 
   template <class V>
   void visitFields(V& v) {
     v("world", world, "kinematic world process");
     v("planner", planner, "medium-horizon planner processes");
+    v("controller", controller, "safe controller processes (rigid-body world)");
   }
 };
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 #include <limits>
 #include <random>
 #include <vector>
@@ -125,6 +126,28 @@ TEST(SafetyBarrier, LeavesASafeDesiredAccelerationAloneAndClipsToTheBox) {
   const SbcResult clipped = filter.filter(ego, Vector3(5, -1, -3), {});
   EXPECT_EQ(clipped.status, SbcStatus::kModified);
   EXPECT_TRUE(clipped.acceleration.isApprox(Vector3(2, -1, -2)));
+}
+
+TEST(SafetyBarrier, CoveringSpheresContainTheWholeBox) {
+  EXPECT_EQ(coveringSpheres(Vector3::Zero(), Vector3::Constant(0.5)).size(), 1u);
+  const std::vector<SbcNeighbour> pillar = coveringSpheres(Vector3(0, 0, 0), Vector3(0.4, 0.4, 4.0));
+  ASSERT_EQ(pillar.size(), 10u);
+  EXPECT_NEAR(pillar[0].radius, 0.5 * std::sqrt(0.48), 1e-12);
+  const std::vector<SbcNeighbour> wall = coveringSpheres(Vector3(-5, 0, 0), Vector3(5, 0.01, 3), 0.1, 200);
+  EXPECT_LE(wall.size(), 200u);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const auto& [lo, hi, spheres] : {std::make_tuple(Vector3(0, 0, 0), Vector3(0.4, 0.4, 4.0), pillar),
+                                        std::make_tuple(Vector3(-5, 0, 0), Vector3(5, 0.01, 3), wall)}) {
+    for (int trial = 0; trial < 500; ++trial) {
+      const Vector3 p = lo + (hi - lo).cwiseProduct(Vector3(u(rng), u(rng), u(rng)));
+      bool covered = false;
+      for (const SbcNeighbour& s : spheres) {
+        covered = covered || (p - s.position).norm() <= s.radius + 1e-12;
+      }
+      EXPECT_TRUE(covered);
+    }
+  }
 }
 
 TEST(SafetyBarrier, IgnoresNeighboursBeyondTheSensingRangeAndInvalidOnes) {
