@@ -4,8 +4,11 @@
 #
 #   deploy/robot.sh SCENARIO.yaml ROBOT_ID [common service options...] [--trace-dir DIR]
 #
-# Modules (App. C): medium_horizon_planner. The world stands in for state_broadcaster and
-# object_tracker and follows the reference trajectory until the commander exists.
+# Modules (App. C), as the scenario selects them (service_kit::robotModules, "robot_modules" of
+# --describe-config): medium_horizon_planner, and safe_controller when the world runs rigid-body
+# dynamics (only safe_controller when stack.controller.reference is `desired`, planner bypassed).
+# The world stands in for state_broadcaster and object_tracker; in the kinematic world it follows
+# the reference trajectory itself until the commander exists.
 # MRNAV_BIN: executables (default build/bin); MRNAV_RUN_DIR: launcher run directory, where
 # pids/robot_<id>.<module>.pid and status/robot_<id>.<module>.exit are written.
 set -uo pipefail
@@ -23,7 +26,15 @@ while [ $# -gt 0 ]; do
   esac
 done
 run_dir="${MRNAV_RUN_DIR:-}"
-modules=(medium_horizon_planner)
+describe="$("$bin/mrnav-world" --scenario "$scenario" --describe-config --log-level warn "${args[@]}" | tail -n 1)" || {
+  echo "robot.sh: robot $robot: cannot read the scenario's module list" >&2
+  exit 2
+}
+mapfile -t modules < <(python3 -c 'import json, sys; print("\n".join(json.loads(sys.argv[1])["robot_modules"]))' "$describe")
+if [ "${#modules[@]}" -eq 0 ]; then
+  echo "robot.sh: robot $robot: the scenario selects no modules" >&2
+  exit 2
+fi
 
 declare -A name_of
 stopping=0

@@ -87,6 +87,7 @@ int runService(int argc, char** argv, const ServiceSpec& spec,
                                      {"planner", scenario::toString(config.scenario.planner.name)},
                                      {"seed", options->seed.value_or(config.scenario.seed)},
                                      {"duration_s", config.scenario.duration},
+                                     {"robot_modules", robotModules(config)},
                                      {"stack", oneLine(core::describeConfig(config.stack))}};
       std::cout << described.dump() << std::endl;
       return kExitOk;

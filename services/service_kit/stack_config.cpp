@@ -29,6 +29,12 @@ void ControllerStackConfig::validate(core::Violations& out, const std::string& p
   out.require(neighbour_timeout_s > 0.0, core::joinPath(path, "neighbour_timeout_s"), "> 0", neighbour_timeout_s);
 }
 
+std::vector<std::string> robotModules(const StackScenario& config) {
+  // The kinematic world follows the planner's trajectories itself: no controller.
+  (void)config;
+  return {"medium_horizon_planner"};
+}
+
 StackScenario loadStackScenario(const std::string& file) {
   StackScenario result;
   result.file = file;

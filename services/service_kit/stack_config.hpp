@@ -9,6 +9,7 @@
 #include "scenario/scenario.hpp"
 
 #include <string>
+#include <vector>
 
 namespace mrnav::service_kit {
 
@@ -102,6 +103,11 @@ struct StackScenario {
   scenario::Scenario scenario;   ///< everything but `stack:`
   StackConfig stack;             ///< `stack:` (defaults when absent)
 };
+
+/// The processes deploy/robot.sh starts for every robot of `config`, in start order:
+/// medium_horizon_planner unless the controller tracks the desired trajectory, and
+/// safe_controller when the world takes motor commands.
+[[nodiscard]] std::vector<std::string> robotModules(const StackScenario& config);
 
 /// Loads `file` strictly: everything but `stack:` through scenario::loadScenarioFile (which keeps
 /// `stack:` as an extension section; relative paths resolve against the file's directory), then

@@ -2,7 +2,7 @@
 # asserts on launch.json, processes.json, summary.json and the recording. The runs share the
 # machine's CPU, so they hold one resource lock and never overlap each other.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-set(MRNAV_STACK_TARGETS mrnav-world mrnav-medium-horizon-planner mrnav-record mrnav-report)
+set(MRNAV_STACK_TARGETS mrnav-world mrnav-medium-horizon-planner mrnav-safe-controller mrnav-record mrnav-report)
 foreach(target IN LISTS MRNAV_STACK_TARGETS)
   if(NOT TARGET ${target})
     message(STATUS "tests/system: ${target} not built in this tree; stack system tests skipped")
