@@ -24,38 +24,12 @@ const char* trajectoryTopic(const std::string& which) {
 
 double boundingRadius(const geometry::AlignedBox& box) { return 0.5 * box.size().norm(); }
 
-/// The vehicle this robot flies (the rigid-body world's vehicle parameters).
-control::QuadrotorParams vehicleOf(const service_kit::ServiceContext& /*context*/, RobotId /*robot*/) {
-  return control::QuadrotorParams{};
+/// The vehicle this robot flies: the rigid-body world's parameters of it.
+const control::QuadrotorParams& vehicleOf(const service_kit::ServiceContext& context, RobotId robot) {
+  return context.config.stack.world.rigid_body.vehicleOf(robot.value);
 }
 
 }  // namespace
-
-void TrajectoryQueue::enqueue(service_kit::TimedTrajectory t) {
-  pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
-                                [&](const service_kit::TimedTrajectory& p) {
-                                  return p.activation_s >= t.activation_s - kTimeEpsilon;
-                                }),
-                 pending_.end());
-  pending_.push_back(std::move(t));
-  std::sort(pending_.begin(), pending_.end(),
-            [](const service_kit::TimedTrajectory& a, const service_kit::TimedTrajectory& b) {
-              return a.activation_s < b.activation_s;
-            });
-}
-
-bool TrajectoryQueue::activate(double now) {
-  auto due = pending_.end();
-  for (auto it = pending_.begin(); it != pending_.end() && it->activation_s <= now + kTimeEpsilon; ++it) {
-    due = it;
-  }
-  if (due == pending_.end()) {
-    return false;
-  }
-  active_ = std::move(*due);
-  pending_.erase(pending_.begin(), std::next(due));
-  return true;
-}
 
 SafeController::SafeController(service_kit::ServiceContext& context)
     : context_(context),
@@ -75,9 +49,11 @@ SafeController::SafeController(service_kit::ServiceContext& context)
       teammate_reader_(participant_, dds::topics::kTeammateShapesStates, dds::qos::kStateReader,
                        context.validation()),
       obstacle_reader_(participant_, dds::topics::kDynamicObstacles, dds::qos::kStateReader, context.validation()),
-      motor_writer_(participant_, dds::topics::kMotorSpeeds, dds::qos::kCommandWriter, context.trace) {
+      motor_writer_(participant_, dds::topics::kMotorSpeeds, dds::qos::kCommandWriter, context.trace),
+      motion_(setup_.start) {
   if (config_.reference == "desired") {
-    desired_ = service_kit::TimedTrajectory{0.0, 0, setup_.task.desired, 0.0};
+    motion_.enqueue(splines::TimedTrajectory{0.0, 0, setup_.task.desired, 0.0});
+    motion_.activate(0.0);
   } else {
     trajectory_reader_ = std::make_unique<dds::Reader<msgs::Trajectory>>(
         participant_, trajectoryTopic(config_.reference), dds::qos::kTrajectoryReader, context.validation());
@@ -141,7 +117,7 @@ void SafeController::receive() {
         }
         continue;
       }
-      queue_.enqueue(service_kit::TimedTrajectory{s.activation_time_s, s.plan_id, std::move(s.trajectory), 0.0});
+      motion_.enqueue(splines::TimedTrajectory{s.activation_time_s, s.plan_id, std::move(s.trajectory), 0.0});
     }
     monitor_.observe(*trajectory_reader_);
   }
@@ -152,15 +128,11 @@ void SafeController::receive() {
 }
 
 control::ReferenceSample SafeController::referenceAt(double t) const {
+  // Before the first trajectory RobotMotion holds the start at rest.
   control::ReferenceSample ref;
-  const std::optional<service_kit::TimedTrajectory>& tracked = desired_ ? desired_ : queue_.active();
-  if (!tracked) {
-    ref.position = setup_.start;  // before the first trajectory: hold the start at rest
-    return ref;
-  }
-  ref.position = service_kit::playback(*tracked, t, 0);
-  ref.velocity = service_kit::playback(*tracked, t, 1);
-  ref.acceleration = service_kit::playback(*tracked, t, 2);
+  ref.position = motion_.derivative(t, 0);
+  ref.velocity = motion_.derivative(t, 1);
+  ref.acceleration = motion_.derivative(t, 2);
   return ref;
 }
 
@@ -200,7 +172,7 @@ void SafeController::step(const dds::OdometrySample& odometry) {
   const auto started = std::chrono::steady_clock::now();
   const double t = odometry.header.stamp_s;
   if (trajectory_reader_) {
-    queue_.activate(t);
+    motion_.activate(t);
   }
   const control::ReferenceSample ref = referenceAt(t);
   control::VehicleState state;

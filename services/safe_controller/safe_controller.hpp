@@ -19,7 +19,7 @@
 #include "service_kit/logging.hpp"
 #include "service_kit/monitor.hpp"
 #include "service_kit/service_main.hpp"
-#include "service_kit/timed_trajectory.hpp"
+#include "dynamics/robot_motion.hpp"
 #include "service_kit/trace.hpp"
 
 #include <cstdint>
@@ -30,20 +30,6 @@
 #include <vector>
 
 namespace mrnav::safe_controller {
-
-/// Trajectories of one robot waiting for their activation time, and the active one.
-class TrajectoryQueue {
- public:
-  /// Queues `t`; drops queued trajectories activated at or after it (they are superseded).
-  void enqueue(service_kit::TimedTrajectory t);
-  /// Activates the newest queued trajectory due at `now` [s]; true when one was.
-  bool activate(double now);
-  [[nodiscard]] const std::optional<service_kit::TimedTrajectory>& active() const { return active_; }
-
- private:
-  std::optional<service_kit::TimedTrajectory> active_;
-  std::vector<service_kit::TimedTrajectory> pending_;
-};
 
 /// Counters of one process, published in its final lifecycle event.
 struct ControllerStatistics {
@@ -100,8 +86,7 @@ class SafeController {
   service_kit::EndpointMonitor monitor_;
   service_kit::RateLimiter late_log_;
   service_kit::RateLimiter braking_log_;
-  TrajectoryQueue queue_;
-  std::optional<service_kit::TimedTrajectory> desired_;
+  sim::RobotMotion motion_;  ///< tracked trajectory: queued, activated, played back
   std::vector<dds::OdometrySample> pending_odometry_;
   double last_command_stamp_{-1e300};
   std::map<std::uint32_t, dds::TeammateShapeStateSample> teammates_;
