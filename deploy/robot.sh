@@ -26,7 +26,14 @@ while [ $# -gt 0 ]; do
   esac
 done
 run_dir="${MRNAV_RUN_DIR:-}"
-describe="$("$bin/mrnav-world" --scenario "$scenario" --describe-config --log-level warn "${args[@]}" | tail -n 1)" || {
+describe_args=()
+for ((i = 0; i < ${#args[@]}; i++)); do
+  case "${args[$i]}" in
+    --profile-file) describe_args+=(--profile-file "${args[$((i + 1))]}"); i=$((i + 1)) ;;
+    --seed) describe_args+=(--seed "${args[$((i + 1))]}"); i=$((i + 1)) ;;
+  esac
+done
+describe="$("$bin/mrnav-world" --scenario "$scenario" --describe-config --log-level warn "${describe_args[@]}" | tail -n 1)" || {
   echo "robot.sh: robot $robot: cannot read the scenario's module list" >&2
   exit 2
 }

@@ -16,3 +16,8 @@ foreach(case IN ITEMS exit_codes clean_udp lossy_udp planner_killed multihost)
   set_tests_properties(system.stack_${case} PROPERTIES
     TIMEOUT 400 SKIP_RETURN_CODE 77 RESOURCE_LOCK mrnav_stack LABELS "system")
 endforeach()
+add_test(NAME system.safe_controller_headon
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/safe_controller_test.py
+          --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/safe_controller_headon)
+set_tests_properties(system.safe_controller_headon PROPERTIES
+  TIMEOUT 700 RESOURCE_LOCK mrnav_stack LABELS "system")
