@@ -73,17 +73,7 @@ void PlannerService::receive() {
       odometry_ = std::move(o);
     }
   }
-  for (dds::TeammateShapeStateSample& s : teammate_reader_.take()) {
-    if (s.header.robot_id == robot_) {
-      continue;
-    }
-    auto it = teammates_.find(s.header.robot_id.value);
-    if (it == teammates_.end()) {
-      teammates_.emplace(s.header.robot_id.value, std::move(s));
-    } else if (s.header.stamp_s >= it->second.header.stamp_s) {
-      it->second = std::move(s);
-    }
-  }
+  service_kit::keepNewest(teammates_, teammate_reader_.take(), robot_);
   monitor_.observe(odometry_reader_);
   monitor_.observe(teammate_reader_);
   monitor_.observe(trajectory_writer_.writer());

@@ -16,6 +16,7 @@
 #include "service_kit/logging.hpp"
 #include "service_kit/monitor.hpp"
 #include "service_kit/service_main.hpp"
+#include "service_kit/teammates.hpp"
 #include "service_kit/trace.hpp"
 
 #include <cstdint>
@@ -76,7 +77,7 @@ class PlannerService {
   service_kit::RateLimiter failure_log_;
   std::unique_ptr<planning::Planner> planner_;
   std::optional<dds::OdometrySample> odometry_;
-  std::map<std::uint32_t, dds::TeammateShapeStateSample> teammates_;
+  service_kit::TeammateStates teammates_;
   PlanHistory history_;
   PlanningStatistics stats_;
 };

@@ -85,17 +85,7 @@ void SafeController::receive() {
       pending_odometry_.push_back(std::move(o));
     }
   }
-  for (dds::TeammateShapeStateSample& s : teammate_reader_.take()) {
-    if (s.header.robot_id == robot_) {
-      continue;
-    }
-    auto it = teammates_.find(s.header.robot_id.value);
-    if (it == teammates_.end()) {
-      teammates_.emplace(s.header.robot_id.value, std::move(s));
-    } else if (s.header.stamp_s >= it->second.header.stamp_s) {
-      it->second = std::move(s);
-    }
-  }
+  service_kit::keepNewest(teammates_, teammate_reader_.take(), robot_);
   for (dds::DynamicObstaclesSample& s : obstacle_reader_.take()) {
     if (!obstacles_ || s.header.stamp_s >= obstacles_->header.stamp_s) {
       obstacles_ = std::move(s);

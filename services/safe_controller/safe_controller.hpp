@@ -19,6 +19,7 @@
 #include "service_kit/logging.hpp"
 #include "service_kit/monitor.hpp"
 #include "service_kit/service_main.hpp"
+#include "service_kit/teammates.hpp"
 #include "dynamics/robot_motion.hpp"
 #include "service_kit/trace.hpp"
 
@@ -89,7 +90,7 @@ class SafeController {
   sim::RobotMotion motion_;  ///< tracked trajectory: queued, activated, played back
   std::vector<dds::OdometrySample> pending_odometry_;
   double last_command_stamp_{-1e300};
-  std::map<std::uint32_t, dds::TeammateShapeStateSample> teammates_;
+  service_kit::TeammateStates teammates_;
   std::optional<dds::DynamicObstaclesSample> obstacles_;
   ControllerStatistics stats_;
 };

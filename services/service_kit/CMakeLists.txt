@@ -11,6 +11,7 @@ mrnav_library(NAME service
     monitor.cpp
     lifecycle.cpp
     trace.cpp
+    teammates.cpp
     service_main.cpp
   PUBLIC_DEPS mrnav::dds mrnav::scenario mrnav::dynamics mrnav::control mrnav::core spdlog::spdlog
   PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json)
