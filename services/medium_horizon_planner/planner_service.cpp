@@ -105,8 +105,9 @@ void PlannerService::receive() {
       odometry_ = std::move(o);
     }
   }
-  for (dds::TeammateShapeStateSample& s : teammate_reader_.take()) {
-    if (dsht_) {
+  std::vector<dds::TeammateShapeStateSample> samples = teammate_reader_.take();
+  if (dsht_) {
+    for (const dds::TeammateShapeStateSample& s : samples) {
       const std::int64_t frame = std::llround(s.header.stamp_s * dsht_->config().detection_rate);
       if (frame > last_frame_) {
         planning::SensedRobot r;
@@ -116,16 +117,8 @@ void PlannerService::receive() {
         frames_[frame].push_back(r);
       }
     }
-    if (s.header.robot_id == robot_) {
-      continue;
-    }
-    auto it = teammates_.find(s.header.robot_id.value);
-    if (it == teammates_.end()) {
-      teammates_.emplace(s.header.robot_id.value, std::move(s));
-    } else if (s.header.stamp_s >= it->second.header.stamp_s) {
-      it->second = std::move(s);
-    }
   }
+  service_kit::keepNewest(teammates_, std::move(samples), robot_);
   for (const dds::PlanningSignalSample& signal : signal_reader_.take()) {
     if (!dsht_ || signal.header.robot_id == robot_) {
       continue;

@@ -34,6 +34,23 @@ void PlannerStackConfig::validate(core::Violations& out, const std::string& path
               teammate_timeout_s);
 }
 
+void ControllerStackConfig::validate(core::Violations& out, const std::string& path) const {
+  out.require(reference == "reference" || reference == "active" || reference == "desired",
+              core::joinPath(path, "reference"), "reference, active or desired", reference);
+  out.require(neighbour_timeout_s > 0.0, core::joinPath(path, "neighbour_timeout_s"), "> 0", neighbour_timeout_s);
+}
+
+std::vector<std::string> robotModules(const StackScenario& config) {
+  // The kinematic world follows the planner's trajectories itself: no controller.
+  if (config.stack.world.dynamics != sim::DynamicsKind::kRigidBody) {
+    return {"medium_horizon_planner"};
+  }
+  if (config.stack.controller.reference == "desired") {
+    return {"safe_controller"};
+  }
+  return {"medium_horizon_planner", "safe_controller"};
+}
+
 StackScenario loadStackScenario(const std::string& file) {
   StackScenario result;
   result.file = file;
