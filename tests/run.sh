@@ -15,13 +15,21 @@ cmake --build build -j2
 # process-level tests (label `system`, tests/system/) may run a second time before they count as
 # failed: they start real DDS processes and are sensitive to other load on a 2-core machine.
 # ctest's output still lists every test that needed the second attempt.
+# Hostile input under AddressSanitizer + UndefinedBehaviorSanitizer: a second build tree with
+# only the fuzz test (tests/fuzz/, docs/security.md); a few minutes on 2 cores with ccache.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMRNAV_BUILD_TESTS=ON \
+  -DMRNAV_SANITIZE=ON -DMRNAV_WARNINGS_AS_ERRORS=ON "$@"
+cmake --build build-asan -j2 --target mrnav-test-fuzz
+
 set +e
+ASAN_OPTIONS=detect_leaks=0 build-asan/tests/mrnav-test-fuzz
+fuzz_status=$?
 ctest --test-dir build --output-on-failure -j2 --timeout 600 -LE system
 status=$?
 ctest --test-dir build --output-on-failure --timeout 600 -L system --repeat until-pass:2
 system_status=$?
 set -e
-if [ "$status" -ne 0 ] || [ "$system_status" -ne 0 ]; then
+if [ "$status" -ne 0 ] || [ "$system_status" -ne 0 ] || [ "$fuzz_status" -ne 0 ]; then
   exit 1
 fi
 exit 0
