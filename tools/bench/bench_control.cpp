@@ -1,7 +1,8 @@
 // Controller and safety filter benchmarks (docs/results/control.md):
-//   BM_SbcStep/N/S      one safe-controller step (Lee desired acceleration, SBC with N
-//                       neighbours, attitude loop and allocation); S = 0 active_set, 1 mrnav_ipm,
-//                       2 alglib_dense_ipm.
+//   BM_SbcStep/N        one safe-controller step (Lee desired acceleration, SBC with N
+//                       neighbours, attitude loop and allocation) with the default solver.
+//   BM_SbcSolvers/N/S   the same step with solver S = 0 active_set, 1 mrnav_ipm,
+//                       2 alglib_dense_ipm (the comparison behind the default).
 //   BM_LeeFigureEight/V Lee tracking of a figure-eight with peak speed V m/s on the reference
 //                       rigid-body model (control/reference_model.hpp), counters in metres.
 //   BM_LeeStep          Lee response to a 1 m step in x on the same model.
@@ -65,10 +66,7 @@ Scene makeScene(int n, unsigned seed) {
   return s;
 }
 
-void BM_SbcStep(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  control::SbcConfig cfg;
-  cfg.solver = solverName(static_cast<int>(state.range(1)));
+void sbcStep(benchmark::State& state, int n, const control::SbcConfig& cfg) {
   const control::QuadrotorParams params;
   const control::LeeController lee(params, control::ControllerConfig{});
   const control::SafetyBarrierFilter sbc(cfg);
@@ -99,7 +97,17 @@ void BM_SbcStep(benchmark::State& state) {
   state.counters["braking_fraction"] = braking / iterations;
   state.SetLabel(cfg.solver);
 }
-BENCHMARK(BM_SbcStep)
+void BM_SbcStep(benchmark::State& state) {
+  sbcStep(state, static_cast<int>(state.range(0)), control::SbcConfig{});
+}
+BENCHMARK(BM_SbcStep)->Arg(1)->Arg(8)->Arg(30)->ArgName("N")->Unit(benchmark::kMicrosecond);
+
+void BM_SbcSolvers(benchmark::State& state) {
+  control::SbcConfig cfg;
+  cfg.solver = solverName(static_cast<int>(state.range(1)));
+  sbcStep(state, static_cast<int>(state.range(0)), cfg);
+}
+BENCHMARK(BM_SbcSolvers)
     ->ArgsProduct({{1, 8, 30}, {0, 1, 2}})
     ->ArgNames({"N", "solver"})
     ->Unit(benchmark::kMicrosecond);
