@@ -8,6 +8,8 @@ packages=(
   build-essential cmake pkg-config git
   # middleware
   libfastrtps-dev libfastcdr-dev libtinyxml2-dev fastddsgen fastdds-tools default-jre-headless
+  # DDS Security: credential checks (libssl-dev) and deploy/security/make-team.sh (openssl)
+  libssl-dev openssl
   # math, geometry, physics, optimisation
   libeigen3-dev liboctomap-dev libfcl-dev libccd-dev libbullet-dev libceres-dev libalglib-dev
   # configuration, logging, CLI, serialisation

@@ -1,4 +1,4 @@
-foreach(tool IN ITEMS bench experiment linkcheck record)
+foreach(tool IN ITEMS bench experiment linkcheck record dds_probe)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
     add_subdirectory(${tool})
   endif()

@@ -17,6 +17,7 @@ mrnav_library(NAME dds
     link_measurement.cpp
     clock.cpp
     sim_clock.cpp
+    security.cpp
   PUBLIC_DEPS mrnav::core mrnav::geometry mrnav::splines mrnav::idl fastrtps fastcdr
     Threads::Threads
-  PRIVATE_DEPS tinyxml2::tinyxml2)
+  PRIVATE_DEPS tinyxml2::tinyxml2 OpenSSL::Crypto)

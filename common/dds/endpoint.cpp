@@ -42,7 +42,11 @@ struct ReaderCore::Impl final : public fdds::DataReaderListener {
 
   mutable std::mutex mutex;
   std::condition_variable cv;
-  std::deque<std::shared_ptr<void>> queue;
+  struct Queued {
+    std::shared_ptr<void> sample;
+    std::optional<RobotId> writer_robot;
+  };
+  std::deque<Queued> queue;
   std::int32_t matched{0};
   std::uint64_t samples{0};
   std::uint64_t overflow{0};
@@ -65,12 +69,16 @@ struct ReaderCore::Impl final : public fdds::DataReaderListener {
         continue;
       }
       std::shared_ptr<void> sample(data, [owner = type](void* p) mutable { owner.delete_data(p); });
+      const std::optional<RobotId> writer_robot =
+          participant->security
+              ? participant->writer_partitions.robotOf(info.sample_identity.writer_guid())
+              : std::nullopt;
       std::lock_guard<std::mutex> lock(mutex);
       if (queue.size() >= options.queue_capacity) {
         queue.pop_front();
         ++overflow;
       }
-      queue.push_back(std::move(sample));
+      queue.push_back({std::move(sample), writer_robot});
       ++samples;
       any = true;
     }
@@ -128,14 +136,15 @@ ReaderCore::ReaderCore(const Participant& participant, const std::string& topic,
 
 ReaderCore::~ReaderCore() { impl_->participant->deleteReader(impl_->reader); }
 
-std::size_t ReaderCore::drain(const std::function<void(const void*)>& consume) {
-  std::deque<std::shared_ptr<void>> batch;
+std::size_t ReaderCore::drain(
+    const std::function<void(const void*, std::optional<RobotId>)>& consume) {
+  std::deque<Impl::Queued> batch;
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     batch.swap(impl_->queue);
   }
-  for (const auto& sample : batch) {
-    consume(sample.get());
+  for (const auto& queued : batch) {
+    consume(queued.sample.get(), queued.writer_robot);
   }
   return batch.size();
 }

@@ -10,8 +10,10 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
+#include "core/types.hpp"
 #include "dds/participant.hpp"
 
 namespace eprosima::fastdds::dds {
@@ -65,8 +67,9 @@ class ReaderCore {
   ReaderCore& operator=(const ReaderCore&) = delete;
 
   /// Hands every queued raw sample (a pointer to the generated type) to `consume`, oldest
-  /// first, on the calling thread; returns how many.
-  std::size_t drain(const std::function<void(const void*)>& consume);
+  /// first, on the calling thread, with the robot of the writer's partition on a secure
+  /// participant (nullopt: default partition, or no security); returns how many.
+  std::size_t drain(const std::function<void(const void*, std::optional<RobotId>)>& consume);
   /// True when samples are queued, waiting up to `timeout` for one.
   bool waitForData(std::chrono::nanoseconds timeout);
   /// Waits until at least `count` writers are matched.

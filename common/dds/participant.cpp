@@ -89,6 +89,41 @@ void disableIntraprocessDelivery() {
 
 namespace detail {
 
+void WriterPartitions::on_publisher_discovery(fdds::DomainParticipant* /*participant*/,
+                                              frtps::rtps::WriterDiscoveryInfo&& info) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto& guid = info.info.guid();
+  if (info.status == frtps::rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
+    robots_.erase(guid);
+    return;
+  }
+  // A writer in several partitions is bound to the first robot partition it names: its
+  // permissions were checked for every one of them.
+  for (const auto& name : info.info.m_qos.m_partition.names()) {
+    RobotId robot{};
+    if (parseRobotPartition(name, robot)) {
+      robots_[guid] = robot;
+      return;
+    }
+  }
+  robots_.erase(guid);
+}
+
+std::optional<RobotId> WriterPartitions::robotOf(const frtps::rtps::GUID_t& writer) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (writer.guidPrefix == own_prefix_) {
+    return own_robot_;
+  }
+  const auto it = robots_.find(writer);
+  return it == robots_.end() ? std::nullopt : std::optional<RobotId>(it->second);
+}
+
+void WriterPartitions::setOwn(const frtps::rtps::GuidPrefix_t& prefix, std::optional<RobotId> robot) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  own_prefix_ = prefix;
+  own_robot_ = robot;
+}
+
 ParticipantState::ParticipantState(const std::string& profile_name,
                                    const ParticipantOptions& options)
     : profile(profile_name), domain_id(options.domain_id) {
@@ -106,21 +141,48 @@ ParticipantState::ParticipantState(const std::string& profile_name,
   if (!options.name.empty()) {
     qos.name(options.name);
   }
+  if (!options.security_dir.empty()) {
+    security = loadSecurityIdentity(options.security_dir);
+    for (const auto& [name, value] : security->properties()) {
+      qos.properties().properties().emplace_back(name, value);
+    }
+  }
   if (link) {
     installImpairment(profile_name, qos, *link, counters);
     disableIntraprocessDelivery();
+  }
+  if (security) {
+    participant = factory->create_participant(options.domain_id, qos, &writer_partitions,
+                                              fdds::StatusMask::none());
+  } else if (link || !options.name.empty()) {
     participant = factory->create_participant(options.domain_id, qos);
-  } else if (options.name.empty()) {
-    participant = factory->create_participant_with_profile(options.domain_id, profile_name);
   } else {
-    participant = factory->create_participant(options.domain_id, qos);
+    participant = factory->create_participant_with_profile(options.domain_id, profile_name);
   }
   if (participant == nullptr) {
     throw DdsError("Fast DDS could not create a participant from profile '" + profile_name +
-                   "' on domain " + std::to_string(options.domain_id));
+                   "' on domain " + std::to_string(options.domain_id) +
+                   (security ? " with the security identity '" + options.security_dir +
+                                   "' (Fast DDS's SECURITY error above names the cause)"
+                             : std::string()));
   }
-  publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  if (!options.publish_partition.empty()) {
+    publisher_qos.partition().push_back(options.publish_partition.c_str());
+  }
+  if (security || !options.publish_partition.empty()) {
+    for (const std::string& p : subscriberPartitions()) {
+      subscriber_qos.partition().push_back(p.c_str());
+    }
+    RobotId own{};
+    writer_partitions.setOwn(participant->guid().guidPrefix,
+                             parseRobotPartition(options.publish_partition, own)
+                                 ? std::optional<RobotId>(own)
+                                 : std::nullopt);
+  }
+  publisher = participant->create_publisher(publisher_qos);
+  subscriber = participant->create_subscriber(subscriber_qos);
   if (publisher == nullptr || subscriber == nullptr) {
     participant->delete_contained_entities();
     factory->delete_participant(participant);
@@ -164,7 +226,7 @@ fdds::DataWriter* ParticipantState::createWriter(fdds::Topic* t, const std::stri
     throw ProfileError("unknown data_writer profile '" + writer_profile + "'");
   }
   fdds::DataWriter* w = nullptr;
-  if (link) {
+  if (link || security) {
     qos.data_sharing().off();
     w = publisher->create_datawriter(t, qos, l, fdds::StatusMask::all());
   } else {
@@ -184,7 +246,7 @@ fdds::DataReader* ParticipantState::createReader(fdds::Topic* t, const std::stri
     throw ProfileError("unknown data_reader profile '" + reader_profile + "'");
   }
   fdds::DataReader* r = nullptr;
-  if (link) {
+  if (link || security) {
     qos.data_sharing().off();
     r = subscriber->create_datareader(t, qos, l, fdds::StatusMask::all());
   } else {
@@ -220,6 +282,8 @@ const std::string& Participant::profile() const { return state_->profile; }
 std::uint32_t Participant::domainId() const { return state_->domain_id; }
 
 const std::optional<LinkModel>& Participant::link() const { return state_->link; }
+
+bool Participant::secure() const { return state_->security.has_value(); }
 
 LinkStatistics Participant::linkStatistics() const { return state_->counters->snapshot(); }
 

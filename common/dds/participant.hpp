@@ -1,7 +1,8 @@
 #pragma once
 /// DomainParticipant factory driven by named XML profiles (deploy/qos/). A profile that carries
 /// `mrnav.link.*` properties gets the impaired UDP transport installed below DDS (docs/links.md);
-/// any other profile is created as written.
+/// any other profile is created as written. A participant with a security identity directory
+/// runs Fast DDS's builtin security plugins with those credentials (docs/security.md).
 
 #include <cstdint>
 #include <memory>
@@ -40,6 +41,13 @@ struct ParticipantOptions {
   /// Mixed into mrnav.link.seed, e.g. the robot id, so that several participants created from
   /// one impaired profile draw independent loss/delay streams.
   std::uint64_t seed_salt{0};
+  /// DDS Security identity directory (deploy/security/make-team.sh layout, security.hpp); empty
+  /// = no DDS security. Checked before creation (loadSecurityIdentity).
+  std::string security_dir;
+  /// Partition of everything this participant publishes ("robot_<id>" for a robot's processes,
+  /// robotPartition); empty = the default partition. A participant with a publish partition or
+  /// a security identity subscribes to the default partition and every robot's ("robot_*").
+  std::string publish_partition;
 };
 
 /// RAII DomainParticipant with one publisher and one subscriber. Identity type. Readers and
@@ -49,7 +57,8 @@ struct ParticipantOptions {
 /// `useBuiltinTransports=false` and only UDPv4/UDPv6 user transports (throws ProfileError
 /// otherwise: shared memory would bypass the impairment), wraps each UDP transport in an
 /// ImpairedTransportDescriptor, forces data sharing off on every reader and writer it creates,
-/// and turns intra-process delivery off for the whole process (both bypass the wire).
+/// and turns intra-process delivery off for the whole process (both bypass the wire). A secure
+/// participant also forces data sharing off (it would bypass the crypto plugin).
 class Participant {
  public:
   /// `profile` must be loaded (loadProfileFile). Throws ProfileError (unknown profile, invalid
@@ -64,6 +73,8 @@ class Participant {
   /// The effective link model (seed already salted); nullopt for a clean link.
   [[nodiscard]] const std::optional<LinkModel>& link() const;
   [[nodiscard]] bool impaired() const { return link().has_value(); }
+  /// True when the participant runs DDS Security.
+  [[nodiscard]] bool secure() const;
   /// Counters of the impaired transport (all zero for a clean link).
   [[nodiscard]] LinkStatistics linkStatistics() const;
   /// The underlying Fast DDS participant (for code inside mrnav::dds and tests).

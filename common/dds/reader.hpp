@@ -33,11 +33,20 @@ class Reader {
       : core_(participant, topic, profile, &MessageTraits<Msg>::createType, std::move(options)),
         context_(std::move(context)) {}
 
-  /// Every valid sample queued since the last call, oldest first; invalid ones are counted.
+  /// Every valid sample queued since the last call, oldest first; invalid ones are counted. On
+  /// a secure participant a sample from a writer in robot k's partition must be about robot k.
   std::vector<Sample> take() {
     std::vector<Sample> out;
-    core_.drain([&](const void* raw) {
+    core_.drain([&](const void* raw, std::optional<RobotId> writer_robot) {
       Decoded<Sample> d = fromMessage(*static_cast<const Msg*>(raw), context_);
+      if constexpr (MessageTraits<Msg>::kHasHeader) {
+        if (d.ok() && writer_robot && d.value->header.robot_id != *writer_robot) {
+          d = Decoded<Sample>::reject(RejectReason::kForeignRobot,
+                                      "writer in robot " + std::to_string(writer_robot->value) +
+                                          "'s partition sent a sample of robot " +
+                                          std::to_string(d.value->header.robot_id.value));
+        }
+      }
       if (d.ok()) {
         ++accepted_;
         out.push_back(std::move(*d.value));

@@ -24,6 +24,8 @@ const char* toString(RejectReason r) {
       return "invalid_geometry";
     case RejectReason::kQueueOverflow:
       return "queue_overflow";
+    case RejectReason::kForeignRobot:
+      return "foreign_robot";
   }
   return "?";
 }

@@ -27,8 +27,11 @@ enum class RejectReason {
   kOutOfRange,       ///< a value outside its physical range (probability, speed, coordinate)
   kInvalidGeometry,  ///< box with min > max, zero normal, non-unit quaternion, ...
   kQueueOverflow,    ///< the reader's queue was full (owner thread too slow)
+  /// Secure stack: a writer in robot k's partition sent a sample about another robot (its
+  /// permissions cover robot k only, docs/security.md).
+  kForeignRobot,
 };
-inline constexpr std::size_t kRejectReasonCount = 10;
+inline constexpr std::size_t kRejectReasonCount = 11;
 [[nodiscard]] const char* toString(RejectReason r);
 
 /// Rejection counts of one reader, by reason, with the detail of the last rejection.

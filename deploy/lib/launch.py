@@ -21,6 +21,8 @@ import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import security
+
 REPO = Path(__file__).resolve().parents[2]
 DEPLOY = REPO / "deploy"
 QOS_DIR = DEPLOY / "qos"
@@ -68,6 +70,11 @@ def parse_args(argv):
                    help="comma-separated namespaces; robot i runs in entry i mod count")
     p.add_argument("--peers", default="",
                    help="comma-separated initial peer addresses replacing 127.0.0.1 in the profiles")
+    p.add_argument("--secure", action="store_true",
+                   help="DDS Security: every process authenticates with its own certificate and "
+                        "permissions (docs/security.md)")
+    p.add_argument("--security-dir", default="",
+                   help="with --secure: team of deploy/security/make-team.sh (default: a fresh one in OUT/security)")
     a = p.parse_args(argv)
     if (a.link, a.transport) in LINKS:
         a.profile = LINKS[(a.link, a.transport)]
@@ -276,6 +283,13 @@ def main(argv):
     count = robot_count(bindir, scenario, profiles)
     if count is None:
         return 2
+    team = None
+    if a.secure or a.security_dir:
+        try:
+            team = security.prepare_team(a.security_dir, out, count)
+        except security.SecurityError as e:
+            log(str(e))
+            return 2
 
     shm_before = shm_files()
     interrupted = {"signal": 0}
@@ -292,6 +306,8 @@ def main(argv):
         common += ["--profile-file", str(f)]
     if a.seed is not None:
         common += ["--seed", str(a.seed)]
+    if team is not None:
+        common += ["--security", str(team)]
     log(f"scenario {scenario.name}: {count} robots, profile {a.profile}, domain {domain}, out {out}")
 
     units = {}
@@ -348,7 +364,7 @@ def main(argv):
     outcome = {"status": status, "exit_code": code, "end_reason": end_reason, "failures": failures,
                "scenario": str(scenario), "robots": count, "profile": a.profile, "link": a.link,
                "transport": a.transport, "domain": domain, "peers": peers, "world_netns": a.world_netns,
-               "robot_netns": robot_ns, "wall_time_s": time.monotonic() - t0,
+               "robot_netns": robot_ns, "secure": team is not None, "wall_time_s": time.monotonic() - t0,
                "exit_codes": {n: u.rc for n, u in units.items()}, "shm": shm, "report_exit_code": report_rc}
     (out / "launch.json").write_text(json.dumps(outcome, indent=2) + "\n")
     for f in failures:

@@ -39,6 +39,10 @@ std::optional<ServiceOptions> parseOptions(int argc, char** argv, const ServiceS
   const std::map<std::string, ClockKind> clocks{{"sim", ClockKind::kSim}, {"wall", ClockKind::kWall}};
   app.add_option("--clock", o.clock, "time source: sim (world clock topic) or wall")
       ->transform(CLI::CheckedTransformer(clocks));
+  app.add_option("--security", o.security_dir,
+                 "DDS Security team directory (deploy/security/make-team.sh); the process uses its "
+                 "identity's subdirectory (docs/security.md)")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--trace", o.trace_file, "write one JSON line per own publication to this file");
   app.add_flag("--describe-config", o.describe_only,
                "print the effective configuration as one JSON line and exit");

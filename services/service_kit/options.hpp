@@ -48,6 +48,9 @@ struct ServiceOptions {
   std::string log_level{"info"};              ///< --log-level: trace|debug|info|warn|error
   ClockKind clock{ClockKind::kSim};           ///< --clock: sim (world's clock topic) or wall
   std::string trace_file;                     ///< --trace: JSON lines of own publications
+  /// --security: team credentials directory of deploy/security/make-team.sh; the process uses
+  /// its identity's subdirectory ("<process>" or "robot_<id>.<process>"). Empty = no security.
+  std::string security_dir;
   /// --describe-config: print the effective configuration as one JSON line and exit.
   bool describe_only{false};
 };

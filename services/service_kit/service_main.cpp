@@ -2,6 +2,7 @@
 
 #include "core/config.hpp"
 #include "dds/profiles.hpp"
+#include "dds/security.hpp"
 #include "dds/sim_clock.hpp"
 #include "service_kit/logging.hpp"
 
@@ -28,6 +29,15 @@ dds::ParticipantOptions ServiceContext::participantOptions() const {
   p.domain_id = options.domain_id;
   p.name = options.robot ? spec.name + "/" + std::to_string(options.robot->value) : spec.name;
   p.seed_salt = options.robot ? std::uint64_t{options.robot->value} + 1 : 0;
+  if (!options.security_dir.empty()) {
+    // Identity names of deploy/security/make-team.sh: "<process>" or "robot_<id>.<process>".
+    const std::string identity =
+        options.robot ? dds::robotPartition(*options.robot) + "." + spec.name : spec.name;
+    p.security_dir = options.security_dir + "/" + identity;
+    if (options.robot) {
+      p.publish_partition = dds::robotPartition(*options.robot);
+    }
+  }
   return p;
 }
 
@@ -92,11 +102,12 @@ int runService(int argc, char** argv, const ServiceSpec& spec,
       return kExitOk;
     }
     spdlog::info("config loaded: scenario '{}' ({}), {} robots, planner {}, seed {}, domain {}, profile {}, "
-                 "clock {}, profiles [{}]",
+                 "clock {}, security {}, profiles [{}]",
                  config.scenario.name, options->scenario_file, config.scenario.robotCount(),
                  config.scenario.planner.name,
                  options->seed.value_or(config.scenario.seed), options->domain_id,
                  options->participant_profile, toString(options->clock),
+                 options->security_dir.empty() ? "off" : options->security_dir,
                  fmt::join(options->profile_files, ", "));
     spdlog::info("config loaded: stack {}", oneLine(core::describeConfig(config.stack)));
     ShutdownSignal shutdown;

@@ -5,6 +5,7 @@
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(tinyxml2 REQUIRED)
+find_package(OpenSSL REQUIRED)  # security.cpp checks credentials before Fast DDS reads them
 find_package(Threads REQUIRED)
 
 find_program(MRNAV_FASTDDSGEN fastddsgen)

@@ -3,6 +3,7 @@
 /// participant handle and by every reader and writer created on it.
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -17,8 +18,28 @@
 
 #include "dds/link_model.hpp"
 #include "dds/participant.hpp"
+#include "dds/security.hpp"
 
 namespace mrnav::dds::detail {
+
+/// Remembers the partition robot of every discovered writer (secure participants), so that a
+/// reader can refuse a sample about another robot than the one the writer's permissions cover.
+class WriterPartitions final : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  /// The robot of the writer's "robot_<id>" partition; nullopt for the default partition or an
+  /// unknown writer.
+  [[nodiscard]] std::optional<RobotId> robotOf(const eprosima::fastrtps::rtps::GUID_t& writer) const;
+  /// The partition robot of this participant's own writers.
+  void setOwn(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix, std::optional<RobotId> robot);
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, RobotId> robots_;
+  eprosima::fastrtps::rtps::GuidPrefix_t own_prefix_;
+  std::optional<RobotId> own_robot_;
+};
 
 class ParticipantState {
  public:
@@ -46,6 +67,9 @@ class ParticipantState {
   std::uint32_t domain_id{0};
   std::optional<LinkModel> link;
   std::shared_ptr<LinkCounters> counters{std::make_shared<LinkCounters>()};
+  std::optional<SecurityIdentity> security;
+  /// Discovered writers' partition robots; filled only on secure participants.
+  WriterPartitions writer_partitions;
   eprosima::fastdds::dds::DomainParticipant* participant{nullptr};
   eprosima::fastdds::dds::Publisher* publisher{nullptr};
   eprosima::fastdds::dds::Subscriber* subscriber{nullptr};
