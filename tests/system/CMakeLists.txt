@@ -16,3 +16,14 @@ foreach(case IN ITEMS exit_codes clean_udp lossy_udp planner_killed multihost)
   set_tests_properties(system.stack_${case} PROPERTIES
     TIMEOUT 400 SKIP_RETURN_CODE 77 RESOURCE_LOCK mrnav_stack LABELS "system")
 endforeach()
+
+# DDS Security (docs/security.md): label `security`, and `system` so that tests/run.sh retries them.
+if(TARGET mrnav-dds-probe)
+  foreach(case IN ITEMS unauthenticated foreign_trajectory tampered_credentials secure_run)
+    add_test(NAME security.${case}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py ${case}
+              --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/security_${case})
+    set_tests_properties(security.${case} PROPERTIES
+      TIMEOUT 400 RESOURCE_LOCK mrnav_stack LABELS "security;system")
+  endforeach()
+endif()
