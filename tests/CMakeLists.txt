@@ -1,5 +1,5 @@
 add_subdirectory(unit)
-foreach(suite IN ITEMS integration system)
+foreach(suite IN ITEMS integration fuzz system)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

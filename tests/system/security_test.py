@@ -16,6 +16,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -43,7 +44,10 @@ def probe(args, mode, domain, extra, seconds=5.0):
 def result(proc, what):
     out, _ = proc.communicate(timeout=120)
     check(proc.returncode == 0, f"{what}: the probe ran (exit code {proc.returncode})")
-    r = json.loads(out.strip().splitlines()[-1])
+    # Fast DDS logs its security errors on stdout from its own thread, before or after the JSON.
+    lines = [line for line in out.splitlines() if line.startswith("{")]
+    check(bool(lines), f"{what}: the probe printed its JSON result")
+    r = json.loads(lines[-1])
     print(f"info: {what}: {r}", flush=True)
     return r
 
@@ -76,6 +80,7 @@ def start_secure_stack(args, work):
             if any(json.loads(line).get("recv_sim_s", 0.0) > 0.5 for line in lines[-20:]):
                 return proc, domain
         time.sleep(0.5)
+    stop_stack(proc)
     raise Failure("the secure stack did not start flying within 150 s")
 
 
@@ -83,7 +88,6 @@ def finish_stack(args, proc, work):
     try:
         rc = proc.wait(timeout=args.timeout)
     except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, 2)
         raise Failure("launcher did not finish")
     outcome = json.loads((work / "launch.json").read_text())
     check(rc == 0 and outcome["status"] == "ok" and outcome["secure"],
@@ -98,9 +102,29 @@ def finish_stack(args, proc, work):
     return summary, lines
 
 
-def case_unauthenticated(args):
-    work = Path(args.work)
-    proc, domain = start_secure_stack(args, work)
+def stop_stack(proc):
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGINT)
+        try:
+            proc.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+
+
+def with_stack(body):
+    """Runs body(args, work, proc, domain) on a running secure stack; never leaves it behind."""
+    def case(args):
+        work = Path(args.work)
+        proc, domain = start_secure_stack(args, work)
+        try:
+            body(args, work, proc, domain)
+        finally:
+            stop_stack(proc)
+    return case
+
+
+@with_stack
+def case_unauthenticated(args, work, proc, domain):
     team = work / "security"
     outsider_odometry = probe(args, "listen", domain, ["--topic", "odometry"])
     outsider_teammates = probe(args, "listen", domain, ["--topic", "teammate_shapes_and_states"])
@@ -119,9 +143,8 @@ def case_unauthenticated(args):
     finish_stack(args, proc, work)
 
 
-def case_foreign_trajectory(args):
-    work = Path(args.work)
-    proc, domain = start_secure_stack(args, work)
+@with_stack
+def case_foreign_trajectory(args, work, proc, domain):
     creds = ["--security", str(work / "security" / PLANNER_ID)]
     other_partition = probe(args, "inject", domain, ["--robot", "2", "--partition", "robot_2"] + creds)
     default_partition = probe(args, "inject", domain, ["--robot", "2"] + creds)
@@ -240,8 +263,8 @@ def main():
     args = p.parse_args()
     try:
         globals()[f"case_{args.case}"](args)
-    except Failure as e:
-        print(f"FAIL: {e}", flush=True)
+    except (Failure, OSError, ValueError, subprocess.SubprocessError) as e:
+        print(f"FAIL: {type(e).__name__}: {e}", flush=True)
         return 1
     print("PASS", flush=True)
     return 0
