@@ -4,12 +4,62 @@
 
 #include <algorithm>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <set>
+#include <vector>
 
 namespace mrnav::dds {
 namespace {
+
+namespace flog = eprosima::fastdds::dds;
+
+/// Keeps the XML parser's error messages (what Fast DDS says about the element it refused) so
+/// that a rejected file's ProfileError can name the element and the reason. Registered once, in
+/// addition to Fast DDS's own console consumer.
+class ParserErrors final : public flog::LogConsumer {
+ public:
+  struct Shared {
+    std::mutex mutex;
+    std::vector<std::string> messages;
+  };
+  explicit ParserErrors(std::shared_ptr<Shared> shared) : shared_(std::move(shared)) {}
+  void Consume(const flog::Log::Entry& entry) override {
+    const std::string category = entry.context.category != nullptr ? entry.context.category : "";
+    if (entry.kind == flog::Log::Kind::Error && category == "XMLPARSER") {
+      std::lock_guard<std::mutex> lock(shared_->mutex);
+      if (shared_->messages.size() < 64) {
+        shared_->messages.push_back(entry.message);
+      }
+    }
+  }
+
+ private:
+  std::shared_ptr<Shared> shared_;
+};
+
+std::shared_ptr<ParserErrors::Shared> parserErrors() {
+  static const std::shared_ptr<ParserErrors::Shared> shared = [] {
+    auto s = std::make_shared<ParserErrors::Shared>();
+    flog::Log::RegisterConsumer(std::make_unique<ParserErrors>(s));
+    return s;
+  }();
+  return shared;
+}
+
+/// The distinct parser messages, innermost (first logged) first.
+std::string describe(const std::vector<std::string>& messages) {
+  std::string out;
+  std::set<std::string> seen;
+  for (const std::string& m : messages) {
+    if (seen.insert(m).second && m.rfind("Error parsing '", 0) != 0) {
+      out += (out.empty() ? "" : "; ") + m;
+    }
+  }
+  return out;
+}
 
 std::mutex& loadedMutex() {
   static std::mutex m;
@@ -68,12 +118,23 @@ void loadProfileFile(const std::string& path) {
   if (!std::filesystem::is_regular_file(key)) {
     throw ProfileError("QoS profile file not found: " + path);
   }
+  const auto errors = parserErrors();
+  {
+    std::lock_guard<std::mutex> errors_lock(errors->mutex);
+    errors->messages.clear();
+  }
   const auto rc =
       eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(key);
   if (rc != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-    throw ProfileError("Fast DDS rejected QoS profile file " + path +
-                       " (one invalid element rejects the whole file; see the Fast DDS error "
-                       "log above for the element)");
+    flog::Log::Flush();
+    std::string why;
+    {
+      std::lock_guard<std::mutex> errors_lock(errors->mutex);
+      why = describe(errors->messages);
+    }
+    throw ProfileError("Fast DDS rejected QoS profile file " + path + ": " +
+                       (why.empty() ? std::string("not a valid profiles document") : why) +
+                       " (one invalid element rejects the whole file)");
   }
   loadedFiles().insert(key);
 }

@@ -19,7 +19,7 @@ endforeach()
 
 # DDS Security (docs/security.md): label `security`, and `system` so that tests/run.sh retries them.
 if(TARGET mrnav-dds-probe)
-  foreach(case IN ITEMS unauthenticated foreign_trajectory tampered_credentials secure_run)
+  foreach(case IN ITEMS unauthenticated foreign_trajectory tampered_credentials malformed_files secure_run)
     add_test(NAME security.${case}
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py ${case}
               --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/security_${case})

@@ -7,8 +7,8 @@ under test).
 
   security_test.py CASE --bin DIR --work DIR
 
-CASE: unauthenticated | foreign_trajectory | tampered_credentials | secure_run. Exit 0 pass,
-1 fail.
+CASE: unauthenticated | foreign_trajectory | tampered_credentials | malformed_files | secure_run.
+Exit 0 pass, 1 fail.
 """
 
 import argparse
@@ -240,6 +240,49 @@ def case_tampered_credentials(args):
     check(proc.returncode == 0, f"the rotated identity starts and stops cleanly ({proc.returncode}: {err[-300:]})")
 
 
+def case_malformed_files(args):
+    """One malformed file of each kind: exit code 2 and a message naming the file, the key and
+    the reason (docs/security.md, "Hostile and malformed input")."""
+    work = Path(args.work)
+    shutil.rmtree(work, ignore_errors=True)
+    work.mkdir(parents=True)
+    world = [str(Path(args.bin) / "mrnav-world"), "--describe-config"]
+    qos = ["--profile-file", str(QOS / "qos_classes.xml"), "--profile-file", str(QOS / "link_clean.xml")]
+
+    scenario = work / "bad_scenario.yaml"
+    scenario.write_text(Path(st.SCENARIO).read_text().replace("real_time_factor: 0.5", "real_time_factor: -3"))
+    rc, out = run_rc(world + ["--scenario", str(scenario)] + qos)
+    check(rc == 2, f"scenario with a negative real-time factor: exit code 2 (got {rc})")
+    check(str(scenario) in out and "stack.world.real_time_factor" in out and "must be > 0" in out,
+          f"scenario: the message names the file, the key and the reason ({out.strip()[-300:]})")
+
+    profile = work / "bad_qos.xml"
+    text = (QOS / "qos_classes.xml").read_text()
+    check("<kind>RELIABLE</kind>" in text, "the QoS classes set a reliability kind (tampering target)")
+    profile.write_text(text.replace("<kind>RELIABLE</kind>", "<kind>SOMETIMES</kind>", 1))
+    rc, out = run_rc(world + ["--scenario", str(st.SCENARIO), "--profile-file", str(profile),
+                              "--profile-file", str(QOS / "link_clean.xml")])
+    check(rc == 2, f"QoS file with an invalid reliability kind: exit code 2 (got {rc})")
+    check(str(profile) in out and "'kind'" in out and "bad content" in out,
+          f"QoS: the message names the file, the element and the reason ({out.strip()[-300:]})")
+
+    team = work / "team"
+    rc, _ = run_rc([str(MAKE_TEAM), "--out", str(team), "--robots", "1"])
+    check(rc == 0, "make-team.sh creates a one-robot team")
+    identity = team / "world"
+    broken = identity / "permissions.xml"
+    broken.write_text(broken.read_text().replace("</permissions>", "</permisions>"))
+    rc, _ = run_rc(["openssl", "smime", "-sign", "-in", str(broken), "-text", "-out", str(identity / "permissions.p7s"),
+                    "-signer", str(team / "ca" / "ca.pem"), "-inkey", str(team / "ca" / "ca.key")])
+    check(rc == 0, "the malformed permissions are signed by the team CA (valid signature, broken XML)")
+    rc, out = run_rc([str(Path(args.bin) / "mrnav-world"), "--scenario", str(st.SCENARIO)] + qos +
+                     ["--profile", PROFILE, "--domain", str(free_domain()), "--security", str(team)])
+    check(rc == 2, f"security: signed but malformed permissions: exit code 2 (got {rc})")
+    check(str(identity / "permissions.p7s") in out and "dds.sec.access.builtin.Access-Permissions.permissions" in out
+          and "not well-formed XML" in out,
+          f"security: the message names the file, the property and the reason ({out.strip()[-300:]})")
+
+
 def case_secure_run(args):
     work = Path(args.work)
     before = st.shm_files()
@@ -255,7 +298,8 @@ def case_secure_run(args):
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("case", choices=["unauthenticated", "foreign_trajectory", "tampered_credentials", "secure_run"])
+    p.add_argument("case", choices=["unauthenticated", "foreign_trajectory", "tampered_credentials",
+                                    "malformed_files", "secure_run"])
     p.add_argument("--bin", required=True)
     p.add_argument("--work", required=True)
     p.add_argument("--scenario", default=str(st.SCENARIO))
