@@ -5,7 +5,8 @@
 #   deploy/compose-entry.sh recorder|world|robot [ROBOT_ID]
 #
 # Environment: MRNAV_SCENARIO, MRNAV_LINK_PROFILE, MRNAV_DOMAIN, MRNAV_PEERS (comma-separated),
-# MRNAV_RUN_DIR (shared output volume), MRNAV_BIN.
+# MRNAV_RUN_DIR (shared output volume), MRNAV_BIN, MRNAV_SECURITY_DIR (team directory holding this
+# container's identity, docker-compose.secure.yml; empty = no DDS security).
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${MRNAV_BIN:-$repo/build/bin}"
@@ -16,6 +17,9 @@ qos="$(mktemp -d)"
 listing="$(python3 "$repo/deploy/lib/write_profiles.py" "$MRNAV_LINK_PROFILE" "$qos" "${MRNAV_PEERS:-}")"
 mapfile -t files <<< "$listing"
 args=(--profile "$MRNAV_LINK_PROFILE" --domain "${MRNAV_DOMAIN:-7}")
+if [ -n "${MRNAV_SECURITY_DIR:-}" ]; then
+  args+=(--security "$MRNAV_SECURITY_DIR")
+fi
 for f in "${files[@]}"; do
   args+=(--profile-file "$f")
 done

@@ -6,5 +6,6 @@
 #
 #   deploy/launch.sh SCENARIO.yaml [--link clean|lossy|lossy_fast|PROFILE] [--transport shm|udp]
 #                    [--duration S] [--out DIR] [--domain N] [--trace] [--bin DIR]
+#                    [--secure [--security-dir TEAM]]   (DDS Security, docs/security.md)
 set -euo pipefail
 exec python3 "$(dirname "${BASH_SOURCE[0]}")/lib/launch.py" "$@"
