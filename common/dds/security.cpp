@@ -19,27 +19,21 @@ namespace {
 namespace prop = security_property;
 constexpr const char* kRobotPrefix = "robot_";
 
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
+/// unique_ptr deleter calling an OpenSSL (or C library) free function.
+template <auto Free>
+struct Deleter {
+  template <class T>
+  void operator()(T* p) const {
+    Free(p);
+  }
 };
-struct X509Free {
-  void operator()(X509* x) const { X509_free(x); }
-};
-struct KeyFree {
-  void operator()(EVP_PKEY* k) const { EVP_PKEY_free(k); }
-};
-struct BioFree {
-  void operator()(BIO* b) const { BIO_free(b); }
-};
-struct Pkcs7Free {
-  void operator()(PKCS7* p) const { PKCS7_free(p); }
-};
-struct StoreFree {
-  void operator()(X509_STORE* s) const { X509_STORE_free(s); }
-};
-struct StoreCtxFree {
-  void operator()(X509_STORE_CTX* s) const { X509_STORE_CTX_free(s); }
-};
+using FileCloser = Deleter<&std::fclose>;
+using X509Free = Deleter<&X509_free>;
+using KeyFree = Deleter<&EVP_PKEY_free>;
+using BioFree = Deleter<&BIO_free>;
+using Pkcs7Free = Deleter<&PKCS7_free>;
+using StoreFree = Deleter<&X509_STORE_free>;
+using StoreCtxFree = Deleter<&X509_STORE_CTX_free>;
 struct StackFree {
   void operator()(STACK_OF(X509) * s) const { sk_X509_free(s); }
 };

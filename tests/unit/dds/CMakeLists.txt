@@ -6,6 +6,7 @@ mrnav_unit_test(NAME dds
     link_measurement_test.cpp
     clock_test.cpp
     profiles_test.cpp
+    security_test.cpp
   DEPS mrnav::dds)
 if(MRNAV_BUILD_TESTS)
   target_compile_definitions(mrnav-test-dds PRIVATE
