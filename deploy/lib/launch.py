@@ -21,6 +21,8 @@ import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import security
+
 REPO = Path(__file__).resolve().parents[2]
 DEPLOY = REPO / "deploy"
 QOS_DIR = DEPLOY / "qos"
@@ -70,6 +72,11 @@ def parse_args(argv):
                    help="comma-separated namespaces; robot i runs in entry i mod count")
     p.add_argument("--peers", default="",
                    help="comma-separated initial peer addresses replacing 127.0.0.1 in the profiles")
+    p.add_argument("--secure", action="store_true",
+                   help="DDS Security: every process authenticates with its own certificate and "
+                        "permissions (docs/security.md)")
+    p.add_argument("--security-dir", default="",
+                   help="with --secure: team of deploy/security/make-team.sh (default: a fresh one in OUT/security)")
     a = p.parse_args(argv)
     # --link names the inter-robot radio (the planning-success signals). Everything else is
     # on-board or a sensing mock (odometry, teammate shapes, trajectories to the vehicle) and uses
@@ -286,6 +293,13 @@ def main(argv):
     count = robot_count(bindir, scenario, profiles)
     if count is None:
         return 2
+    team = None
+    if a.secure or a.security_dir:
+        try:
+            team = security.prepare_team(a.security_dir, out, count)
+        except security.SecurityError as e:
+            log(str(e))
+            return 2
 
     shm_before = shm_files()
     interrupted = {"signal": 0}
@@ -303,6 +317,8 @@ def main(argv):
         common += ["--profile-file", str(f)]
     if a.seed is not None:
         common += ["--seed", str(a.seed)]
+    if team is not None:
+        common += ["--security", str(team)]
     log(f"scenario {scenario.name}: {count} robots, on-board profile {a.profile}, radio {a.radio_profile}, "
         f"domain {domain}, out {out}")
 
@@ -361,7 +377,7 @@ def main(argv):
     outcome = {"status": status, "exit_code": code, "end_reason": end_reason, "failures": failures,
                "scenario": str(scenario), "robots": count, "profile": a.profile, "radio_profile": a.radio_profile, "link": a.link,
                "transport": a.transport, "domain": domain, "peers": peers, "world_netns": a.world_netns,
-               "robot_netns": robot_ns, "wall_time_s": time.monotonic() - t0,
+               "robot_netns": robot_ns, "secure": team is not None, "wall_time_s": time.monotonic() - t0,
                "exit_codes": {n: u.rc for n, u in units.items()}, "shm": shm, "report_exit_code": report_rc}
     (out / "launch.json").write_text(json.dumps(outcome, indent=2) + "\n")
     for f in failures:

@@ -21,3 +21,14 @@ add_test(NAME system.safe_controller_headon
           --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/safe_controller_headon)
 set_tests_properties(system.safe_controller_headon PROPERTIES
   TIMEOUT 700 RESOURCE_LOCK mrnav_stack LABELS "system")
+
+# DDS Security (docs/security.md): label `security`, and `system` so that tests/run.sh retries them.
+if(TARGET mrnav-dds-probe)
+  foreach(case IN ITEMS unauthenticated foreign_trajectory tampered_credentials malformed_files secure_run)
+    add_test(NAME security.${case}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py ${case}
+              --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/security_${case})
+    set_tests_properties(security.${case} PROPERTIES
+      TIMEOUT 400 RESOURCE_LOCK mrnav_stack LABELS "security;system")
+  endforeach()
+endif()
