@@ -63,6 +63,33 @@ double gjkSignedDistance(PointSpan a, PointSpan b) {
 
 }  // namespace
 
+bool segmentIntersectsBox(const Vector3& a, const Vector3& b, const Vector3& lo,
+                          const Vector3& hi) {
+  double t0 = 0.0;
+  double t1 = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double d = b[k] - a[k];
+    if (d == 0.0) {
+      if (a[k] < lo[k] || a[k] > hi[k]) {
+        return false;
+      }
+      continue;
+    }
+    const double inv = 1.0 / d;
+    double ta = (lo[k] - a[k]) * inv;
+    double tb = (hi[k] - a[k]) * inv;
+    if (ta > tb) {
+      std::swap(ta, tb);
+    }
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) {
+      return false;
+    }
+  }
+  return true;
+}
+
 bool intersects(const geometry::AlignedBox& a, const geometry::AlignedBox& b, double tolerance) {
   return boxDistance(a, b).distance <= tolerance;
 }

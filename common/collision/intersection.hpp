@@ -28,6 +28,10 @@ struct DistanceResult {
   Vector3 closest_b{Vector3::Zero()};
 };
 
+/// True when the segment a -> b meets the box [lo, hi] (closed sets; slab method).
+[[nodiscard]] bool segmentIntersectsBox(const Vector3& a, const Vector3& b, const Vector3& lo,
+                                        const Vector3& hi);
+
 /// True when dist(a, b) <= tolerance [m] (closed sets: touching boxes intersect).
 [[nodiscard]] bool intersects(const geometry::AlignedBox& a, const geometry::AlignedBox& b,
                               double tolerance = 0.0);

@@ -48,18 +48,9 @@ class BinomialTable {
   std::vector<std::vector<double>> rows_;
 };
 
-const BinomialTable& binomial() {
+const BinomialTable& binomialTable() {
   static const BinomialTable table;
   return table;
-}
-
-// h! / (h - k)!, the falling factorial.
-double fallingFactorial(int h, int k) {
-  double value = 1.0;
-  for (int j = 0; j < k; ++j) {
-    value *= static_cast<double>(h - j);
-  }
-  return value;
 }
 
 void checkDegree(int degree, const char* who) {
@@ -141,7 +132,7 @@ MatrixX unitDerivativeMatrix(int h, int k) {
   for (int i = 0; i <= n; ++i) {
     for (int j = 0; j <= k; ++j) {
       const double sign = ((k - j) % 2 == 0) ? 1.0 : -1.0;
-      d(i, i + j) = scale * sign * binomial()(k, j);
+      d(i, i + j) = scale * sign * binomialTable()(k, j);
     }
   }
   return d;
@@ -153,8 +144,8 @@ MatrixX bernsteinGram(int n) {
   MatrixX m(n + 1, n + 1);
   for (int i = 0; i <= n; ++i) {
     for (int j = i; j <= n; ++j) {
-      const double value = binomial()(n, i) * binomial()(n, j) /
-                           (static_cast<double>(2 * n + 1) * binomial()(2 * n, i + j));
+      const double value = binomialTable()(n, i) * binomialTable()(n, j) /
+                           (static_cast<double>(2 * n + 1) * binomialTable()(2 * n, i + j));
       m(i, j) = value;
       m(j, i) = value;
     }
@@ -192,6 +183,16 @@ const UnitMaps& unitMaps(int h, int k) {
 }
 
 }  // namespace
+
+double binomial(int n, int k) { return binomialTable()(n, k); }
+
+double fallingFactorial(int h, int k) {
+  double value = 1.0;
+  for (int j = 0; j < k; ++j) {
+    value *= static_cast<double>(h - j);
+  }
+  return value;
+}
 
 Bezier::Bezier(Points control_points, double duration)
     : control_points_(std::move(control_points)), duration_(duration) {
@@ -341,7 +342,7 @@ double Bezier::energy(int k) const {
   return withScratch(control_points_.size(), [&](Vector3* scratch) {
     std::copy(control_points_.begin(), control_points_.end(), scratch);
     differentiate(scratch, h, k, duration_);
-    const auto& c = binomial();
+    const auto& c = binomialTable();
     double sum = 0.0;
     for (int i = 0; i <= n; ++i) {
       for (int j = 0; j <= n; ++j) {
@@ -389,7 +390,7 @@ Eigen::RowVectorXd evaluation(int degree, int k, double t, double duration) {
   // r_c = scale * sum_i b_i (-1)^(k - (c - i)) C(k, c - i); process columns low to high so the
   // basis values (stored at offset k, read at indices >= c) are consumed before overwriting.
   const double scale = fallingFactorial(degree, k) / std::pow(duration, k);
-  const auto& c = binomial();
+  const auto& c = binomialTable();
   for (int col = 0; col <= degree; ++col) {
     double sum = 0.0;
     const int i_lo = std::max(0, col - k);

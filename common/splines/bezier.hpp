@@ -43,6 +43,11 @@ class Bezier {
   double duration_{1.0};
 };
 
+/// Binomial coefficient C(n, k) (0 unless 0 <= k <= n; exact for n <= 56).
+[[nodiscard]] double binomial(int n, int k);
+/// Falling factorial h! / (h - k)!, the scale of the k-th derivative's control points.
+[[nodiscard]] double fallingFactorial(int h, int k);
+
 /// Linear maps on one axis: a degree-h curve of duration T is the vector p (h+1) of one
 /// coordinate of its control points; every map below applies per axis.
 namespace linear_maps {

@@ -1,5 +1,6 @@
 #include "planning/rlss/collision_queries.hpp"
 
+#include "collision/intersection.hpp"
 #include "geometry/convex_polytope.hpp"
 
 #include <algorithm>
@@ -11,36 +12,9 @@ namespace mrnav::planning::rlss {
 
 using geometry::AlignedBox;
 
-bool segmentIntersectsBox(const Vector3& a, const Vector3& b, const Vector3& lo,
-                          const Vector3& hi) {
-  double t0 = 0.0;
-  double t1 = 1.0;
-  for (int k = 0; k < 3; ++k) {
-    const double d = b[k] - a[k];
-    if (d == 0.0) {
-      if (a[k] < lo[k] || a[k] > hi[k]) {
-        return false;
-      }
-      continue;
-    }
-    const double inv = 1.0 / d;
-    double ta = (lo[k] - a[k]) * inv;
-    double tb = (hi[k] - a[k]) * inv;
-    if (ta > tb) {
-      std::swap(ta, tb);
-    }
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-    if (t0 > t1) {
-      return false;
-    }
-  }
-  return true;
-}
-
 bool sweptBoxIntersects(const AlignedBox& shape, const Vector3& a, const Vector3& b,
                         const AlignedBox& box) {
-  return segmentIntersectsBox(a, b, box.min() - shape.max(), box.max() - shape.min());
+  return collision::segmentIntersectsBox(a, b, box.min() - shape.max(), box.max() - shape.min());
 }
 
 void mergeAdjacentBoxes(std::vector<AlignedBox>& boxes, double tolerance) {
@@ -139,7 +113,7 @@ bool FreeSpace::hitsGathered(const Vector3& a, const Vector3& b) {
       continue;
     }
     ++exact_tests_;
-    if (segmentIntersectsBox(a, b, lo_[i], hi_[i])) {
+    if (collision::segmentIntersectsBox(a, b, lo_[i], hi_[i])) {
       return true;
     }
   }

@@ -17,10 +17,6 @@ namespace mrnav::planning::rlss {
 [[nodiscard]] bool sweptBoxIntersects(const geometry::AlignedBox& shape, const Vector3& a,
                                       const Vector3& b, const geometry::AlignedBox& box);
 
-/// Closed-set segment/box test by the slab method.
-[[nodiscard]] bool segmentIntersectsBox(const Vector3& a, const Vector3& b, const Vector3& lo,
-                                        const Vector3& hi);
-
 /// Replaces boxes whose union is exactly a box (equal extents on two axes, overlapping or
 /// touching on the third, within `tolerance` [m]) by that union, one sweep per axis; the union
 /// of the set is unchanged. Deterministic for a given input order.

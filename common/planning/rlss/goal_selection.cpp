@@ -1,5 +1,6 @@
 #include "planning/rlss/goal_selection.hpp"
 
+#include "collision/intersection.hpp"
 #include "planning/rlss/collision_queries.hpp"
 
 #include <algorithm>
@@ -127,7 +128,7 @@ bool inSight(const map::ObstacleMap* obstacles, const Vector3& a, const Vector3&
     scratch.clear();
     obstacles->boxesIntersecting(AlignedBox(from.cwiseMin(to), from.cwiseMax(to)), scratch);
     for (const map::ObstacleBox& o : scratch) {
-      if (segmentIntersectsBox(from, to, o.box.min(), o.box.max())) {
+      if (collision::segmentIntersectsBox(from, to, o.box.min(), o.box.max())) {
         return false;
       }
     }

@@ -10,12 +10,10 @@
 namespace mrnav::planning::rlss {
 
 /// Pieces whose durations one temporal rescaling multiplies (Sec. 4.5.4 scales "the durations
-/// of pieces"; docs/rlss.md compares the choices).
+/// of pieces").
 enum class RescalingMode {
-  kAllPieces,           ///< every piece, including the first (the text; default)
-  kAllButFirst,         ///< every piece but the first, which keeps T1 = s (all of a one-piece plan)
-  kViolatingPieces,     ///< only the pieces whose own derivatives exceed a limit
-  kFirstWhenViolating,  ///< every piece but the first, and the first only when it exceeds a limit
+  kAllPieces,    ///< every piece, including the first (the text; default)
+  kAllButFirst,  ///< every piece but the first, which keeps T1 = s (all of a one-piece plan)
 };
 [[nodiscard]] const char* toString(RescalingMode m);
 [[nodiscard]] bool parseEnum(const std::string& text, RescalingMode& m);
@@ -48,9 +46,32 @@ enum class GoalTimeReference {
 [[nodiscard]] const char* toString(GoalTimeReference m);
 [[nodiscard]] bool parseEnum(const std::string& text, GoalTimeReference& m);
 
+/// Which algorithm RlssPlanner runs (docs/rlss.md "Dissertation preset").
+enum class RlssPreset {
+  kDefault,       ///< the fields as set
+  kDissertation,  ///< the published algorithm: effectiveConfig() overrides the additions
+};
+[[nodiscard]] const char* toString(RlssPreset m);
+[[nodiscard]] bool parseEnum(const std::string& text, RlssPreset& m);
+
+/// How temporal rescaling decides whether a trajectory meets the dynamic limits (Sec. 4.5.4).
+enum class ValidityCheck {
+  kExact,    ///< for every t: hull bounds refined by de Casteljau subdivision (default)
+  kSampled,  ///< at t = 0, kValiditySamplePeriod, ... and each piece's end (the public code)
+};
+[[nodiscard]] const char* toString(ValidityCheck m);
+[[nodiscard]] bool parseEnum(const std::string& text, ValidityCheck& m);
+/// Sampling period of ValidityCheck::kSampled [s] (the public RLSS examples' 0.01 s).
+inline constexpr double kValiditySamplePeriod = 0.01;
+
 /// Every parameter of Sec. 4.6 (l. 2516-2560, 4.6.2, 4.6.3) with the dissertation's value as the
 /// default, plus the few implementation parameters the text leaves open (marked "not in the text").
 struct RlssConfig {
+  /// kDissertation runs the published algorithm: the planner uses effectiveConfig(*this),
+  /// which turns every addition below off (the keys it names are ignored) and keeps the
+  /// parameters of Sec. 4.6, the ablation switches and validity_check as set.
+  RlssPreset preset{RlssPreset::kDefault};
+
   // Goal selection (Alg. 1, eq. 4.9).
   /// Desired planning horizon tau [s], > 0 (Sec. 4.6: 5 s).
   double planning_horizon{5.0};
@@ -163,21 +184,6 @@ struct RlssConfig {
   /// and the next first piece (0.11 s) cannot brake within the acceleration limit: the
   /// dynamics_violated failures that let teammates collide. Needs continuity >= 1 and gamma_2.
   bool braking_reserve{true};
-  /// Moving teammate planes (not in the text, whose BSVM is fixed; docs/rlss.md "Moving
-  /// teammate planes"): the BSVM of each teammate within r~ translates along its normal at a
-  /// speed w computed from both robots' velocities, estimated from the positions of this call
-  /// and the last one, so that both robots compute the same plane without communication. w is
-  /// the pair's mean normal velocity, limited so that the plane never moves towards a robot
-  /// faster than that robot moves away from it (movingPlaneDrift()): a robot following a
-  /// teammate keeps its gap instead of braking for a plane that stays behind, and nobody is
-  /// pushed. Constraint rows stay linear: the plane's offset at time t is a - w t, whose Bezier
-  /// coefficients are a - w T1 j / h. Off by default: on Table 4.3 it took the failed calls
-  /// from 34 to 25 with no contact, but in the Table 4.2 mazes two robots touched in 1 of 10
-  /// seeds (2 of 10 without J_pref), against none with the fixed plane (docs/results/rlss.md).
-  bool moving_robot_planes{false};
-  /// Share of gamma_2 in (0, 1] that either robot of a pair can still brake at, relative to a
-  /// moving plane, for the safety duration s (movingPlaneDrift()'s margin).
-  double moving_plane_braking_fraction{0.5};
   /// Velocity-aware teammate planes (not in the text; docs/rlss.md "Velocity-aware teammate
   /// planes"): when a teammate's SVM asks either robot of the pair to brake harder than
   /// robot_plane_braking_fraction * gamma_2, use the plane turned from the pair's last plane
@@ -197,28 +203,18 @@ struct RlssConfig {
   /// plane) that asks least: near an obstacle's corner the SVM turns towards the velocity.
   /// Not in the text (docs/rlss.md "Velocity-aware obstacle planes").
   bool velocity_aware_obstacle_planes{true};
-  /// Also consider planes tilted from the SVM normal towards the velocity's orthogonal
-  /// complement among those candidates (not in the text; docs/rlss.md "Velocity-aware obstacle
-  /// planes"). Off by default: it removed the one unrecovered failed call of Table 4.3, but
-  /// every measured run with it had two robots touch in experiment 6 or 10.
-  bool velocity_aware_tilted_planes{false};
   /// Fraction of gamma_2 the braking reserve assumes, in (0, 1] (margin for turning).
   double braking_fraction{0.3};
   /// Weight of the squared speed excess of the braking reserve [1/(m/s)^2 cost units], >= 0.
   double braking_weight{1000.0};
-  /// Merge exactly adjacent obstacle boxes whose union is a box before generating constraints
-  /// (fewer, equivalent obstacles; not in the text, see docs/rlss.md).
-  bool merge_obstacle_boxes{true};
 
   // Temporal rescaling (Sec. 4.5.4).
   /// Factor > 1 that multiplies every piece duration per rescaling (not in the text; the public
   /// RLSS examples use 1.2).
   double rescaling_factor{1.2};
-  /// Multiply by the factor the violation asks for, max(rescaling_factor, ratio_1,
-  /// sqrt(ratio_2), cbrt(ratio_3), ...) capped at rescaling_factor^4, instead of always by
-  /// rescaling_factor (ratio_k = worst |f^(k)| / gamma_k; a pure time scaling by x divides
-  /// f^(k) by x^k). Not in the text: fewer re-solves for the same result.
-  bool adaptive_rescaling{false};
+  /// How the dynamic limits are checked after each solve (see ValidityCheck; the text does not
+  /// say, the public RLSS code samples).
+  ValidityCheck validity_check{ValidityCheck::kExact};
   /// Which piece durations a temporal rescaling multiplies (see RescalingMode).
   RescalingMode rescaling_mode{RescalingMode::kAllPieces};
   /// When rescaling fails, retry it from the first solution keeping T1 = s (all_but_first).
@@ -271,8 +267,18 @@ struct RlssConfig {
   [[nodiscard]] double endpointWeight(std::size_t piece) const;
 };
 
+/// `config` with the preset applied: for RlssPreset::kDissertation every addition to the text
+/// off (goal from the clock, unbounded A*, no hysteresis, segment splitting or minimum piece
+/// duration, the text's two-sided J_pref, no braking reserve, velocity-aware planes, obstacle
+/// reach or cover check, no stop at the desired end, the text's rescaling without warm start,
+/// retries or first-piece bound, no fallbacks: a failed call keeps the previous plan; obstacle
+/// boxes are not merged); `config` itself otherwise.
+[[nodiscard]] RlssConfig effectiveConfig(const RlssConfig& config);
+
 template <class V>
 void RlssConfig::visitFields(V& v) {
+  v("preset", preset,
+    "default, or dissertation (the published algorithm, every addition off; docs/rlss.md)");
   v("planning_horizon", planning_horizon, "desired planning horizon tau [s], > 0 (Sec. 4.6: 5)");
   v("safety_distance", safety_distance,
     "goal selection safety distance D [m], >= 0 (Sec. 4.6: 0.2)");
@@ -322,10 +328,6 @@ void RlssConfig::visitFields(V& v) {
     "collision/workspace constraint tightening [m], >= 0");
   v("stop_at_desired_end", stop_at_desired_end,
     "end at rest when the goal is the desired trajectory's end");
-  v("moving_robot_planes", moving_robot_planes,
-    "teammate BSVMs move at the pair's mean normal velocity (not in the text)");
-  v("moving_plane_braking_fraction", moving_plane_braking_fraction,
-    "share of gamma_2 a robot can brake at relative to a moving plane, in (0, 1]");
   v("velocity_aware_robot_planes", velocity_aware_robot_planes,
     "turn a teammate plane from the pair's last one towards the SVM only as far as both robots "
     "can brake (not in the text)");
@@ -338,18 +340,13 @@ void RlssConfig::visitFields(V& v) {
   v("velocity_aware_obstacle_planes", velocity_aware_obstacle_planes,
     "on pieces at R(p), use the separating obstacle plane that asks least braking when the SVM "
     "asks more than braking_fraction * gamma_2 (not in the text)");
-  v("velocity_aware_tilted_planes", velocity_aware_tilted_planes,
-    "velocity-aware candidates include planes tilted towards the velocity (not in the text)");
   v("braking_fraction", braking_fraction, "a = braking_fraction * gamma_2, in (0, 1]");
   v("braking_weight", braking_weight, "weight of the braking-reserve slack, >= 0");
-  v("merge_obstacle_boxes", merge_obstacle_boxes,
-    "merge adjacent obstacle boxes whose union is a box");
+  v("validity_check", validity_check,
+    "dynamic-limit check: exact (every t) or sampled (every 0.01 s, the public code)");
   v("rescaling_factor", rescaling_factor, "duration multiplier per temporal rescaling, > 1");
-  v("adaptive_rescaling", adaptive_rescaling,
-    "stretch by the factor the worst violation asks for (capped), not a fixed factor");
   v("rescaling_mode", rescaling_mode,
-    "pieces a rescaling stretches: all_pieces, all_but_first, violating_pieces, "
-    "first_when_violating");
+    "pieces a rescaling stretches: all_pieces (the text), all_but_first");
   v("rescaling_warm_start", rescaling_warm_start,
     "start rescaling one step below the last plan's stretch (all_pieces; not in the text)");
   v("retry_keeping_first_piece", retry_keeping_first_piece,

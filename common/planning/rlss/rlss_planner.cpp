@@ -30,19 +30,70 @@ const char* toString(RescalingMode m) {
       return "all_pieces";
     case RescalingMode::kAllButFirst:
       return "all_but_first";
-    case RescalingMode::kViolatingPieces:
-      return "violating_pieces";
-    case RescalingMode::kFirstWhenViolating:
-      return "first_when_violating";
   }
   return "unknown";
 }
 
 bool parseEnum(const std::string& text, RescalingMode& m) {
-  return core::parseEnumByName(
-      text, m,
-      {RescalingMode::kAllPieces, RescalingMode::kAllButFirst, RescalingMode::kViolatingPieces,
-       RescalingMode::kFirstWhenViolating});
+  return core::parseEnumByName(text, m, {RescalingMode::kAllPieces, RescalingMode::kAllButFirst});
+}
+
+const char* toString(RlssPreset m) {
+  switch (m) {
+    case RlssPreset::kDefault:
+      return "default";
+    case RlssPreset::kDissertation:
+      return "dissertation";
+  }
+  return "unknown";
+}
+
+bool parseEnum(const std::string& text, RlssPreset& m) {
+  return core::parseEnumByName(text, m, {RlssPreset::kDefault, RlssPreset::kDissertation});
+}
+
+const char* toString(ValidityCheck m) {
+  switch (m) {
+    case ValidityCheck::kExact:
+      return "exact";
+    case ValidityCheck::kSampled:
+      return "sampled";
+  }
+  return "unknown";
+}
+
+bool parseEnum(const std::string& text, ValidityCheck& m) {
+  return core::parseEnumByName(text, m, {ValidityCheck::kExact, ValidityCheck::kSampled});
+}
+
+RlssConfig effectiveConfig(const RlssConfig& config) {
+  if (config.preset != RlssPreset::kDissertation) {
+    return config;
+  }
+  RlssConfig c = config;
+  c.goal_time_reference = GoalTimeReference::kClock;
+  c.max_search_expansions = std::numeric_limits<int>::max();  // A* is unbounded in the text
+  c.stuck_search_factor = 1;
+  c.path_hysteresis = 0.0;
+  c.stall_path_hysteresis = 0.0;
+  c.max_segment_length = 0.0;
+  c.min_piece_duration = 0.0;
+  c.obstacle_braking_reach = false;
+  c.obstacle_cover_check = false;
+  c.preferred_distance_mode = PreferredDistanceMode::kTwoSided;
+  c.stop_at_desired_end = false;
+  c.braking_reserve = false;
+  c.braking_reserve_obstacles = false;
+  c.velocity_aware_robot_planes = false;
+  c.velocity_aware_obstacle_planes = false;
+  c.rescaling_mode = RescalingMode::kAllPieces;
+  c.rescaling_warm_start = false;
+  c.retry_keeping_first_piece = false;
+  c.first_piece_bound = FirstPieceBound::kOff;
+  c.braking_segment_retry = false;
+  c.stop_in_cell_fallback = false;
+  c.soft_stop_fallback = false;
+  return c;
 }
 
 const char* toString(FirstPieceBound m) {
@@ -149,9 +200,6 @@ void RlssConfig::validate(core::Violations& out, const std::string& path) const 
   out.require(std::isfinite(braking_segment_fraction) && braking_segment_fraction > 0.0 &&
                   braking_segment_fraction <= 1.0,
               at("braking_segment_fraction"), "in (0, 1]", braking_segment_fraction);
-  out.require(std::isfinite(moving_plane_braking_fraction) && moving_plane_braking_fraction > 0.0 &&
-                  moving_plane_braking_fraction <= 1.0,
-              at("moving_plane_braking_fraction"), "in (0, 1]", moving_plane_braking_fraction);
   out.require(std::isfinite(robot_plane_braking_fraction) && robot_plane_braking_fraction > 0.0 &&
                   robot_plane_braking_fraction <= 1.0,
               at("robot_plane_braking_fraction"), "in (0, 1]", robot_plane_braking_fraction);
@@ -192,12 +240,12 @@ struct RlssPlanner::Impl {
   std::deque<std::pair<double, Vector3>> recent;
   /// config with the warm start's budget and without the T1 = s retry.
   RlssConfig warm_config;
-  /// Positions of the last call (moving_robot_planes): time, own p, sensed robots by id.
+  /// Positions of the last call (velocity_aware_robot_planes): time, own p, sensed robots by id.
   double last_time{std::numeric_limits<double>::quiet_NaN()};
   Vector3 last_position{Vector3::Zero()};
   std::map<std::uint32_t, Vector3> last_robots;
   /// This call's velocity estimates (NaN: unknown), own and per sensed robot; empty / NaN
-  /// while moving_robot_planes is off.
+  /// while velocity_aware_robot_planes is off.
   Vector3 velocity_estimate{Vector3::Constant(std::numeric_limits<double>::quiet_NaN())};
   std::vector<Vector3> robot_velocities;
   /// velocity_aware_robot_planes: the unit normal (lower id towards higher id) of the plane
@@ -206,7 +254,7 @@ struct RlssPlanner::Impl {
 };
 
 RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config)
-    : Planner(std::move(task)), config_(std::move(config)) {
+    : Planner(std::move(task)), config_(effectiveConfig(config)) {
   core::validateConfig(config_, "rlss");
   const RobotTask& t = this->task();
   if (t.max_derivative.empty()) {
@@ -228,70 +276,119 @@ RlssPlanner::~RlssPlanner() = default;
 
 const RlssDiagnostics& RlssPlanner::lastDiagnostics() const { return impl_->diagnostics; }
 
-PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopCondition& stop) {
+/// State of one plan() call shared by its steps.
+struct RlssPlanner::Call {
+  Call(const Snapshot& s, const core::StopCondition& c) : snapshot(s), stop(c) {}
+  const Snapshot& snapshot;
+  const core::StopCondition& stop;
   PlanResult result;
-  const RobotTask& task = this->task();
-  RlssDiagnostics& diag = impl_->diagnostics;
-  diag = RlssDiagnostics{};
-  const auto fail = [&result](PlanStatus status, std::string message) {
+  core::Stopwatch watch;
+  DiscretePlanningInput discrete;  ///< the search's input (goal and goal time)
+  bool end_at_rest{false};         ///< the nominal path's last piece ends at rest
+  RescalingResult rescaled;        ///< the outcome of the latest attempt
+  /// `result` with `status` and `message`, which the call returns.
+  PlanResult fail(PlanStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
     return result;
-  };
+  }
+};
 
+PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopCondition& stop) {
+  impl_->diagnostics = RlssDiagnostics{};
+  Call call(snapshot, stop);
+  // The steps in order; each returns false when it ended the call (call.result). First the
+  // text's goal selection (Alg. 1), discrete planning (Alg. 2), hyperplanes (Alg. 3 lines 2-13)
+  // and optimisation with temporal rescaling (Sec. 4.5.3-4.5.4), then the retries of
+  // docs/rlss.md while no plan is found; finishCall() returns the plan or, when every attempt
+  // failed, the stop-in-cell fallbacks (docs/rlss.md "Fallbacks").
+  using Step = bool (RlssPlanner::*)(Call&);
+  static constexpr Step kSteps[] = {&RlssPlanner::checkInput,       &RlssPlanner::goalStep,
+                                    &RlssPlanner::searchStep,       &RlssPlanner::constraintStep,
+                                    &RlssPlanner::nominalAttempt,   &RlssPlanner::firstPieceAttempt,
+                                    &RlssPlanner::brakingSegmentAttempt};
+  for (const Step step : kSteps) {
+    if (!(this->*step)(call)) {
+      return std::move(call.result);
+    }
+  }
+  return finishCall(call);
+}
+
+bool RlssPlanner::checkInput(Call& call) {
+  const Snapshot& snapshot = call.snapshot;
   if (!std::isfinite(snapshot.time)) {
-    return fail(PlanStatus::kInvalidInput, "snapshot.time is not finite");
+    call.fail(PlanStatus::kInvalidInput, "snapshot.time is not finite");
+    return false;
   }
   impl_->robot_boxes.clear();
   for (const SensedRobot& r : snapshot.robots) {
     if (!r.shape.min().allFinite() || !r.shape.max().allFinite()) {
-      return fail(PlanStatus::kInvalidInput,
-                  "sensed robot " + std::to_string(r.id.value) + " has a non-finite shape");
+      call.fail(PlanStatus::kInvalidInput,
+                "sensed robot " + std::to_string(r.id.value) + " has a non-finite shape");
+      return false;
     }
     impl_->robot_boxes.push_back(r.shape);
   }
-  const Vector3 p = snapshot.state[0];
-  if (config_.moving_robot_planes || config_.velocity_aware_robot_planes) {
-    estimateVelocities(snapshot);
-  }
   if (config_.velocity_aware_robot_planes) {
+    estimateVelocities(snapshot);
     chooseTeammatePlanes(snapshot);
   }
-  if (stop.stopRequested()) {
-    return fail(PlanStatus::kTimeLimit, "stop requested before planning");
+  if (call.stop.stopRequested()) {
+    call.fail(PlanStatus::kTimeLimit, "stop requested before planning");
+    return false;
   }
+  return true;
+}
 
-  // 1) Goal selection (Alg. 1).
-  core::Stopwatch watch;
-  GoalSelectionInput goal_input;
-  goal_input.desired = &task.desired;
-  goal_input.shape = task.shape;
-  goal_input.workspace = task.workspace;
-  goal_input.robots = &impl_->robot_boxes;
-  goal_input.obstacles = snapshot.obstacles;
-  goal_input.position = p;
-  goal_input.time = snapshot.time;
+GoalSelectionInput RlssPlanner::goalInput(const Snapshot& snapshot) const {
+  const RobotTask& task = this->task();
+  GoalSelectionInput input;
+  input.desired = &task.desired;
+  input.shape = task.shape;
+  input.workspace = task.workspace;
+  input.robots = &impl_->robot_boxes;
+  input.obstacles = snapshot.obstacles;
+  input.position = snapshot.state[0];
+  input.time = snapshot.time;
+  return input;
+}
+
+bool RlssPlanner::goalStep(Call& call) {
+  // Alg. 1.
+  const Snapshot& snapshot = call.snapshot;
+  const RobotTask& task = this->task();
+  call.watch.restart();
+  GoalSelectionInput goal_input = goalInput(snapshot);
   if (config_.goal_time_reference != GoalTimeReference::kClock) {
-    impl_->progress =
-        trackProgress(task.desired, impl_->progress, config_.planning_horizon,
-                      config_.goal_search_time_step, p, snapshot.obstacles, impl_->scratch);
+    impl_->progress = trackProgress(task.desired, impl_->progress, config_.planning_horizon,
+                                    config_.goal_search_time_step, snapshot.state[0],
+                                    snapshot.obstacles, impl_->scratch);
   }
   if (config_.goal_time_reference == GoalTimeReference::kProgress) {
     goal_input.progress_time = impl_->progress;
   }
-  diag.goal = selectGoal(goal_input, config_, impl_->scratch);
-  result.stages.push_back({"goal_selection", watch.elapsedS()});
-  if (stop.stopRequested()) {
-    return fail(PlanStatus::kTimeLimit, "stop requested after goal selection");
+  impl_->diagnostics.goal = selectGoal(goal_input, config_, impl_->scratch);
+  call.result.stages.push_back({"goal_selection", call.watch.elapsedS()});
+  if (call.stop.stopRequested()) {
+    call.fail(PlanStatus::kTimeLimit, "stop requested after goal selection");
+    return false;
   }
+  return true;
+}
 
-  // 2) Discrete planning (Alg. 2).
-  watch.restart();
+bool RlssPlanner::searchStep(Call& call) {
+  // Alg. 2.
+  const Snapshot& snapshot = call.snapshot;
+  const RobotTask& task = this->task();
+  RlssDiagnostics& diag = impl_->diagnostics;
+  const Vector3 p = snapshot.state[0];
+  call.watch.restart();
   impl_->free_space.reset(
       snapshot.obstacles, impl_->robot_boxes, task.shape,
       positionBounds(task.workspace, task.shape, config_.constraint_tightening, p),
       config_.search_step);
-  DiscretePlanningInput discrete_input;
+  DiscretePlanningInput& discrete_input = call.discrete;
   discrete_input.goal = diag.goal.goal;
   discrete_input.goal_time = diag.goal.reach_time;
   discrete_input.position = p;
@@ -305,11 +402,12 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
       diag.stalled ? std::max(config_.path_hysteresis, config_.stall_path_hysteresis)
                    : config_.path_hysteresis;
   DiscretePlanningResult discrete =
-      planDiscretePath(impl_->free_space, impl_->astar, discrete_input, config_, stop);
+      planDiscretePath(impl_->free_space, impl_->astar, discrete_input, config_, call.stop);
   diag.goal_from_progress = config_.goal_time_reference == GoalTimeReference::kProgress;
   if (config_.goal_time_reference == GoalTimeReference::kProgressWhenUnreached &&
       !discrete.stopped() && discrete.search.status == SearchStatus::kBestEffort) {
     // The clock's goal is out of reach: select and search again a horizon ahead of progress.
+    GoalSelectionInput goal_input = goalInput(snapshot);
     goal_input.progress_time = impl_->progress;
     const GoalSelectionResult near = selectGoal(goal_input, config_, impl_->scratch);
     if ((near.goal - diag.goal.goal).norm() > kMinReachGoalLength && near.on_desired &&
@@ -319,60 +417,78 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
       diag.goal_from_progress = true;
       discrete_input.goal = near.goal;
       discrete_input.goal_time = near.reach_time;
-      discrete = planDiscretePath(impl_->free_space, impl_->astar, discrete_input, config_, stop);
+      discrete =
+          planDiscretePath(impl_->free_space, impl_->astar, discrete_input, config_, call.stop);
     }
   }
-  result.stages.push_back({"discrete_search", watch.elapsedS()});
+  call.result.stages.push_back({"discrete_search", call.watch.elapsedS()});
   diag.search = discrete.search;
   diag.search_widened = discrete.widened;
   diag.path_reused = discrete.reused;
   impl_->candidate_route = std::move(discrete.route);
   diag.path = discrete.path;
   if (discrete.stopped()) {
-    return fail(PlanStatus::kTimeLimit, "stop requested during discrete search");
+    call.fail(PlanStatus::kTimeLimit, "stop requested during discrete search");
+    return false;
   }
+  return true;
+}
 
-  // 3) Trajectory optimisation (Alg. 3).
-  watch.restart();
-  OptimizationInput opt_input = optimizationInput(snapshot, diag.path);
+bool RlssPlanner::constraintStep(Call& call) {
+  // Alg. 3 lines 2-13.
+  const RobotTask& task = this->task();
+  RlssDiagnostics& diag = impl_->diagnostics;
+  call.watch.restart();
+  OptimizationInput opt_input = optimizationInput(call.snapshot, diag.path);
   opt_input.end_at_rest = config_.stop_at_desired_end && diag.goal.on_desired &&
                           diag.goal.goal_time >= task.desired.duration() &&
                           diag.search.status == SearchStatus::kReachedGoal;
+  call.end_at_rest = opt_input.end_at_rest;
   diag.end_at_rest = opt_input.end_at_rest;
-  const int previous_rescalings = std::exchange(impl_->last_rescalings, 0);
   diag.constraints = impl_->optimizer.setConstraints(opt_input);
   if (!diag.constraints.ok()) {
-    result.stages.push_back({"optimization", watch.elapsedS()});
+    impl_->last_rescalings = 0;
+    call.result.stages.push_back({"optimization", call.watch.elapsedS()});
     const PlanStatus status = diag.constraints.status == ConstraintStatus::kOverlap
                                   ? PlanStatus::kSearchFailed
                                   : PlanStatus::kInvalidInput;
-    return fail(status, "constraint generation: " + diag.constraints.message);
+    call.fail(status, "constraint generation: " + diag.constraints.message);
+    return false;
   }
-  // Warm start (rescaling_warm_start): one rescaling step below the last nominal plan's stretch.
+  return true;
+}
+
+void RlssPlanner::recordSolves(const OptimizationResult& first,
+                               const RescalingResult* rescaling) {
+  // QP diagnostics: the first solve, then the last rescaling re-solve on top of it.
+  RlssDiagnostics& diag = impl_->diagnostics;
+  diag.optimization = first.status;
+  diag.solver_status = first.solver_status;
+  diag.qp_variables = first.variables;
+  diag.qp_rows = first.rows;
+  diag.qp_iterations = first.iterations;
+  if (rescaling != nullptr && rescaling->rescalings > 0) {
+    diag.solver_status = rescaling->last_solve.solver_status;
+    diag.qp_iterations += rescaling->last_solve.iterations;
+  }
+}
+
+bool RlssPlanner::nominalAttempt(Call& call) {
+  // Alg. 3 lines 14-21 and Sec. 4.5.4 on the nominal path; with rescaling_warm_start from one
+  // rescaling step below the last nominal plan's stretch, with first_piece_bound always under
+  // the bound.
+  const RobotTask& task = this->task();
+  RlssDiagnostics& diag = impl_->diagnostics;
+  const core::StopCondition& stop = call.stop;
+  PlanResult& result = call.result;
+  core::Stopwatch& watch = call.watch;
+  RescalingResult& rescaled = call.rescaled;
+  const int previous_rescalings = std::exchange(impl_->last_rescalings, 0);
   const int warm = config_.rescaling_warm_start &&
                            config_.rescaling_mode == RescalingMode::kAllPieces
                        ? std::clamp(previous_rescalings - 1, 0, config_.max_rescalings)
                        : 0;
-  // QP diagnostics: the first solve, then the last rescaling re-solve on top of it.
-  const auto recordSolves = [&diag](const OptimizationResult& first,
-                                    const RescalingResult* rescaling) {
-    diag.optimization = first.status;
-    diag.solver_status = first.solver_status;
-    diag.qp_variables = first.variables;
-    diag.qp_rows = first.rows;
-    diag.qp_iterations = first.iterations;
-    if (rescaling != nullptr && rescaling->rescalings > 0) {
-      diag.solver_status = rescaling->last_solve.solver_status;
-      diag.qp_iterations += rescaling->last_solve.iterations;
-    }
-  };
-  RescalingResult rescaled;
-  bool warm_ok = false;
-  double warm_solve_s = 0.0;    // first warm solve
-  double warm_rescale_s = 0.0;  // its rescalings
-  const bool bound_always =
-      config_.first_piece_bound == FirstPieceBound::kAlways && task.max_derivative.size() >= 2;
-  if (bound_always) {
+  if (config_.first_piece_bound == FirstPieceBound::kAlways && task.max_derivative.size() >= 2) {
     // First-piece acceleration bound in every solve (docs/rlss.md): the warm start is the
     // bounded rescaling's first stretch.
     rescaled = rescaleWithFirstPieceBound(impl_->optimizer, diag.path.durations,
@@ -382,7 +498,8 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     result.stages.push_back({"optimization", first});
     result.stages.push_back({"rescaling", total - first});
     if (rescaled.status == RescalingStatus::kStopped) {
-      return fail(PlanStatus::kTimeLimit, rescaled.message);
+      call.fail(PlanStatus::kTimeLimit, rescaled.message);
+      return false;
     }
     diag.optimization = rescaled.last_solve.status;
     diag.solver_status = rescaled.last_solve.solver_status;
@@ -393,7 +510,11 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     if (rescaled.ok() && rescaled.rescalings >= warm) {
       diag.warm_rescalings = warm;
     }
-  } else if (warm > 0) {
+    return true;
+  }
+  double warm_solve_s = 0.0;    // first warm solve
+  double warm_rescale_s = 0.0;  // its rescalings
+  if (warm > 0) {
     // The durations equal the text's after `warm` rescalings bit for bit.
     const std::vector<double> stretched =
         stretchDurations(diag.path.durations, config_.rescaling_factor, warm);
@@ -402,7 +523,8 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     watch.restart();
     if (first.status == OptimizationStatus::kStopped) {
       result.stages.push_back({"optimization", warm_solve_s});
-      return fail(PlanStatus::kTimeLimit, "trajectory optimization stopped: " + first.message);
+      call.fail(PlanStatus::kTimeLimit, "trajectory optimization stopped: " + first.message);
+      return false;
     }
     if (first.ok()) {
       impl_->warm_config.max_rescalings = config_.max_rescalings - warm;
@@ -413,68 +535,83 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
       if (rescaled.status == RescalingStatus::kStopped) {
         result.stages.push_back({"optimization", warm_solve_s});
         result.stages.push_back({"rescaling", warm_rescale_s});
-        return fail(PlanStatus::kTimeLimit, rescaled.message);
+        call.fail(PlanStatus::kTimeLimit, rescaled.message);
+        return false;
       }
-      warm_ok = rescaled.ok();
-      if (warm_ok) {
+      if (rescaled.ok()) {
         recordSolves(first, &rescaled);
         diag.warm_rescalings = warm;
         rescaled.rescalings += warm;
+        result.stages.push_back({"optimization", warm_solve_s});
+        result.stages.push_back({"rescaling", warm_rescale_s});
+        return true;
       }
     }
   }
-  if (bound_always) {
-    // The bounded rescaling above is the whole of steps 3 and 4.
-  } else if (warm_ok) {
-    result.stages.push_back({"optimization", warm_solve_s});
-    result.stages.push_back({"rescaling", warm_rescale_s});
-  } else {
-    // A failed warm attempt counts as optimisation time.
-    OptimizationResult solved = impl_->optimizer.solve(diag.path.durations, stop);
-    result.stages.push_back({"optimization", warm_solve_s + warm_rescale_s + watch.elapsedS()});
-    recordSolves(solved, nullptr);
-    if (!solved.ok()) {
-      if (solved.status == OptimizationStatus::kStopped) {
-        return fail(PlanStatus::kTimeLimit, "trajectory optimization stopped: " + solved.message);
-      }
-      return stopInCell(snapshot, stop,
-                        fail(PlanStatus::kOptimizationFailed,
-                             std::string("trajectory optimization ") + toString(solved.status) +
-                                 ": " + solved.message));
+  // The text's steps from Alg. 2's durations (a failed warm attempt counts as optimisation
+  // time).
+  const OptimizationResult solved = impl_->optimizer.solve(diag.path.durations, stop);
+  result.stages.push_back({"optimization", warm_solve_s + warm_rescale_s + watch.elapsedS()});
+  recordSolves(solved, nullptr);
+  if (!solved.ok()) {
+    if (solved.status == OptimizationStatus::kStopped) {
+      call.fail(PlanStatus::kTimeLimit, "trajectory optimization stopped: " + solved.message);
+      return false;
     }
-
-    // 4) Temporal rescaling (Sec. 4.5.4).
-    watch.restart();
-    rescaled = rescaleUntilFeasible(impl_->optimizer, solved.trajectory, diag.path.durations,
-                                    task.max_derivative, config_, stop);
-    result.stages.push_back({"rescaling", watch.elapsedS()});
-    recordSolves(solved, &rescaled);
+    result = stopInCell(call.snapshot, stop,
+                        call.fail(PlanStatus::kOptimizationFailed,
+                                  std::string("trajectory optimization ") +
+                                      toString(solved.status) + ": " + solved.message));
+    return false;
   }
-  // First-piece retry (docs/rlss.md): when piece 1 cannot be brought within the limits by
-  // stretching, solve again with its acceleration bounded in the QP.
   watch.restart();
-  retryFirstPiece(rescaled, diag.path.durations, stop);
-  result.stages.back().seconds += watch.elapsedS();  // counted as rescaling time
-  // Braking-segment retry (docs/rlss.md): the same steps on a path that first goes on along
-  // the velocity.
-  if (config_.braking_segment_retry && !rescaled.ok() &&
-      rescaled.status != RescalingStatus::kStopped) {
-    watch.restart();
-    Points route;
-    DiscretePath path;
-    RescalingResult braking =
-        brakingSegmentRetry(snapshot, discrete_input.goal, discrete_input.goal_time,
-                            opt_input.end_at_rest, stop, route, path);
-    result.stages.push_back({"braking_retry", watch.elapsedS()});
-    if (braking.ok() || braking.status == RescalingStatus::kStopped) {
-      diag.braking_segment = braking.ok();
-      diag.path = std::move(path);
-      impl_->candidate_route = std::move(route);
-      rescaled = std::move(braking);
-    } else {
-      rescaled.message += "; braking-segment retry: " + braking.message;
-    }
+  rescaled = rescaleUntilFeasible(impl_->optimizer, solved.trajectory, diag.path.durations,
+                                  task.max_derivative, config_, stop);
+  result.stages.push_back({"rescaling", watch.elapsedS()});
+  recordSolves(solved, &rescaled);
+  return true;
+}
+
+bool RlssPlanner::firstPieceAttempt(Call& call) {
+  // When piece 1 cannot be brought within the limits by stretching, solve again with its
+  // acceleration bounded in the QP (docs/rlss.md "First-piece acceleration bound"); counted
+  // as rescaling time.
+  call.watch.restart();
+  retryFirstPiece(call.rescaled, impl_->diagnostics.path.durations, call.stop);
+  call.result.stages.back().seconds += call.watch.elapsedS();
+  return true;
+}
+
+bool RlssPlanner::brakingSegmentAttempt(Call& call) {
+  // The same steps on a path that first goes on along the velocity (docs/rlss.md
+  // "Braking-segment retry").
+  RescalingResult& rescaled = call.rescaled;
+  if (!config_.braking_segment_retry || rescaled.ok() ||
+      rescaled.status == RescalingStatus::kStopped) {
+    return true;
   }
+  RlssDiagnostics& diag = impl_->diagnostics;
+  call.watch.restart();
+  Points route;
+  DiscretePath path;
+  RescalingResult braking =
+      brakingSegmentRetry(call.snapshot, call.discrete.goal, call.discrete.goal_time,
+                          call.end_at_rest, call.stop, route, path);
+  call.result.stages.push_back({"braking_retry", call.watch.elapsedS()});
+  if (braking.ok() || braking.status == RescalingStatus::kStopped) {
+    diag.braking_segment = braking.ok();
+    diag.path = std::move(path);
+    impl_->candidate_route = std::move(route);
+    rescaled = std::move(braking);
+  } else {
+    rescaled.message += "; braking-segment retry: " + braking.message;
+  }
+  return true;
+}
+
+PlanResult RlssPlanner::finishCall(Call& call) {
+  RlssDiagnostics& diag = impl_->diagnostics;
+  RescalingResult& rescaled = call.rescaled;
   diag.rescalings = rescaled.rescalings;
   diag.cover_planes = impl_->optimizer.coverPlanes();
   diag.durations = rescaled.durations;
@@ -482,24 +619,27 @@ PlanResult RlssPlanner::doPlan(const Snapshot& snapshot, const core::StopConditi
     case RescalingStatus::kFeasible:
       break;
     case RescalingStatus::kBudgetSpent:
-      return stopInCell(snapshot, stop, fail(PlanStatus::kDynamicsViolated, rescaled.message));
+      return stopInCell(call.snapshot, call.stop,
+                        call.fail(PlanStatus::kDynamicsViolated, rescaled.message));
     case RescalingStatus::kOptimizationFailed:
-      return stopInCell(snapshot, stop, fail(PlanStatus::kOptimizationFailed, rescaled.message));
+      return stopInCell(call.snapshot, call.stop,
+                        call.fail(PlanStatus::kOptimizationFailed, rescaled.message));
     case RescalingStatus::kStopped:
-      return fail(PlanStatus::kTimeLimit, rescaled.message);
+      return call.fail(PlanStatus::kTimeLimit, rescaled.message);
   }
+  PlanResult& result = call.result;
   result.status = PlanStatus::kSuccess;
   result.trajectory = std::move(rescaled.trajectory);
   impl_->route.swap(impl_->candidate_route);
   // A retry keeping T1 = s counts the first attempt's rescalings too: cap at the budget.
   impl_->last_rescalings = std::min(rescaled.rescalings, config_.max_rescalings);
-  return result;
+  return std::move(result);
 }
 
 void RlssPlanner::estimateVelocities(const Snapshot& snapshot) {
   // Finite differences of the positions of this call and the last one, so that the ego robot
-  // and a teammate estimate both velocities from the same sensed positions (moving_robot_planes;
-  // the ego robot's state velocity would differ from its teammate's estimate of it).
+  // and a teammate estimate both velocities from the same sensed positions (the ego robot's
+  // state velocity would differ from its teammate's estimate of it).
   Impl& m = *impl_;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double dt = snapshot.time - m.last_time;
@@ -570,8 +710,6 @@ OptimizationInput RlssPlanner::optimizationInput(const Snapshot& snapshot,
   input.state = snapshot.state;
   input.shape = task().shape;
   input.workspace = task().workspace;
-  input.velocity_estimate = impl_->velocity_estimate;
-  input.robot_velocities = &impl_->robot_velocities;
   if (config_.velocity_aware_robot_planes) {
     input.robot_separations = &impl_->diagnostics.teammate_planes;
   }

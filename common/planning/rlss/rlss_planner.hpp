@@ -65,22 +65,45 @@ class RlssPlanner final : public Planner {
   [[nodiscard]] const RlssDiagnostics& lastDiagnostics() const;
 
  private:
+  struct Call;
+  /// The steps of one call in order (each returns false when it ended the call), then
+  /// finishCall().
   PlanResult doPlan(const Snapshot& snapshot, const core::StopCondition& stop) override;
+  /// Finite inputs; the teammate planes (velocity_aware_robot_planes).
+  bool checkInput(Call& call);
+  /// Goal selection (Alg. 1; goal_time_reference).
+  bool goalStep(Call& call);
+  /// Discrete planning (Alg. 2), again from progress with progress_when_unreached.
+  bool searchStep(Call& call);
+  /// Alg. 3's hyperplanes for the nominal path.
+  bool constraintStep(Call& call);
+  /// Attempt 1: Alg. 3's QP and temporal rescaling (warm start, first_piece_bound always).
+  bool nominalAttempt(Call& call);
+  /// Attempt 2: the first-piece bound's retry (first_piece_bound retry).
+  bool firstPieceAttempt(Call& call);
+  /// Attempt 3: the braking-segment retry (braking_segment_retry).
+  bool brakingSegmentAttempt(Call& call);
+  /// The plan of the last attempt, or the fallbacks when it failed (stopInCell()).
+  PlanResult finishCall(Call& call);
+  /// Alg. 1's input for this snapshot (the clock's goal).
+  [[nodiscard]] GoalSelectionInput goalInput(const Snapshot& snapshot) const;
+  /// Copies the QP diagnostics of `first` (and of the last re-solve of `rescaling`).
+  void recordSolves(const OptimizationResult& first, const RescalingResult* rescaling);
   /// Records (time, p) and returns whether the robot is stalled: the calls of the last
   /// stall_window seconds all lie within stall_distance of p, and p is farther than that from
   /// the end of d(t).
   bool updateStall(double time, const Vector3& p);
-  /// Velocity estimates of the ego robot and of each sensed robot for moving_robot_planes:
+  /// Velocity estimates of the ego robot and of each sensed robot (velocity_aware_robot_planes):
   /// (position - position at the last call) / elapsed time, NaN when the last call is more
   /// than two replanning periods back (or later) or did not sense that robot. Records this
-  /// call's positions. Runs only with moving_robot_planes or velocity_aware_robot_planes.
+  /// call's positions. Runs only with velocity_aware_robot_planes.
   void estimateVelocities(const Snapshot& snapshot);
   /// velocity_aware_robot_planes: each sensed robot's plane for this call (teammatePlane() on
   /// the pair in canonical order, the ego robot on the negative side), and the pair normals
   /// of the teammates within r~ recorded for the next call. Needs estimateVelocities() first.
   void chooseTeammatePlanes(const Snapshot& snapshot);
-  /// Alg. 3's inputs for `path` from the snapshot, the task and this call's velocity
-  /// estimates (end_at_rest false).
+  /// Alg. 3's inputs for `path` from the snapshot, the task and this call's teammate planes
+  /// (end_at_rest false).
   [[nodiscard]] OptimizationInput optimizationInput(const Snapshot& snapshot,
                                                     const DiscretePath& path) const;
   /// The first-piece bound's retry when `rescaled` failed on piece 1 (first_piece_bound

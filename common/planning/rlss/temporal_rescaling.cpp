@@ -63,10 +63,26 @@ double boundedRatio(const splines::Bezier& g, double limit) {
   return proven;
 }
 
+/// |g(t)| / limit maximised over t = 0, period, 2 period, ... and the end of g; negative (as
+/// boundedRatio()) when a sample exceeds the limit.
+double sampledRatio(const splines::Bezier& g, double limit) {
+  const double accept = limit * (1.0 + kDynamicLimitTolerance);
+  double worst = g.eval(g.duration()).norm();
+  for (int k = 0;; ++k) {
+    const double t = static_cast<double>(k) * kValiditySamplePeriod;
+    if (t >= g.duration()) {
+      break;
+    }
+    worst = std::max(worst, g.eval(t).norm());
+  }
+  return worst <= accept ? worst / limit : -worst / limit;
+}
+
 }  // namespace
 
 DynamicLimitCheck checkDynamicLimits(const splines::PiecewiseBezier& trajectory,
-                                     const std::vector<double>& max_derivative) {
+                                     const std::vector<double>& max_derivative,
+                                     ValidityCheck mode) {
   DynamicLimitCheck check;
   check.piece_violates.assign(trajectory.size(), false);
   check.ratio_per_derivative.assign(max_derivative.size(), 0.0);
@@ -76,8 +92,9 @@ DynamicLimitCheck checkDynamicLimits(const splines::PiecewiseBezier& trajectory,
       if (static_cast<int>(k) > piece.degree()) {
         continue;
       }
-      double ratio =
-          boundedRatio(piece.derivativeCurve(static_cast<int>(k)), max_derivative[k - 1]);
+      const splines::Bezier curve = piece.derivativeCurve(static_cast<int>(k));
+      double ratio = mode == ValidityCheck::kSampled ? sampledRatio(curve, max_derivative[k - 1])
+                                                     : boundedRatio(curve, max_derivative[k - 1]);
       if (ratio < 0.0) {
         check.ok = false;
         check.piece_violates[i] = true;
@@ -109,7 +126,7 @@ RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer,
   RescalingResult result;
   result.trajectory = initial;
   result.durations = durations;
-  result.check = checkDynamicLimits(initial, max_derivative);
+  result.check = checkDynamicLimits(initial, max_derivative, config.validity_check);
   while (!result.check.ok) {
     if (result.rescalings >= config.max_rescalings) {
       result.status = RescalingStatus::kBudgetSpent;
@@ -129,32 +146,10 @@ RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer,
       result.message = "stop requested during temporal rescaling";
       return result;
     }
-    double factor = config.rescaling_factor;
-    if (config.adaptive_rescaling) {
-      for (std::size_t k = 0; k < result.check.ratio_per_derivative.size(); ++k) {
-        const double ratio = result.check.ratio_per_derivative[k];
-        if (std::isfinite(ratio) && ratio > 1.0) {
-          // 2 % over the pure time-scaling estimate: the re-solve changes the curve a little.
-          factor = std::max(factor, 1.02 * std::pow(ratio, 1.0 / static_cast<double>(k + 1)));
-        }
-      }
-      factor = std::min(factor, std::pow(config.rescaling_factor, 4));
-    }
+    const double factor = config.rescaling_factor;
     for (std::size_t i = 0; i < result.durations.size(); ++i) {
-      bool stretch = true;
-      switch (mode) {
-        case RescalingMode::kAllPieces:
-          break;
-        case RescalingMode::kAllButFirst:
-          stretch = i > 0 || result.durations.size() == 1;
-          break;
-        case RescalingMode::kViolatingPieces:
-          stretch = result.check.piece_violates[i];
-          break;
-        case RescalingMode::kFirstWhenViolating:
-          stretch = i > 0 || result.durations.size() == 1 || result.check.piece_violates[0];
-          break;
-      }
+      const bool stretch =
+          mode == RescalingMode::kAllPieces || i > 0 || result.durations.size() == 1;
       if (stretch) {
         result.durations[i] *= factor;
       }
@@ -170,7 +165,7 @@ RescalingResult rescaleWith(RescalingMode mode, TrajectoryOptimizer& optimizer,
       return result;
     }
     result.trajectory = result.last_solve.trajectory;
-    result.check = checkDynamicLimits(result.trajectory, max_derivative);
+    result.check = checkDynamicLimits(result.trajectory, max_derivative, config.validity_check);
   }
   result.status = RescalingStatus::kFeasible;
   return result;
@@ -258,7 +253,7 @@ RescalingResult rescaleWithFirstPieceBound(TrajectoryOptimizer& optimizer,
     }
     ++solved;
     result.trajectory = result.last_solve.trajectory;
-    result.check = checkDynamicLimits(result.trajectory, max_derivative);
+    result.check = checkDynamicLimits(result.trajectory, max_derivative, config.validity_check);
     if (result.check.ok) {
       result.status = RescalingStatus::kFeasible;
       result.message.clear();

@@ -35,9 +35,13 @@ struct DynamicLimitCheck {
 /// bound of each derivative curve's control points (Sec. 3.3.1) decides a part when it is below
 /// the limit, a control point at a part's end (a curve value) decides a violation, and undecided
 /// parts are split by de Casteljau at their midpoint (the hull bound converges to the maximum).
-/// `max_derivative[k - 1]` is gamma_k (> 0).
+/// `max_derivative[k - 1]` is gamma_k (> 0). With ValidityCheck::kSampled, |f^(k)(t)| is only
+/// evaluated at t = 0, kValiditySamplePeriod, 2 kValiditySamplePeriod, ... and at the end of
+/// each piece (the public RLSS code's check, which can miss a violation between samples); the
+/// ratios are then the sampled maxima.
 [[nodiscard]] DynamicLimitCheck checkDynamicLimits(const splines::PiecewiseBezier& trajectory,
-                                                   const std::vector<double>& max_derivative);
+                                                   const std::vector<double>& max_derivative,
+                                                   ValidityCheck mode = ValidityCheck::kExact);
 
 enum class RescalingStatus {
   kFeasible,            ///< limits hold (possibly after rescalings)

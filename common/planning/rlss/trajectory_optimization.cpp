@@ -21,26 +21,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// p must equal e0 up to this relative tolerance.
 constexpr double kStartTolerance = 1e-9;
 
-double binomial(int n, int k) {
-  double r = 1.0;
-  for (int i = 1; i <= k; ++i) {
-    r = r * static_cast<double>(n - k + i) / static_cast<double>(i);
-  }
-  return r;
-}
-
-double fallingFactorial(int n, int k) {
-  double r = 1.0;
-  for (int i = 0; i < k; ++i) {
-    r *= static_cast<double>(n - i);
-  }
-  return r;
-}
-
-/// Tilted candidates of velocityAwareObstaclePlane() and the margin they keep [m].
-constexpr int kTiltSteps = 8;
-constexpr double kMinTiltMargin = 1e-3;
-
 }  // namespace
 
 geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
@@ -48,7 +28,7 @@ geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
                                                 const geometry::AlignedBox& region,
                                                 const Vector3& p, const Vector3& velocity,
                                                 const geometry::AlignedBox& obstacle,
-                                                double max_braking, bool tilted) {
+                                                double max_braking) {
   const auto braking = [&](const geometry::Hyperplane& plane) {
     const geometry::Hyperplane h = collision::shiftByShape(plane, shape);
     const double w = h.normal().dot(velocity);
@@ -71,31 +51,6 @@ geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
     }
   };
   consider(collision::snapToPoints(svm, obstacle));
-  // Planes tilted from the SVM normal towards the velocity's orthogonal complement, snapped to
-  // the obstacle, while they still separate `region` from it by kMinTiltMargin: a robot
-  // sliding past a box's corner, whose SVM is the face it is about to clear, keeps a plane it
-  // moves along.
-  const double speed = velocity.norm();
-  const Vector3& n0 = svm.normal();
-  if (tilted && speed > 0.0) {
-    const Vector3 u = velocity / speed;
-    Vector3 across = n0 - n0.dot(u) * u;
-    const double across_norm = across.norm();
-    const double full = std::atan2(std::max(n0.dot(u), 0.0), across_norm);  // angle n0 -> across
-    if (across_norm > 1e-9 && full > 0.0) {
-      across /= across_norm;
-      // Unit vector orthogonal to n0 in the plane of n0 and u, on the side of `across`.
-      const Vector3 towards = (across - across.dot(n0) * n0).normalized();
-      for (int k = 1; k <= kTiltSteps; ++k) {
-        const double angle = full * static_cast<double>(k) / kTiltSteps;
-        const Vector3 n = (std::cos(angle) * n0 + std::sin(angle) * towards).normalized();
-        const double obstacle_side = -obstacle.support(-n);  // min over the obstacle of n.x
-        if (region.support(n) + kMinTiltMargin <= obstacle_side) {
-          consider(geometry::Hyperplane(n, -obstacle_side));
-        }
-      }
-    }
-  }
   for (int a = 0; a < 3; ++a) {
     const Vector3 axis = Vector3::Unit(a);
     if (region.max()[a] <= obstacle.min()[a]) {
@@ -106,12 +61,6 @@ geometry::Hyperplane velocityAwareObstaclePlane(const geometry::Hyperplane& svm,
     }
   }
   return best;
-}
-
-double movingPlaneDrift(double ego_speed, double other_speed, double margin) {
-  const double lo = std::min(0.0, ego_speed + margin);
-  const double hi = std::max(0.0, other_speed - margin);
-  return std::clamp(0.5 * (ego_speed + other_speed), lo, hi);
 }
 
 Matrix3 brakingFrame(const Vector3& velocity) {
@@ -185,11 +134,6 @@ TrajectoryOptimizer::TrajectoryOptimizer(const RlssConfig& config, int continuit
 
 TrajectoryOptimizer::~TrajectoryOptimizer() = default;
 
-double TrajectoryOptimizer::movingPlaneMargin() const {
-  return 0.5 * config_.moving_plane_braking_fraction * braking_deceleration_ *
-         config_.safety_duration;
-}
-
 ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& input) {
   ready_ = false;
   soft_robot_planes_ = false;
@@ -231,9 +175,6 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
 
   // Robot-robot BSVMs on the first piece (Alg. 3 lines 5-7).
   const geometry::AlignedBox body = input.shape.translated(p);
-  const bool moving = config_.moving_robot_planes && input.velocity_estimate.allFinite() &&
-                      input.robot_velocities != nullptr && input.robots != nullptr &&
-                      input.robot_velocities->size() == input.robots->size();
   if (input.robots != nullptr) {
     for (std::size_t k = 0; k < input.robots->size(); ++k) {
       const SensedRobot& robot = (*input.robots)[k];
@@ -254,14 +195,8 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
         return report;
       }
       const double slack = std::max(sep.margin, 0.0);
-      double drift = 0.0;
-      if (moving && (*input.robot_velocities)[k].allFinite()) {
-        drift = movingPlaneDrift(sep.plane.normal().dot(input.velocity_estimate),
-                                 sep.plane.normal().dot((*input.robot_velocities)[k]),
-                                 movingPlaneMargin());
-      }
-      planes_[0].push_back({collision::shiftByShape(sep.plane, input.shape),
-                            std::min(eps, 0.25 * slack), true, drift});
+      planes_[0].push_back(
+          {collision::shiftByShape(sep.plane, input.shape), std::min(eps, 0.25 * slack), true});
       ++report.robot_planes;
     }
   }
@@ -289,8 +224,8 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
       for (const map::ObstacleBox& o : query_) {
         boxes_.push_back(o.box);
       }
-      if (config_.merge_obstacle_boxes) {
-        mergeAdjacentBoxes(boxes_);
+      if (config_.preset != RlssPreset::kDissertation) {
+        mergeAdjacentBoxes(boxes_);  // fewer, equivalent obstacles (docs/rlss.md)
       }
       report.merged_boxes += static_cast<int>(boxes_.size());
       for (const geometry::AlignedBox& box : boxes_) {
@@ -362,8 +297,7 @@ geometry::Hyperplane TrajectoryOptimizer::obstaclePlane(std::size_t piece,
     return svm;
   }
   return velocityAwareObstaclePlane(svm, shape_, region, p, state_[1], box,
-                                    config_.braking_fraction * braking_deceleration_,
-                                    config_.velocity_aware_tilted_planes);
+                                    config_.braking_fraction * braking_deceleration_);
 }
 
 int TrajectoryOptimizer::coverEscapes(const splines::PiecewiseBezier& trajectory) {
@@ -398,6 +332,468 @@ int TrajectoryOptimizer::coverEscapes(const splines::PiecewiseBezier& trajectory
   return added;
 }
 
+/// One QP of solveOnce(): the variables' layout and what every term builder shares. Variables:
+/// the control points of every piece relative to p (var()), then one slack per first-piece
+/// plane of the braking reserve, of the one-sided J_pref and of the soft teammate planes.
+struct TrajectoryOptimizer::Qp {
+  Qp(const std::vector<double>& piece_durations, int degree, std::size_t piece_count,
+     int braking_slacks, int pref_slacks, int soft_slacks)
+      : durations(piece_durations),
+        pieces(piece_count),
+        h(degree),
+        ncp(degree + 1),
+        n(static_cast<int>(piece_count) * (degree + 1) * 3),
+        braking_first(n),
+        pref_first(n + braking_slacks),
+        soft_first(n + braking_slacks + pref_slacks),
+        builder(soft_first + soft_slacks) {}
+  [[nodiscard]] int var(std::size_t piece, int j, int axis) const {
+    return (static_cast<int>(piece) * ncp + j) * 3 + axis;
+  }
+  const std::vector<double>& durations;
+  std::size_t pieces;
+  int h;
+  int ncp;
+  int n;              ///< control-point variables
+  int braking_first;  ///< first braking-reserve slack
+  int pref_first;     ///< first one-sided J_pref slack
+  int soft_first;     ///< first soft teammate-plane slack
+  Vector3 origin{Vector3::Zero()};  ///< p: variables are control points minus p
+  Points start;                     ///< P_0..P_c of piece 1, fixed by the state
+  double t_b{0.0};                  ///< min(delta-t, T1): where J_pref and the reserve act
+  Eigen::RowVectorXd at_tb;         ///< f(t_b) as weights of piece 1's control points
+  qp::ProblemBuilder builder;
+};
+
+bool TrajectoryOptimizer::stateFixed(std::size_t piece, int j) const {
+  return piece == 0 && j <= continuity_;
+}
+
+geometry::AlignedBox TrajectoryOptimizer::controlPointBounds(const Qp& q, std::size_t piece,
+                                                             int j) const {
+  geometry::AlignedBox box = bounds_;
+  if (stateFixed(piece, j)) {
+    const Vector3& fixed = q.start[static_cast<std::size_t>(j)];
+    box = geometry::AlignedBox(box.min().cwiseMin(fixed), box.max().cwiseMax(fixed));
+  }
+  return box;
+}
+
+int TrajectoryOptimizer::firstPiecePlanes(bool with_obstacles) const {
+  return static_cast<int>(
+      std::count_if(planes_[0].begin(), planes_[0].end(), [with_obstacles](const PieceConstraint& c) {
+        return c.robot || with_obstacles;
+      }));
+}
+
+bool TrajectoryOptimizer::brakingReserveOn() const {
+  return config_.braking_reserve && config_.braking_weight > 0.0 && braking_deceleration_ > 0.0 &&
+         continuity_ >= 1;
+}
+
+bool TrajectoryOptimizer::oneSidedPreference() const {
+  return config_.preferred_distance_cost &&
+         config_.preferred_distance_mode == PreferredDistanceMode::kOneSided &&
+         config_.preferred_distance_one_sided_weight > 0.0;
+}
+
+void TrajectoryOptimizer::addFirstPieceSlackRow(Qp& q, const Vector3& nrm,
+                                                const Eigen::RowVectorXd& weights, int slack,
+                                                double rhs) {
+  // sum_j weights_j n.P_1j - sigma <= rhs.
+  row_index_.clear();
+  row_coeff_.clear();
+  for (int j = 0; j < q.ncp; ++j) {
+    for (int a = 0; a < 3; ++a) {
+      if (nrm[a] != 0.0 && weights[j] != 0.0) {
+        row_index_.push_back(q.var(0, j, a));
+        row_coeff_.push_back(nrm[a] * weights[j]);
+      }
+    }
+  }
+  row_index_.push_back(slack);
+  row_coeff_.push_back(-1.0);
+  q.builder.addRow(row_index_, row_coeff_, -kInf, rhs);
+}
+
+void TrajectoryOptimizer::addWorkspaceBounds(Qp& q) const {
+  // The first c + 1 control points of piece 1 are fixed by the state; their bounds are widened
+  // to contain them, so that a robot at the buffered workspace boundary whose velocity points
+  // out by rounding (e.g. 3 mm/s up at the ceiling) is not infeasible.
+  for (std::size_t i = 0; i < q.pieces; ++i) {
+    for (int j = 0; j < q.ncp; ++j) {
+      const geometry::AlignedBox box = controlPointBounds(q, i, j);
+      for (int a = 0; a < 3; ++a) {
+        q.builder.setBounds(q.var(i, j, a), box.min()[a] - q.origin[a],
+                            box.max()[a] - q.origin[a]);
+      }
+    }
+  }
+}
+
+void TrajectoryOptimizer::addEnergyCost(Qp& q) const {
+  // Alg. 3 line 16: sum_k lambda_k int |f^(k)|^2, i.e. 0.5 x' (2 lambda_k Q_k) x.
+  std::vector<int> index(static_cast<std::size_t>(q.ncp));
+  for (std::size_t i = 0; i < q.pieces; ++i) {
+    MatrixX hessian = MatrixX::Zero(q.ncp, q.ncp);
+    for (std::size_t k = 1; k <= config_.energy_weights.size(); ++k) {
+      const double lambda = config_.energy_weights[k - 1];
+      if (lambda > 0.0 && static_cast<int>(k) <= q.h) {
+        hessian += (2.0 * lambda) *
+                   splines::linear_maps::energyHessian(q.h, static_cast<int>(k), q.durations[i]);
+      }
+    }
+    if (hessian.cwiseAbs().maxCoeff() == 0.0) {
+      continue;
+    }
+    for (int a = 0; a < 3; ++a) {
+      for (int j = 0; j < q.ncp; ++j) {
+        index[static_cast<std::size_t>(j)] = q.var(i, j, a);
+      }
+      q.builder.addHessianBlock(index, hessian);
+    }
+  }
+}
+
+void TrajectoryOptimizer::addEndpointCost(Qp& q) const {
+  // Alg. 3 line 17: theta_i |P_{i,h} - e_i|^2.
+  for (std::size_t i = 0; i < q.pieces; ++i) {
+    const double theta = config_.endpointWeight(i);
+    if (theta <= 0.0) {
+      continue;
+    }
+    const Vector3 target = endpoints_[i + 1] - q.origin;
+    for (int a = 0; a < 3; ++a) {
+      q.builder.addHessian(q.var(i, q.h, a), q.var(i, q.h, a), 2.0 * theta);
+      q.builder.addLinear(q.var(i, q.h, a), -2.0 * theta * target[a]);
+    }
+  }
+}
+
+void TrajectoryOptimizer::addPreferredDistanceCost(Qp& q) {
+  // Alg. 3 lines 18-19: alpha sum_{H in Upsilon_1} (n.f(dt) + a + p~)^2.
+  const bool one_sided = oneSidedPreference();
+  if (one_sided) {
+    // alpha sum max(0, n.f(dt) + a + p~)^2 on the teammate planes: only closer than p~ costs
+    // (see PreferredDistanceMode).
+    int slack = q.pref_first;
+    for (const PieceConstraint& c : planes_[0]) {
+      if (!c.robot) {
+        continue;
+      }
+      const Vector3& nrm = c.plane.normal();
+      q.builder.setBounds(slack, 0.0, kInf);
+      q.builder.addHessian(slack, slack, 2.0 * config_.preferred_distance_one_sided_weight);
+      addFirstPieceSlackRow(q, nrm, q.at_tb, slack,
+                            -(nrm.dot(q.origin) + c.plane.offset() + config_.preferred_distance));
+      ++slack;
+    }
+  }
+  // The text's two-sided term: on every plane of Upsilon_1 in two_sided mode, on the obstacle
+  // planes of Upsilon_1 in one_sided mode (static obstacles do not approach).
+  if (!config_.preferred_distance_cost || !(config_.preferred_distance_weight > 0.0) ||
+      planes_[0].empty()) {
+    return;
+  }
+  const double alpha = config_.preferred_distance_weight;
+  const Eigen::RowVectorXd& w = q.at_tb;
+  const int m = q.ncp * 3;
+  MatrixX block = MatrixX::Zero(m, m);
+  VectorX coef(m);
+  VectorX linear = VectorX::Zero(m);
+  for (const PieceConstraint& c : planes_[0]) {
+    if (one_sided && c.robot) {
+      continue;
+    }
+    const Vector3& nrm = c.plane.normal();
+    for (int j = 0; j < q.ncp; ++j) {
+      for (int a = 0; a < 3; ++a) {
+        coef[j * 3 + a] = w[j] * nrm[a];
+      }
+    }
+    const double b = nrm.dot(q.origin) + c.plane.offset() + config_.preferred_distance;
+    block.noalias() += (2.0 * alpha) * coef * coef.transpose();
+    linear += (2.0 * alpha * b) * coef;
+  }
+  std::vector<int> first(static_cast<std::size_t>(m));
+  for (int k = 0; k < m; ++k) {
+    first[static_cast<std::size_t>(k)] = k;
+    q.builder.addLinear(k, linear[k]);
+  }
+  block = 0.5 * (block + block.transpose());
+  q.builder.addHessianBlock(first, block);
+}
+
+void TrajectoryOptimizer::addBrakingReserve(Qp& q) {
+  // Not in the text (docs/rlss.md "Safety terms"): at t_b = min(delta-t, T1) the speed towards
+  // each robot BSVM of piece 1 should not exceed sqrt(2 a g), g being the distance to the plane
+  // and a = braking_fraction * gamma_2, so that the next iteration can still stop inside the
+  // cell. The concave bound is replaced by its secant interpolation (an inner approximation) on
+  // knots g = 0, 0.01, 0.02, ... (doubling) up to max(r~, o~), capped beyond; violations are
+  // paid by a slack. Obstacle planes of R(p) get the same rows when braking_reserve_obstacles
+  // is set.
+  if (!brakingReserveOn()) {
+    return;
+  }
+  const Eigen::RowVectorXd wv = splines::linear_maps::evaluation(q.h, 1, q.t_b, q.durations[0]);
+  const double accel = config_.braking_fraction * braking_deceleration_;
+  const std::vector<double>& knots = braking_knots_;
+  const auto bound = [accel](double g) { return std::sqrt(2.0 * accel * g); };
+  int slack = q.braking_first;
+  for (const PieceConstraint& c : planes_[0]) {
+    if (!c.robot && !config_.braking_reserve_obstacles) {
+      continue;
+    }
+    q.builder.setBounds(slack, 0.0, kInf);
+    q.builder.addHessian(slack, slack, 2.0 * config_.braking_weight);
+    const Vector3& nrm = c.plane.normal();
+    const double b0 = nrm.dot(q.origin) + c.plane.offset();
+    const auto addSecant = [&](double slope, double intercept) {
+      // n.V(t_b) + slope * n.X(t_b) - sigma <= intercept - slope * b0
+      const Eigen::RowVectorXd weights = wv + slope * q.at_tb;
+      addFirstPieceSlackRow(q, nrm, weights, slack, intercept - slope * b0);
+    };
+    // Already faster than the reserve allows: ask only for a deceleration of `accel` over t_b
+    // (reachable within the limits) instead of the bound, which would demand more.
+    const double w0 = nrm.dot(state_[1]);
+    const double g0 = -b0;
+    if (w0 > bound(std::max(g0, 0.0))) {
+      addSecant(0.0, w0 - accel * q.t_b);
+    } else {
+      for (std::size_t k = 1; k < knots.size(); ++k) {
+        const double slope = (bound(knots[k]) - bound(knots[k - 1])) / (knots[k] - knots[k - 1]);
+        addSecant(slope, bound(knots[k - 1]) - slope * knots[k - 1]);
+      }
+      addSecant(0.0, bound(knots.back()));
+    }
+    ++slack;
+  }
+}
+
+void TrajectoryOptimizer::addCollisionRows(Qp& q) {
+  // Alg. 3 line 14: n.P_ij + a <= -tightening for every control point. The rows of the c + 1
+  // control points the state fixes are widened to contain them up to the plane itself (plus
+  // the verification tolerance): a start inside the tightening would only make the QP
+  // infeasible, while a start beyond the plane is a real intrusion and stays infeasible
+  // (docs/rlss.md "State-fixed control points").
+  const double feasibility = config_.qp.feasibility_tolerance;
+  int soft_slack = q.soft_first;
+  for (std::size_t i = 0; i < q.pieces; ++i) {
+    for (const PieceConstraint& c : planes_[i]) {
+      const Vector3& nrm = c.plane.normal();
+      const bool soft = soft_robot_planes_ && c.robot;
+      if (soft) {
+        q.builder.setBounds(soft_slack, 0.0, kInf);
+        q.builder.addHessian(soft_slack, soft_slack, 2.0 * kSoftPlaneWeight);
+      }
+      for (int j = 0; j < q.ncp; ++j) {
+        const double at_plane = -(c.plane.offset() + nrm.dot(q.origin));
+        const double plane_rhs = at_plane - c.tightening;
+        const double rhs =
+            stateFixed(i, j)
+                ? std::max(plane_rhs,
+                           std::min(nrm.dot(q.start[static_cast<std::size_t>(j)] - q.origin),
+                                    at_plane + feasibility))
+                : plane_rhs;
+        row_index_.clear();
+        row_coeff_.clear();
+        for (int a = 0; a < 3; ++a) {
+          if (nrm[a] != 0.0) {
+            row_index_.push_back(q.var(i, j, a));
+            row_coeff_.push_back(nrm[a]);
+          }
+        }
+        if (soft) {
+          row_index_.push_back(soft_slack);
+          row_coeff_.push_back(-1.0);
+        }
+        q.builder.addRow(row_index_, row_coeff_, -kInf, rhs);
+      }
+      soft_slack += soft ? 1 : 0;
+    }
+  }
+}
+
+void TrajectoryOptimizer::addContinuityRows(Qp& q) {
+  // Alg. 3 line 15: f^(k)(0) = p^(k), f_i^(k)(T_i) = f_{i+1}^(k)(0), rows scaled to O(1).
+  const int h = q.h;
+  for (int k = 0; k <= continuity_; ++k) {
+    const MatrixX d = splines::linear_maps::derivativeControlPoints(h, k, 1.0);
+    const Eigen::RowVectorXd first_row = d.row(0);
+    const Eigen::RowVectorXd last_row = d.row(d.rows() - 1);
+    const double scale = 1.0 / first_row.cwiseAbs().maxCoeff();
+    const double t1k = std::pow(q.durations[0], k);
+    for (int a = 0; a < 3; ++a) {
+      row_index_.clear();
+      row_coeff_.clear();
+      for (int j = 0; j <= k; ++j) {
+        row_index_.push_back(q.var(0, j, a));
+        row_coeff_.push_back(first_row[j] * scale);
+      }
+      const double rhs = k == 0 ? 0.0 : state_[static_cast<std::size_t>(k)][a] * t1k * scale;
+      q.builder.addRow(row_index_, row_coeff_, rhs, rhs);
+    }
+    for (std::size_t i = 0; i + 1 < q.pieces; ++i) {
+      const double tm = std::min(q.durations[i], q.durations[i + 1]);
+      const double left = std::pow(tm / q.durations[i], k) * scale;
+      const double right = std::pow(tm / q.durations[i + 1], k) * scale;
+      for (int a = 0; a < 3; ++a) {
+        row_index_.clear();
+        row_coeff_.clear();
+        for (int j = h - k; j <= h; ++j) {
+          row_index_.push_back(q.var(i, j, a));
+          row_coeff_.push_back(last_row[j] * left);
+        }
+        for (int j = 0; j <= k; ++j) {
+          row_index_.push_back(q.var(i + 1, j, a));
+          row_coeff_.push_back(-first_row[j] * right);
+        }
+        q.builder.addRow(row_index_, row_coeff_, 0.0, 0.0);
+      }
+    }
+  }
+}
+
+void TrajectoryOptimizer::boundAcceleration(Qp& q, std::size_t piece,
+                                            const std::vector<Vector3>& directions,
+                                            const std::vector<double>& limits) {
+  // -limits[e] <= directions[e].a <= limits[e] on every acceleration control point a.
+  const MatrixX d = splines::linear_maps::derivativeControlPoints(q.h, 2, q.durations[piece]);
+  for (int r = 0; r < d.rows(); ++r) {
+    const double scale = 1.0 / d.row(r).cwiseAbs().maxCoeff();  // O(1) coefficients
+    for (std::size_t e = 0; e < directions.size(); ++e) {
+      row_index_.clear();
+      row_coeff_.clear();
+      for (int j = 0; j < q.ncp; ++j) {
+        for (int k = 0; k < 3; ++k) {
+          if (d(r, j) != 0.0 && directions[e][k] != 0.0) {
+            row_index_.push_back(q.var(piece, j, k));
+            row_coeff_.push_back(d(r, j) * directions[e][k] * scale);
+          }
+        }
+      }
+      q.builder.addRow(row_index_, row_coeff_, -limits[e] * scale, limits[e] * scale);
+    }
+  }
+}
+
+void TrajectoryOptimizer::addSoftStopAccelerationBox(Qp& q) {
+  // Fallback only: acceleration control points boxed in a frame aligned with the start
+  // velocity, +-0.9 gamma_2 along it and +-0.3 gamma_2 across (0.81 + 2 * 0.09 < 1, so the box
+  // lies in the gamma_2 ball and the hull bounds |f''|): braking may use 90 % of gamma_2, where
+  // an axis-aligned box inscribed in the ball gave 58 % along an axis.
+  if (!(soft_acceleration_box_ > 0.0) || q.h < 2) {
+    return;
+  }
+  const Matrix3 frame = brakingFrame(continuity_ >= 1 ? state_[1] : Vector3::Zero());
+  Vector3 limit =
+      soft_acceleration_box_ * Vector3(kSoftBrakingShare, kSoftLateralShare, kSoftLateralShare);
+  if (continuity_ >= 2) {
+    limit = limit.cwiseMax((frame.transpose() * state_[2]).cwiseAbs());
+  }
+  const std::vector<Vector3> axes{frame.col(0), frame.col(1), frame.col(2)};
+  const std::vector<double> limits{limit[0], limit[1], limit[2]};
+  for (std::size_t i = 0; i < q.pieces; ++i) {
+    boundAcceleration(q, i, axes, limits);
+  }
+}
+
+void TrajectoryOptimizer::addFirstPieceAccelerationBound(Qp& q) {
+  // First-piece bound only: piece 1's acceleration control points in the polytope
+  // |a_e| <= 0.9 g, sum |a_e| <= 1.335 g of the braking frame (vertices (0.9, 0.435, 0) g and
+  // permutations lie in the g ball), scaled to contain the start acceleration when c >= 2.
+  if (!(first_piece_bound_ > 0.0) || q.h < 2) {
+    return;
+  }
+  const Matrix3 frame = brakingFrame(continuity_ >= 1 ? state_[1] : Vector3::Zero());
+  std::vector<Vector3> directions{frame.col(0), frame.col(1), frame.col(2)};
+  std::vector<double> limits(3, kFirstPieceAxisShare * first_piece_bound_);
+  for (const Vector3& signs :
+       {Vector3(1, 1, 1), Vector3(1, 1, -1), Vector3(1, -1, 1), Vector3(-1, 1, 1)}) {
+    directions.push_back(frame * signs);
+    limits.push_back(kFirstPieceSumShare * first_piece_bound_);
+  }
+  double grow = 1.0;
+  if (continuity_ >= 2) {
+    for (std::size_t e = 0; e < directions.size(); ++e) {
+      grow = std::max(grow, std::abs(directions[e].dot(state_[2])) / limits[e]);
+    }
+  }
+  for (double& l : limits) {
+    l = grow * l;
+  }
+  boundAcceleration(q, 0, directions, limits);
+}
+
+void TrajectoryOptimizer::addEndAtRest(Qp& q) {
+  // stop_at_desired_end: derivatives 1..c of the last piece's end are zero.
+  if (!end_at_rest_) {
+    return;
+  }
+  const int h = q.h;
+  for (int k = 1; k <= continuity_; ++k) {
+    const MatrixX d = splines::linear_maps::derivativeControlPoints(h, k, 1.0);
+    const Eigen::RowVectorXd last_row = d.row(d.rows() - 1);
+    const double scale = 1.0 / last_row.cwiseAbs().maxCoeff();
+    for (int a = 0; a < 3; ++a) {
+      row_index_.clear();
+      row_coeff_.clear();
+      for (int j = h - k; j <= h; ++j) {
+        row_index_.push_back(q.var(q.pieces - 1, j, a));
+        row_coeff_.push_back(last_row[j] * scale);
+      }
+      q.builder.addRow(row_index_, row_coeff_, 0.0, 0.0);
+    }
+  }
+}
+
+void TrajectoryOptimizer::extractAndVerify(const Qp& q, const VectorX& solution,
+                                           OptimizationResult& result) const {
+  // Control points from the solution, exact continuity, then every buffered plane and
+  // workspace bound checked on every control point (the convex hull covers the curve).
+  std::vector<Points> control(q.pieces, Points(static_cast<std::size_t>(q.ncp)));
+  for (std::size_t i = 0; i < q.pieces; ++i) {
+    for (int j = 0; j < q.ncp; ++j) {
+      control[i][static_cast<std::size_t>(j)] =
+          q.origin +
+          Vector3(solution[q.var(i, j, 0)], solution[q.var(i, j, 1)], solution[q.var(i, j, 2)]);
+    }
+  }
+  restoreContinuity(q.durations, control);
+
+  double worst = 0.0;
+  const Vector3 tol_box = Vector3::Constant(config_.constraint_tightening);
+  for (std::size_t i = 0; i < q.pieces; ++i) {
+    for (int j = 0; j < q.ncp; ++j) {
+      const Vector3& point = control[i][static_cast<std::size_t>(j)];
+      for (const PieceConstraint& c : planes_[i]) {
+        if (soft_robot_planes_ && c.robot) {
+          result.robot_plane_intrusion =
+              std::max(result.robot_plane_intrusion, c.signedDistance(point));
+          continue;
+        }
+        worst = std::max(worst, c.signedDistance(point));
+      }
+      const geometry::AlignedBox box = controlPointBounds(q, i, j);
+      worst = std::max({worst, (box.min() - tol_box - point).maxCoeff(),
+                        (point - box.max() - tol_box).maxCoeff()});
+    }
+  }
+  result.max_violation = worst;
+  if (!(worst <= config_.qp.feasibility_tolerance)) {
+    result.status = OptimizationStatus::kVerificationFailed;
+    result.message = "solution violates a buffered constraint by " + std::to_string(worst) + " m";
+    return;
+  }
+  std::vector<splines::Bezier> beziers;
+  beziers.reserve(q.pieces);
+  for (std::size_t i = 0; i < q.pieces; ++i) {
+    beziers.emplace_back(std::move(control[i]), q.durations[i]);
+  }
+  result.trajectory = splines::PiecewiseBezier(std::move(beziers));
+  result.status = OptimizationStatus::kSolved;
+}
+
 OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& durations,
                                                   const core::StopCondition& stop) {
   OptimizationResult result;
@@ -418,365 +814,27 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
     result.message = "stop requested before the solve";
     return result;
   }
-  const int h = config_.bezier_degree;
-  const int ncp = h + 1;
-  const int n = static_cast<int>(pieces) * ncp * 3;
-  const auto var = [ncp](std::size_t piece, int j, int axis) {
-    return (static_cast<int>(piece) * ncp + j) * 3 + axis;
-  };
-  const Vector3 origin = state_[0];
-  // Slack variables follow the control points: braking reserve, one-sided J_pref, soft planes.
-  const auto firstPiecePlanes = [this](bool with_obstacles) {
-    return static_cast<int>(std::count_if(
-        planes_[0].begin(), planes_[0].end(),
-        [with_obstacles](const PieceConstraint& c) { return c.robot || with_obstacles; }));
-  };
-  const bool braking = config_.braking_reserve && config_.braking_weight > 0.0 &&
-                       braking_deceleration_ > 0.0 && continuity_ >= 1;
-  const int braking_planes = braking ? firstPiecePlanes(config_.braking_reserve_obstacles) : 0;
-  const bool one_sided = config_.preferred_distance_cost &&
-                         config_.preferred_distance_mode == PreferredDistanceMode::kOneSided &&
-                         config_.preferred_distance_one_sided_weight > 0.0;
-  const int pref_slacks = one_sided ? firstPiecePlanes(false) : 0;
-  const int soft_slacks = soft_robot_planes_ ? firstPiecePlanes(false) : 0;
-  const int soft_first = n + braking_planes + pref_slacks;
-  qp::ProblemBuilder builder(soft_first + soft_slacks);
-  // J_pref and the braking reserve act on the state at t_b = min(delta-t, T1).
-  const double t_b = std::min(config_.replanning_period, durations[0]);
-  const Eigen::RowVectorXd at_tb = splines::linear_maps::evaluation(h, 0, t_b, durations[0]);
-  // Adds sum_j weights_j n.P_1j - sigma <= rhs for a first-piece plane with slack sigma.
-  const auto addFirstPieceSlackRow = [&](const Vector3& nrm, const Eigen::RowVectorXd& weights,
-                                         int slack, double rhs) {
-    row_index_.clear();
-    row_coeff_.clear();
-    for (int j = 0; j < ncp; ++j) {
-      for (int a = 0; a < 3; ++a) {
-        if (nrm[a] != 0.0 && weights[j] != 0.0) {
-          row_index_.push_back(var(0, j, a));
-          row_coeff_.push_back(nrm[a] * weights[j]);
-        }
-      }
-    }
-    row_index_.push_back(slack);
-    row_coeff_.push_back(-1.0);
-    builder.addRow(row_index_, row_coeff_, -kInf, rhs);
-  };
+  Qp q(durations, config_.bezier_degree, pieces,
+       brakingReserveOn() ? firstPiecePlanes(config_.braking_reserve_obstacles) : 0,
+       oneSidedPreference() ? firstPiecePlanes(false) : 0,
+       soft_robot_planes_ ? firstPiecePlanes(false) : 0);
+  q.origin = state_[0];
+  q.start = startControlPoints(durations[0]);
+  q.t_b = std::min(config_.replanning_period, durations[0]);
+  q.at_tb = splines::linear_maps::evaluation(q.h, 0, q.t_b, durations[0]);
+  // Costs, then the rows, in a fixed order (the solver's result depends on it).
+  addWorkspaceBounds(q);
+  addEnergyCost(q);
+  addEndpointCost(q);
+  addPreferredDistanceCost(q);
+  addBrakingReserve(q);
+  addCollisionRows(q);
+  addContinuityRows(q);
+  addSoftStopAccelerationBox(q);
+  addFirstPieceAccelerationBound(q);
+  addEndAtRest(q);
 
-  // Workspace bounds. The first c + 1 control points of piece 1 are fixed by the state; their
-  // bounds are widened to contain them, so that a robot at the buffered workspace boundary
-  // whose velocity points out by rounding (e.g. 3 mm/s up at the ceiling) is not infeasible.
-  const Points start = startControlPoints(durations[0]);
-  const auto stateFixed = [&](std::size_t i, int j) { return i == 0 && j <= continuity_; };
-  const auto boundsOf = [&](std::size_t i, int j) {
-    geometry::AlignedBox box = bounds_;
-    if (stateFixed(i, j)) {
-      const Vector3& fixed = start[static_cast<std::size_t>(j)];
-      box = geometry::AlignedBox(box.min().cwiseMin(fixed), box.max().cwiseMax(fixed));
-    }
-    return box;
-  };
-  for (std::size_t i = 0; i < pieces; ++i) {
-    for (int j = 0; j < ncp; ++j) {
-      const geometry::AlignedBox box = boundsOf(i, j);
-      for (int a = 0; a < 3; ++a) {
-        builder.setBounds(var(i, j, a), box.min()[a] - origin[a], box.max()[a] - origin[a]);
-      }
-    }
-  }
-
-  // Energy (Alg. 3 line 16): sum_k lambda_k int |f^(k)|^2, i.e. 0.5 x' (2 lambda_k Q_k) x.
-  std::vector<int> index(static_cast<std::size_t>(ncp));
-  for (std::size_t i = 0; i < pieces; ++i) {
-    MatrixX q = MatrixX::Zero(ncp, ncp);
-    for (std::size_t k = 1; k <= config_.energy_weights.size(); ++k) {
-      const double lambda = config_.energy_weights[k - 1];
-      if (lambda > 0.0 && static_cast<int>(k) <= h) {
-        q += (2.0 * lambda) *
-             splines::linear_maps::energyHessian(h, static_cast<int>(k), durations[i]);
-      }
-    }
-    if (q.cwiseAbs().maxCoeff() == 0.0) {
-      continue;
-    }
-    for (int a = 0; a < 3; ++a) {
-      for (int j = 0; j < ncp; ++j) {
-        index[static_cast<std::size_t>(j)] = var(i, j, a);
-      }
-      builder.addHessianBlock(index, q);
-    }
-  }
-
-  // Endpoint deviation (line 17): theta_i |P_{i,h} - e_i|^2.
-  for (std::size_t i = 0; i < pieces; ++i) {
-    const double theta = config_.endpointWeight(i);
-    if (theta <= 0.0) {
-      continue;
-    }
-    const Vector3 target = endpoints_[i + 1] - origin;
-    for (int a = 0; a < 3; ++a) {
-      builder.addHessian(var(i, h, a), var(i, h, a), 2.0 * theta);
-      builder.addLinear(var(i, h, a), -2.0 * theta * target[a]);
-    }
-  }
-
-  // Preferred distance (lines 18-19): alpha sum_{H in Upsilon_1} (n.f(dt) + a + p~)^2, with the
-  // planes at their place at t = 0 (moving teammate planes relax only the hard rows below).
-  if (one_sided) {
-    // alpha sum max(0, n.f(dt) + a + p~)^2: only closer than p~ costs (see PreferredDistanceMode).
-    int slack = n + braking_planes;
-    for (const PieceConstraint& c : planes_[0]) {
-      if (!c.robot) {
-        continue;
-      }
-      const Vector3& nrm = c.plane.normal();
-      builder.setBounds(slack, 0.0, kInf);
-      builder.addHessian(slack, slack, 2.0 * config_.preferred_distance_one_sided_weight);
-      addFirstPieceSlackRow(nrm, at_tb, slack,
-                            -(nrm.dot(origin) + c.plane.offset() + config_.preferred_distance));
-      ++slack;
-    }
-  }
-  // The text's two-sided term: on every plane of Upsilon_1 in two_sided mode, on the obstacle
-  // planes of Upsilon_1 in one_sided mode (static obstacles do not approach).
-  if (config_.preferred_distance_cost && config_.preferred_distance_weight > 0.0 &&
-      !planes_[0].empty()) {
-    const double alpha = config_.preferred_distance_weight;
-    const Eigen::RowVectorXd& w = at_tb;
-    const int m = ncp * 3;
-    MatrixX block = MatrixX::Zero(m, m);
-    VectorX coef(m);
-    VectorX linear = VectorX::Zero(m);
-    for (const PieceConstraint& c : planes_[0]) {
-      if (one_sided && c.robot) {
-        continue;
-      }
-      const Vector3& nrm = c.plane.normal();
-      for (int j = 0; j < ncp; ++j) {
-        for (int a = 0; a < 3; ++a) {
-          coef[j * 3 + a] = w[j] * nrm[a];
-        }
-      }
-      const double b = nrm.dot(origin) + c.plane.offset() + config_.preferred_distance;
-      block.noalias() += (2.0 * alpha) * coef * coef.transpose();
-      linear += (2.0 * alpha * b) * coef;
-    }
-    std::vector<int> first(static_cast<std::size_t>(m));
-    for (int k = 0; k < m; ++k) {
-      first[static_cast<std::size_t>(k)] = k;
-      builder.addLinear(k, linear[k]);
-    }
-    block = 0.5 * (block + block.transpose());
-    builder.addHessianBlock(first, block);
-  }
-
-  // Braking reserve (not in the text, docs/rlss.md): at t_b = min(delta-t, T1) the speed towards
-  // each robot BSVM of piece 1 (at its place at t = 0, also when it moves: the reserve keeps the
-  // gap a robot needs to stop should its teammate stop) should not exceed sqrt(2 a g), g being
-  // the distance to the plane and a = braking_fraction * gamma_2, so that the next iteration can
-  // still stop inside the cell.
-  // The concave bound is replaced by its secant interpolation (an inner approximation) on knots
-  // g = 0, 0.01, 0.02, ... (doubling) up to max(r~, o~), capped beyond; violations are paid by a
-  // slack. Obstacle planes of R(p) get the same rows when braking_reserve_obstacles is set.
-  if (braking_planes > 0) {
-    const Eigen::RowVectorXd wv = splines::linear_maps::evaluation(h, 1, t_b, durations[0]);
-    const double accel = config_.braking_fraction * braking_deceleration_;
-    const std::vector<double>& knots = braking_knots_;
-    const auto bound = [accel](double g) { return std::sqrt(2.0 * accel * g); };
-    int slack = n;
-    for (const PieceConstraint& c : planes_[0]) {
-      if (!c.robot && !config_.braking_reserve_obstacles) {
-        continue;
-      }
-      builder.setBounds(slack, 0.0, kInf);
-      builder.addHessian(slack, slack, 2.0 * config_.braking_weight);
-      const Vector3& nrm = c.plane.normal();
-      const double b0 = nrm.dot(origin) + c.plane.offset();
-      const auto addSecant = [&](double slope, double intercept) {
-        // n.V(t_b) + slope * n.X(t_b) - sigma <= intercept - slope * b0
-        const Eigen::RowVectorXd weights = wv + slope * at_tb;
-        addFirstPieceSlackRow(nrm, weights, slack, intercept - slope * b0);
-      };
-      // Already faster than the reserve allows: ask only for a deceleration of `accel` over
-      // t_b (reachable within the limits) instead of the bound, which would demand more.
-      const double w0 = continuity_ >= 1 ? nrm.dot(state_[1]) : 0.0;
-      const double g0 = -b0;
-      if (w0 > bound(std::max(g0, 0.0))) {
-        addSecant(0.0, w0 - accel * t_b);
-      } else {
-        for (std::size_t k = 1; k < knots.size(); ++k) {
-          const double slope =
-              (bound(knots[k]) - bound(knots[k - 1])) / (knots[k] - knots[k - 1]);
-          addSecant(slope, bound(knots[k - 1]) - slope * knots[k - 1]);
-        }
-        addSecant(0.0, bound(knots.back()));
-      }
-      ++slack;
-    }
-  }
-
-  // Collision avoidance (line 14): n.P_ij + a <= -tightening for every control point. The rows
-  // of the c + 1 control points the state fixes are widened to contain them up to the plane
-  // itself (plus the verification tolerance): a start inside the tightening would only make the
-  // QP infeasible, while a start beyond the plane is a real intrusion and stays infeasible
-  // (docs/rlss.md "State-fixed control points").
-  const double feasibility = config_.qp.feasibility_tolerance;
-  int soft_slack = soft_first;
-  for (std::size_t i = 0; i < pieces; ++i) {
-    for (const PieceConstraint& c : planes_[i]) {
-      const Vector3& nrm = c.plane.normal();
-      const bool soft = soft_robot_planes_ && c.robot;
-      if (soft) {
-        builder.setBounds(soft_slack, 0.0, kInf);
-        builder.addHessian(soft_slack, soft_slack, 2.0 * kSoftPlaneWeight);
-      }
-      for (int j = 0; j < ncp; ++j) {
-        // Bezier coefficient j of the plane's offset a - w t is a - w T_i j / h.
-        const double at_plane = -(c.plane.offset() + nrm.dot(origin)) +
-                                c.drift * durations[i] * static_cast<double>(j) / h;
-        const double plane_rhs = at_plane - c.tightening;
-        const double rhs =
-            stateFixed(i, j)
-                ? std::max(plane_rhs, std::min(nrm.dot(start[static_cast<std::size_t>(j)] - origin),
-                                               at_plane + feasibility))
-                : plane_rhs;
-        row_index_.clear();
-        row_coeff_.clear();
-        for (int a = 0; a < 3; ++a) {
-          if (nrm[a] != 0.0) {
-            row_index_.push_back(var(i, j, a));
-            row_coeff_.push_back(nrm[a]);
-          }
-        }
-        if (soft) {
-          row_index_.push_back(soft_slack);
-          row_coeff_.push_back(-1.0);
-        }
-        builder.addRow(row_index_, row_coeff_, -kInf, rhs);
-      }
-      soft_slack += soft ? 1 : 0;
-    }
-  }
-
-  // Continuity (line 15): f^(k)(0) = p^(k), f_i^(k)(T_i) = f_{i+1}^(k)(0), rows scaled to O(1).
-  for (int k = 0; k <= continuity_; ++k) {
-    const MatrixX d = splines::linear_maps::derivativeControlPoints(h, k, 1.0);
-    const Eigen::RowVectorXd first_row = d.row(0);
-    const Eigen::RowVectorXd last_row = d.row(d.rows() - 1);
-    const double scale = 1.0 / first_row.cwiseAbs().maxCoeff();
-    const double t1k = std::pow(durations[0], k);
-    for (int a = 0; a < 3; ++a) {
-      row_index_.clear();
-      row_coeff_.clear();
-      for (int j = 0; j <= k; ++j) {
-        row_index_.push_back(var(0, j, a));
-        row_coeff_.push_back(first_row[j] * scale);
-      }
-      const double rhs = k == 0 ? 0.0 : state_[static_cast<std::size_t>(k)][a] * t1k * scale;
-      builder.addRow(row_index_, row_coeff_, rhs, rhs);
-    }
-    for (std::size_t i = 0; i + 1 < pieces; ++i) {
-      const double tm = std::min(durations[i], durations[i + 1]);
-      const double left = std::pow(tm / durations[i], k) * scale;
-      const double right = std::pow(tm / durations[i + 1], k) * scale;
-      for (int a = 0; a < 3; ++a) {
-        row_index_.clear();
-        row_coeff_.clear();
-        for (int j = h - k; j <= h; ++j) {
-          row_index_.push_back(var(i, j, a));
-          row_coeff_.push_back(last_row[j] * left);
-        }
-        for (int j = 0; j <= k; ++j) {
-          row_index_.push_back(var(i + 1, j, a));
-          row_coeff_.push_back(-first_row[j] * right);
-        }
-        builder.addRow(row_index_, row_coeff_, 0.0, 0.0);
-      }
-    }
-  }
-
-  // -limits[e] <= directions[e].a <= limits[e] on every acceleration control point a of piece i.
-  const auto boundAcceleration = [&](std::size_t i, const std::vector<Vector3>& directions,
-                                     const std::vector<double>& limits) {
-    const MatrixX d = splines::linear_maps::derivativeControlPoints(h, 2, durations[i]);
-    for (int r = 0; r < d.rows(); ++r) {
-      const double scale = 1.0 / d.row(r).cwiseAbs().maxCoeff();  // O(1) coefficients
-      for (std::size_t e = 0; e < directions.size(); ++e) {
-        row_index_.clear();
-        row_coeff_.clear();
-        for (int j = 0; j < ncp; ++j) {
-          for (int k = 0; k < 3; ++k) {
-            if (d(r, j) != 0.0 && directions[e][k] != 0.0) {
-              row_index_.push_back(var(i, j, k));
-              row_coeff_.push_back(d(r, j) * directions[e][k] * scale);
-            }
-          }
-        }
-        builder.addRow(row_index_, row_coeff_, -limits[e] * scale, limits[e] * scale);
-      }
-    }
-  };
-
-  // Fallback only: acceleration control points boxed in a frame aligned with the start
-  // velocity, +-0.9 gamma_2 along it and +-0.3 gamma_2 across (0.81 + 2 * 0.09 < 1, so the box
-  // lies in the gamma_2 ball and the hull bounds |f''|): braking may use 90 % of gamma_2, where
-  // an axis-aligned box inscribed in the ball gave 58 % along an axis.
-  if (soft_acceleration_box_ > 0.0 && h >= 2) {
-    const Matrix3 frame = brakingFrame(continuity_ >= 1 ? state_[1] : Vector3::Zero());
-    Vector3 limit =
-        soft_acceleration_box_ * Vector3(kSoftBrakingShare, kSoftLateralShare, kSoftLateralShare);
-    if (continuity_ >= 2) {
-      limit = limit.cwiseMax((frame.transpose() * state_[2]).cwiseAbs());
-    }
-    const std::vector<Vector3> axes{frame.col(0), frame.col(1), frame.col(2)};
-    const std::vector<double> limits{limit[0], limit[1], limit[2]};
-    for (std::size_t i = 0; i < pieces; ++i) {
-      boundAcceleration(i, axes, limits);
-    }
-  }
-
-  // First-piece bound only: piece 1's acceleration control points in the polytope
-  // |a_e| <= 0.9 g, sum |a_e| <= 1.335 g of the braking frame (vertices (0.9, 0.435, 0) g and
-  // permutations lie in the g ball), scaled to contain the start acceleration when c >= 2.
-  if (first_piece_bound_ > 0.0 && h >= 2) {
-    const Matrix3 frame = brakingFrame(continuity_ >= 1 ? state_[1] : Vector3::Zero());
-    std::vector<Vector3> directions{frame.col(0), frame.col(1), frame.col(2)};
-    std::vector<double> limits(3, kFirstPieceAxisShare * first_piece_bound_);
-    for (const Vector3& signs : {Vector3(1, 1, 1), Vector3(1, 1, -1), Vector3(1, -1, 1),
-                                 Vector3(-1, 1, 1)}) {
-      directions.push_back(frame * signs);
-      limits.push_back(kFirstPieceSumShare * first_piece_bound_);
-    }
-    double grow = 1.0;
-    if (continuity_ >= 2) {
-      for (std::size_t e = 0; e < directions.size(); ++e) {
-        grow = std::max(grow, std::abs(directions[e].dot(state_[2])) / limits[e]);
-      }
-    }
-    for (double& l : limits) {
-      l = grow * l;
-    }
-    boundAcceleration(0, directions, limits);
-  }
-
-  // Optional rest at the end of the last piece: derivatives 1..c of its end are zero.
-  if (end_at_rest_) {
-    for (int k = 1; k <= continuity_; ++k) {
-      const MatrixX d = splines::linear_maps::derivativeControlPoints(h, k, 1.0);
-      const Eigen::RowVectorXd last_row = d.row(d.rows() - 1);
-      const double scale = 1.0 / last_row.cwiseAbs().maxCoeff();
-      for (int a = 0; a < 3; ++a) {
-        row_index_.clear();
-        row_coeff_.clear();
-        for (int j = h - k; j <= h; ++j) {
-          row_index_.push_back(var(pieces - 1, j, a));
-          row_coeff_.push_back(last_row[j] * scale);
-        }
-        builder.addRow(row_index_, row_coeff_, 0.0, 0.0);
-      }
-    }
-  }
-
-  const qp::Problem problem = builder.build();
+  const qp::Problem problem = q.builder.build();
   result.variables = problem.numVariables();
   result.rows = problem.numConstraints();
   const qp::Result solved = solver_->solve(problem, stop);
@@ -789,49 +847,7 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
     result.message = std::string("QP ") + qp::toString(solved.status) + ": " + solved.message;
     return result;
   }
-
-  std::vector<Points> control(pieces, Points(static_cast<std::size_t>(ncp)));
-  for (std::size_t i = 0; i < pieces; ++i) {
-    for (int j = 0; j < ncp; ++j) {
-      control[i][static_cast<std::size_t>(j)] =
-          origin + Vector3(solved.solution[var(i, j, 0)], solved.solution[var(i, j, 1)],
-                           solved.solution[var(i, j, 2)]);
-    }
-  }
-  restoreContinuity(durations, control);
-
-  double worst = 0.0;
-  const Vector3 tol_box = Vector3::Constant(config_.constraint_tightening);
-  for (std::size_t i = 0; i < pieces; ++i) {
-    for (int j = 0; j < ncp; ++j) {
-      const Vector3& point = control[i][static_cast<std::size_t>(j)];
-      const double tj = durations[i] * static_cast<double>(j) / h;
-      for (const PieceConstraint& c : planes_[i]) {
-        if (soft_robot_planes_ && c.robot) {
-          result.robot_plane_intrusion =
-              std::max(result.robot_plane_intrusion, c.signedDistance(point, tj));
-          continue;
-        }
-        worst = std::max(worst, c.signedDistance(point, tj));
-      }
-      const geometry::AlignedBox box = boundsOf(i, j);
-      worst = std::max({worst, (box.min() - tol_box - point).maxCoeff(),
-                        (point - box.max() - tol_box).maxCoeff()});
-    }
-  }
-  result.max_violation = worst;
-  if (!(worst <= config_.qp.feasibility_tolerance)) {
-    result.status = OptimizationStatus::kVerificationFailed;
-    result.message = "solution violates a buffered constraint by " + std::to_string(worst) + " m";
-    return result;
-  }
-  std::vector<splines::Bezier> beziers;
-  beziers.reserve(pieces);
-  for (std::size_t i = 0; i < pieces; ++i) {
-    beziers.emplace_back(std::move(control[i]), durations[i]);
-  }
-  result.trajectory = splines::PiecewiseBezier(std::move(beziers));
-  result.status = OptimizationStatus::kSolved;
+  extractAndVerify(q, solved.solution, result);
   return result;
 }
 
@@ -842,10 +858,10 @@ Points TrajectoryOptimizer::startControlPoints(double first_duration) const {
   start[0] = state_[0];
   for (int k = 1; k <= continuity_; ++k) {
     Vector3 diff = state_[static_cast<std::size_t>(k)] * std::pow(first_duration, k) /
-                   fallingFactorial(h, k);
+                   splines::fallingFactorial(h, k);
     for (int m = 0; m < k; ++m) {
       diff -=
-          (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * start[static_cast<std::size_t>(m)];
+          (((k - m) % 2 == 0) ? 1.0 : -1.0) * splines::binomial(k, m) * start[static_cast<std::size_t>(m)];
     }
     start[static_cast<std::size_t>(k)] = diff;
   }
@@ -874,13 +890,13 @@ void TrajectoryOptimizer::restoreContinuity(const std::vector<double>& durations
         // Forward difference of the right piece's start, scaled to the left piece's duration.
         Vector3 forward = Vector3::Zero();
         for (int m = 0; m <= k; ++m) {
-          forward += (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) *
+          forward += (((k - m) % 2 == 0) ? 1.0 : -1.0) * splines::binomial(k, m) *
                      right[static_cast<std::size_t>(m)];
         }
         Vector3 backward = forward * std::pow(ratio, k);
         for (int m = 0; m < k; ++m) {
           backward -=
-              ((m % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
+              ((m % 2 == 0) ? 1.0 : -1.0) * splines::binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
         }
         left[hs - static_cast<std::size_t>(k)] = ((k % 2 == 0) ? 1.0 : -1.0) * backward;
       }
@@ -890,11 +906,11 @@ void TrajectoryOptimizer::restoreContinuity(const std::vector<double>& durations
         Vector3 backward = Vector3::Zero();
         for (int m = 0; m <= k; ++m) {
           backward +=
-              ((m % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
+              ((m % 2 == 0) ? 1.0 : -1.0) * splines::binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
         }
         Vector3 forward = backward / std::pow(ratio, k);
         for (int m = 0; m < k; ++m) {
-          forward -= (((k - m) % 2 == 0) ? 1.0 : -1.0) * binomial(k, m) *
+          forward -= (((k - m) % 2 == 0) ? 1.0 : -1.0) * splines::binomial(k, m) *
                      right[static_cast<std::size_t>(m)];
         }
         right[static_cast<std::size_t>(k)] = forward;

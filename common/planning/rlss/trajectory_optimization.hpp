@@ -16,7 +16,6 @@
 #include "qp/qp.hpp"
 #include "splines/piecewise_bezier.hpp"
 
-#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,28 +34,19 @@ struct OptimizationInput {
   geometry::AlignedBox workspace;  ///< W
   /// Constrain derivatives 1..c at the end of the last piece to zero (stop_at_desired_end).
   bool end_at_rest{false};
-  /// Velocity estimates for moving_robot_planes: of the ego robot, and of robots[k] at
-  /// robot_velocities[k] (same size as robots, or null). A non-finite estimate (no previous
-  /// position) keeps that teammate's plane fixed, as in the text.
-  Vector3 velocity_estimate{Vector3::Constant(std::numeric_limits<double>::quiet_NaN())};
-  const std::vector<Vector3>* robot_velocities{nullptr};
   /// Separating planes to use instead of svm(R(p), robots[k]) (velocity_aware_robot_planes;
   /// same size as robots, ego robot on the negative side), or null for the SVMs (Alg. 3).
   const std::vector<collision::Separation>* robot_separations{nullptr};
 };
 
-/// One buffered constraint n.x + a - w t <= -tightening on a piece: on every control point j
-/// of piece i, n.P_ij + a - w T_i j / h <= -tightening (w = 0 but for moving teammate planes,
-/// which only piece 1 has).
+/// One buffered constraint n.x + a <= -tightening on a piece: n.P_ij + a <= -tightening on
+/// every control point j of piece i.
 struct PieceConstraint {
-  geometry::Hyperplane plane;  ///< buffered SVM (BSVM) at t = 0, the negative side is safe
+  geometry::Hyperplane plane;  ///< buffered SVM (BSVM), the negative side is safe
   double tightening{0.0};      ///< [m], >= 0
   bool robot{false};           ///< robot-robot (true) or robot-obstacle (false)
-  double drift{0.0};           ///< w: speed of the plane along its normal [m/s]
-  /// Signed distance of x to the plane at local time t (negative is safe).
-  [[nodiscard]] double signedDistance(const Vector3& x, double t) const {
-    return plane.signedDistance(x) - drift * t;
-  }
+  /// Signed distance of x to the plane (negative is safe).
+  [[nodiscard]] double signedDistance(const Vector3& x) const { return plane.signedDistance(x); }
 };
 
 enum class ConstraintStatus {
@@ -120,24 +110,12 @@ struct OptimizationResult {
 /// `shape` and g the distance of p to it. When the SVM asks at most `max_braking` [m/s^2] it is
 /// kept (Alg. 3); otherwise the candidate asking least among the SVM, the SVM snapped to the
 /// obstacle (Sec. 6.3.4.1) and the axis-aligned planes through the obstacle faces that separate
-/// `region` from the obstacle is returned; with `tilted`, also the planes tilted from the SVM
-/// normal towards the velocity's orthogonal complement (kTiltSteps steps up to the normal
-/// orthogonal to the velocity), snapped to the obstacle, that separate `region` from it by
-/// 1 mm (velocity_aware_tilted_planes). Returns the unshifted plane (obstacle on its positive
-/// side).
+/// `region` from the obstacle is returned. Returns the unshifted plane (obstacle on its
+/// positive side).
 [[nodiscard]] geometry::Hyperplane velocityAwareObstaclePlane(
     const geometry::Hyperplane& svm, const geometry::AlignedBox& shape,
     const geometry::AlignedBox& region, const Vector3& p, const Vector3& velocity,
-    const geometry::AlignedBox& obstacle, double max_braking, bool tilted = false);
-
-/// Drift w of a moving teammate plane (moving_robot_planes, docs/rlss.md "Moving teammate
-/// planes") from the two robots' velocity components along its normal n (ego towards
-/// teammate): `ego_speed` = n.v_ego (> 0: towards the teammate) and `other_speed` = n.v_other
-/// (> 0: away from the ego robot). The pair's mean, clamped to [min(0, ego_speed + margin),
-/// max(0, other_speed - margin)]: the plane never moves towards a robot faster than that robot
-/// moves away from it less `margin`, so neither is pushed, and each can still brake by margin
-/// relative to the plane. Antisymmetric: swapping the robots (n -> -n) negates w.
-[[nodiscard]] double movingPlaneDrift(double ego_speed, double other_speed, double margin);
+    const geometry::AlignedBox& obstacle, double max_braking);
 
 /// Orthonormal frame whose first column is the direction of `velocity` (x when it is zero):
 /// the soft stop's acceleration box is aligned with it (docs/rlss.md "Fallbacks").
@@ -208,8 +186,39 @@ class TrajectoryOptimizer {
   [[nodiscard]] int coverPlanes() const { return cover_planes_; }
 
  private:
+  struct Qp;
+  /// One QP for `durations`: the term builders below in order, the solve, extractAndVerify().
   OptimizationResult solveOnce(const std::vector<double>& durations,
                                const core::StopCondition& stop);
+  // Term builders of solveOnce() (Alg. 3 lines 14-19 and the additions of docs/rlss.md).
+  void addWorkspaceBounds(Qp& q) const;
+  void addEnergyCost(Qp& q) const;
+  void addEndpointCost(Qp& q) const;
+  void addPreferredDistanceCost(Qp& q);
+  void addBrakingReserve(Qp& q);
+  void addCollisionRows(Qp& q);
+  void addContinuityRows(Qp& q);
+  void addSoftStopAccelerationBox(Qp& q);
+  void addFirstPieceAccelerationBound(Qp& q);
+  void addEndAtRest(Qp& q);
+  /// -limits[e] <= directions[e].a <= limits[e] on every acceleration control point of `piece`.
+  void boundAcceleration(Qp& q, std::size_t piece, const std::vector<Vector3>& directions,
+                         const std::vector<double>& limits);
+  /// sum_j weights_j n.P_1j - sigma <= rhs for a first-piece plane with slack variable `slack`.
+  void addFirstPieceSlackRow(Qp& q, const Vector3& nrm, const Eigen::RowVectorXd& weights,
+                             int slack, double rhs);
+  /// Control points from the QP solution, exact continuity (restoreContinuity()), and the check
+  /// of every hard plane and workspace bound on them; fills `result`'s trajectory and status.
+  void extractAndVerify(const Qp& q, const VectorX& solution, OptimizationResult& result) const;
+  /// Control point j of piece i is one of the c + 1 the state fixes.
+  [[nodiscard]] bool stateFixed(std::size_t piece, int j) const;
+  /// Buffered workspace bounds of a control point, widened to contain a state-fixed one.
+  [[nodiscard]] geometry::AlignedBox controlPointBounds(const Qp& q, std::size_t piece,
+                                                        int j) const;
+  /// Planes of piece 1: the teammate ones, and the obstacle ones too when `with_obstacles`.
+  [[nodiscard]] int firstPiecePlanes(bool with_obstacles) const;
+  [[nodiscard]] bool brakingReserveOn() const;
+  [[nodiscard]] bool oneSidedPreference() const;
   /// Adds the BSVM of every map obstacle that piece i of `trajectory` may reach but that has no
   /// plane on piece i; returns how many were added, or -1 when a sweep overlaps one.
   int coverEscapes(const splines::PiecewiseBezier& trajectory);
@@ -224,10 +233,6 @@ class TrajectoryOptimizer {
                                      const geometry::AlignedBox& box,
                                      const geometry::AlignedBox& region) const;
   void restoreContinuity(const std::vector<double>& durations, std::vector<Points>& pieces) const;
-  /// Relative speed each robot of a pair keeps towards its moving plane (movingPlaneDrift()):
-  /// 0.5 * moving_plane_braking_fraction * gamma_2 * s, so that either can brake at that share
-  /// of gamma_2 for the safety duration s without crossing it [m/s].
-  [[nodiscard]] double movingPlaneMargin() const;
   /// The control points P_0..P_c of piece 1 that the state fixes for duration T1.
   [[nodiscard]] Points startControlPoints(double first_duration) const;
 

@@ -14,6 +14,30 @@ const AlignedBox kShape = AlignedBox::fromCenterSize(Vector3::Zero(), Vector3::C
 const AlignedBox kWorkspace(Vector3(-25, -25, 0), Vector3(25, 25, 5));
 const std::vector<double> kLimits{3.67, 4.88};
 
+TEST(RlssDynamicLimits, SamplingMissesAPeakBetweenSamples) {
+  // Velocity control points 0, 4, 0 over T = 0.01 s (cubic position): |v| peaks at 2 m/s at
+  // t = 0.005 s, between the samples t = 0 and t = T, where it is 0.
+  const double T = 0.01;
+  const Vector3 v1(4, 0, 0);
+  const Points position{Vector3::Zero(), Vector3::Zero(), v1 * T / 3.0, v1 * T / 3.0};
+  const splines::PiecewiseBezier spike({splines::Bezier(position, T)});
+  ASSERT_NEAR(spike.derivative(0.005, 1).norm(), 2.0, 1e-12);
+  EXPECT_FALSE(checkDynamicLimits(spike, {1.0}).ok);
+  EXPECT_FALSE(checkDynamicLimits(spike, {1.0}, ValidityCheck::kExact).ok);
+  const DynamicLimitCheck sampled = checkDynamicLimits(spike, {1.0}, ValidityCheck::kSampled);
+  EXPECT_TRUE(sampled.ok);
+  EXPECT_LT(sampled.worst_ratio, 1e-9);
+  // A constant 2 m/s violates at every sample.
+  const splines::PiecewiseBezier line(
+      {splines::Bezier(Points{Vector3::Zero(), Vector3(2, 0, 0)}, 1.0)});
+  const DynamicLimitCheck fast = checkDynamicLimits(line, {1.0}, ValidityCheck::kSampled);
+  EXPECT_FALSE(fast.ok);
+  EXPECT_NEAR(fast.worst_ratio, 2.0, 1e-12);
+  ValidityCheck parsed{};
+  EXPECT_TRUE(parseEnum("sampled", parsed));
+  EXPECT_EQ(parsed, ValidityCheck::kSampled);
+}
+
 TEST(RlssDynamicLimits, AreDecidedExactlyBySubdivision) {
   // Velocity 2 m/s along x for 1 s.
   const splines::PiecewiseBezier line(
@@ -82,40 +106,8 @@ TEST(RlssTemporalRescaling, StretchesDurationsUntilTheLimitsHold) {
   }
 }
 
-TEST(RlssTemporalRescaling, AdaptiveFactorsNeedFewerResolves) {
-  FastPath f(0.8);
-  const RlssConfig fixed;
-  RlssConfig adaptive;
-  adaptive.adaptive_rescaling = true;
-  TrajectoryOptimizer a(adaptive, 2);
-  TrajectoryOptimizer b(fixed, 2);
-  ASSERT_TRUE(a.setConstraints(f.input).ok());
-  ASSERT_TRUE(b.setConstraints(f.input).ok());
-  const OptimizationResult first = a.solve(f.path.durations);
-  ASSERT_TRUE(first.ok()) << first.message;
-  const RescalingResult ra = rescaleUntilFeasible(a, first.trajectory, f.path.durations, kLimits,
-                                                  adaptive, core::StopCondition());
-  const RescalingResult rb = rescaleUntilFeasible(b, first.trajectory, f.path.durations, kLimits,
-                                                  fixed, core::StopCondition());
-  ASSERT_TRUE(ra.ok() && rb.ok()) << ra.message << rb.message;
-  EXPECT_GE(ra.rescalings, 1);
-  EXPECT_LT(ra.rescalings, rb.rescalings);
-  // Still one common factor for every piece, each step at least rescaling_factor and at most
-  // rescaling_factor^4.
-  const double total = ra.durations[0] / f.path.durations[0];
-  for (std::size_t i = 0; i < ra.durations.size(); ++i) {
-    EXPECT_NEAR(ra.durations[i] / f.path.durations[i], total, 1e-12);
-  }
-  EXPECT_GE(total, std::pow(adaptive.rescaling_factor, ra.rescalings) * (1 - 1e-12));
-  EXPECT_LE(total, std::pow(adaptive.rescaling_factor, 4 * ra.rescalings) * (1 + 1e-12));
-  for (double t = 0.0; t <= ra.trajectory.duration(); t += 0.001) {
-    EXPECT_LE(ra.trajectory.derivative(t, 1).norm(), kLimits[0] * (1 + 1e-9));
-    EXPECT_LE(ra.trajectory.derivative(t, 2).norm(), kLimits[1] * (1 + 1e-9));
-  }
-}
-
-TEST(RlssTemporalRescaling, AlternativeModesChooseThePiecesToStretch) {
-  for (RescalingMode mode : {RescalingMode::kAllButFirst, RescalingMode::kViolatingPieces}) {
+TEST(RlssTemporalRescaling, AllButFirstKeepsTheFirstPiece) {
+  for (RescalingMode mode : {RescalingMode::kAllButFirst}) {
     FastPath f(0.8);
     RlssConfig config;
     config.rescaling_mode = mode;
@@ -128,17 +120,14 @@ TEST(RlssTemporalRescaling, AlternativeModesChooseThePiecesToStretch) {
     const RescalingResult r = rescaleUntilFeasible(opt, first.trajectory, f.path.durations, kLimits,
                                                    config, core::StopCondition());
     ASSERT_GT(r.rescalings, 0) << toString(mode);
-    if (mode == RescalingMode::kAllButFirst) {
-      EXPECT_DOUBLE_EQ(r.durations[0], f.path.durations[0]);
-      EXPECT_NEAR(r.durations[1],
-                  f.path.durations[1] * std::pow(config.rescaling_factor, r.rescalings), 1e-12);
-    } else {
-      EXPECT_GT(r.durations[1], f.path.durations[1]);
-    }
+    EXPECT_DOUBLE_EQ(r.durations[0], f.path.durations[0]);
+    EXPECT_NEAR(r.durations[1],
+                f.path.durations[1] * std::pow(config.rescaling_factor, r.rescalings), 1e-12);
   }
   RlssConfig parsed;
-  EXPECT_TRUE(parseEnum("violating_pieces", parsed.rescaling_mode));
-  EXPECT_EQ(parsed.rescaling_mode, RescalingMode::kViolatingPieces);
+  EXPECT_TRUE(parseEnum("all_but_first", parsed.rescaling_mode));
+  EXPECT_EQ(parsed.rescaling_mode, RescalingMode::kAllButFirst);
+  EXPECT_FALSE(parseEnum("violating_pieces", parsed.rescaling_mode));
   EXPECT_STREQ(toString(RescalingMode::kAllPieces), "all_pieces");
 }
 

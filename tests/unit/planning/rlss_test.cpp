@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <memory>
 #include <random>
 
@@ -52,6 +53,61 @@ TEST(RlssConfig, DefaultsAreTheDissertationValues) {
   EXPECT_TRUE(c.preferred_distance_cost);
   EXPECT_DOUBLE_EQ(c.min_piece_duration, 0.05);
   EXPECT_NO_THROW(core::validateConfig(c, "rlss"));
+}
+
+TEST(RlssConfig, DissertationPresetTurnsEveryAdditionOff) {
+  RlssConfig given;
+  given.bezier_degree = 9;
+  given.prepend = false;
+  given.validity_check = ValidityCheck::kSampled;
+  EXPECT_EQ(effectiveConfig(given).stop_in_cell_fallback, given.stop_in_cell_fallback);
+  given.preset = RlssPreset::kDissertation;
+  const RlssConfig c = effectiveConfig(given);
+  EXPECT_EQ(c.preset, RlssPreset::kDissertation);
+  // Kept: the parameters of Sec. 4.6, the ablation switches and the validity check.
+  EXPECT_EQ(c.bezier_degree, 9);
+  EXPECT_FALSE(c.prepend);
+  EXPECT_EQ(c.validity_check, ValidityCheck::kSampled);
+  // Off: every addition.
+  EXPECT_EQ(c.goal_time_reference, GoalTimeReference::kClock);
+  EXPECT_EQ(c.max_search_expansions, std::numeric_limits<int>::max());
+  EXPECT_EQ(c.stuck_search_factor, 1);
+  EXPECT_EQ(c.stall_path_hysteresis, 0.0);
+  EXPECT_EQ(c.max_segment_length, 0.0);
+  EXPECT_EQ(c.min_piece_duration, 0.0);
+  EXPECT_EQ(c.preferred_distance_mode, PreferredDistanceMode::kTwoSided);
+  EXPECT_FALSE(c.stop_at_desired_end || c.braking_reserve || c.braking_reserve_obstacles ||
+               c.velocity_aware_robot_planes || c.velocity_aware_obstacle_planes ||
+               c.obstacle_braking_reach || c.obstacle_cover_check || c.rescaling_warm_start ||
+               c.retry_keeping_first_piece || c.braking_segment_retry ||
+               c.stop_in_cell_fallback || c.soft_stop_fallback);
+  EXPECT_EQ(c.first_piece_bound, FirstPieceBound::kOff);
+  EXPECT_NO_THROW(core::validateConfig(c, "rlss"));
+  RlssPreset parsed{};
+  EXPECT_TRUE(parseEnum("dissertation", parsed));
+  EXPECT_EQ(parsed, RlssPreset::kDissertation);
+  EXPECT_STREQ(toString(RlssPreset::kDefault), "default");
+}
+
+TEST(RlssPlanner, DissertationPresetKeepsThePreviousPlanOnFailure) {
+  // The nominal plan, timed at gamma_1 from rest with no rescaling allowed, violates gamma_2:
+  // the default falls back to a stop in the cell, the preset returns the failure (the caller
+  // keeps its previous plan, the text's rule).
+  const Vector3 start(0, 0, 2);
+  RlssConfig config;
+  config.max_rescalings = 0;
+  const Snapshot s = atRest(start, 2);
+  RlssPlanner ours(makeTask(start, Vector3(6, 0, 2)), config);
+  const PlanResult fallback = ours.plan(s);
+  ASSERT_TRUE(fallback.ok()) << fallback.message;
+  EXPECT_TRUE(fallback.fallback);
+  config.preset = RlssPreset::kDissertation;
+  RlssPlanner text(makeTask(start, Vector3(6, 0, 2)), config);
+  EXPECT_EQ(text.config().preset, RlssPreset::kDissertation);
+  EXPECT_FALSE(text.config().stop_in_cell_fallback);
+  const PlanResult failed = text.plan(s);
+  EXPECT_EQ(failed.status, PlanStatus::kDynamicsViolated) << failed.message;
+  EXPECT_FALSE(failed.fallback);
 }
 
 TEST(RlssConfig, LoadsYamlStrictlyAndReportsEveryViolation) {
@@ -198,8 +254,8 @@ TEST(RlssPlanner, RescalingWarmStartBeginsOneStepBelowTheLastStretch) {
   ASSERT_TRUE(cold.plan(s).ok());
   EXPECT_EQ(cold.lastDiagnostics().warm_rescalings, 0);
   EXPECT_NEAR(r.trajectory.duration(), cold.plan(s).trajectory.duration(), 1e-6);
-  // Off in the other rescaling modes.
-  config.rescaling_mode = RescalingMode::kViolatingPieces;
+  // Off in the other rescaling mode.
+  config.rescaling_mode = RescalingMode::kAllButFirst;
   RlssPlanner other(makeTask(start, goal), config);
   ASSERT_TRUE(other.plan(s).ok());
   ASSERT_TRUE(other.plan(s).ok());
@@ -317,37 +373,6 @@ TEST(RlssPlanner, FirstPieceBoundTurnsAFallbackIntoANominalPlan) {
   }
   // It still moves towards the goal (the nominal route), not a stop in place.
   EXPECT_GT(r.trajectory.eval(r.trajectory.duration()).x(), 1.0);
-}
-
-TEST(RlssPlanner, MovingTeammatePlanesNeedTheLastCallsPositions) {
-  // A teammate 2 cm ahead, both at 3 m/s along +x. At the first call no velocity is known, the
-  // plane is the text's fixed one and only the soft stop is left; 0.1 s later both moved 0.3 m,
-  // the estimates are 3 m/s, and the moving plane admits a nominal plan (docs/rlss.md).
-  const Vector3 start(0, 0, 2);
-  const auto snapshotAt = [&](double t) {
-    Snapshot s = atRest(start + Vector3(3.0 * t, 0, 0), 1, t);
-    s.state[1] = Vector3(3.0, 0, 0);
-    const Vector3 q = s.state[0] + Vector3(0.22, 0, 0);
-    s.robots.push_back(
-        {RobotId{1}, geometry::AlignedBox::fromCenterSize(q, Vector3::Constant(0.2)), q});
-    return s;
-  };
-  const RobotTask task = makeTask(start, Vector3(30, 0, 2), 1);
-  RlssConfig moving;
-  moving.moving_robot_planes = true;
-  RlssPlanner planner(task, moving);
-  const PlanResult first = planner.plan(snapshotAt(0.0));
-  ASSERT_TRUE(first.ok()) << first.message;
-  EXPECT_TRUE(first.fallback) << first.message;
-  const PlanResult second = planner.plan(snapshotAt(0.1));
-  ASSERT_TRUE(second.ok()) << second.message;
-  EXPECT_FALSE(second.fallback) << second.message;
-  EXPECT_TRUE(checkDynamicLimits(second.trajectory, task.max_derivative).ok);
-
-  RlssPlanner text(task, RlssConfig{});  // the default: planes that do not move
-  (void)text.plan(snapshotAt(0.0));
-  const PlanResult kept = text.plan(snapshotAt(0.1));
-  EXPECT_TRUE(!kept.ok() || kept.fallback) << kept.message;
 }
 
 TEST(RlssPlanner, BrakingSegmentRetryGoesOnAlongTheVelocityBeforeTurning) {

@@ -91,7 +91,8 @@ TEST(RlssTrajectoryOptimization, GeneratesRobotPlanesOnTheFirstPieceOnly) {
 TEST(RlssTrajectoryOptimization, ObstaclePlanesCoverExactlyTheObstaclesWithinCheckDistance) {
   OptimizationWorld w(1);
   RlssConfig config;
-  config.merge_obstacle_boxes = false;
+  config.preset = RlssPreset::kDissertation;  // unmerged boxes, o~ on every piece
+  config = effectiveConfig(config);
   TrajectoryOptimizer opt(config, 1);
   ASSERT_TRUE(opt.setConstraints(w.input()).ok());
   for (std::size_t i = 0; i < opt.pieces(); ++i) {
@@ -372,110 +373,6 @@ TEST(RlssTrajectoryOptimization, SoftRobotPlanesTradeIntrusionForFeasibility) {
   EXPECT_FALSE(opt.solve(w.path.durations).ok());
 }
 
-TEST(RlssTrajectoryOptimization, MovingTeammatePlaneLetsAPairFlySideBySide) {
-  // 2 cm gap, both robots at 3 m/s along +x: the text's fixed plane x <= 0.01 asks the ego robot
-  // to stop within 1 cm (infeasible, see SoftRobotPlanesTradeIntrusionForFeasibility); the plane
-  // moving at 3 m/s less the margin 0.5 * 0.5 * 4.88 * 0.11 = 0.1342 m/s does not.
-  HeadOn w(0.02, 3.0);
-  const std::vector<Vector3> teammate{Vector3(3.0, 0, 0)};
-  OptimizationInput in = w.input();
-  in.velocity_estimate = Vector3(3.0, 0, 0);
-  in.robot_velocities = &teammate;
-  RlssConfig moving;
-  moving.moving_robot_planes = true;
-  TrajectoryOptimizer opt(moving, 1, 4.88);
-  ASSERT_TRUE(opt.setConstraints(in).ok());
-  ASSERT_EQ(opt.constraints()[0].size(), 1U);
-  const PieceConstraint& c = opt.constraints()[0][0];
-  EXPECT_NEAR(c.drift, 3.0 - 0.5 * 0.5 * 4.88 * 0.11, 1e-9);
-  const OptimizationResult r = opt.solve(w.path.durations);
-  ASSERT_TRUE(r.ok()) << r.message;
-  // Every control point j of piece 1 obeys n.P_j + a - w T1 j / h <= 0; the curve passes the
-  // plane's place at t = 0.
-  const auto& points = r.trajectory.pieces().front().controlPoints();
-  const double t1 = r.trajectory.pieces().front().duration();
-  const double h = static_cast<double>(points.size() - 1);
-  for (std::size_t j = 0; j < points.size(); ++j) {
-    EXPECT_LE(c.signedDistance(points[j], t1 * static_cast<double>(j) / h), 1e-6) << j;
-  }
-  EXPECT_GT(r.trajectory.eval(0.1).x(), 0.2);
-  // A teammate at rest is not pushed: the plane stays, as in the text, and the QP is infeasible.
-  const std::vector<Vector3> resting{Vector3::Zero()};
-  in.robot_velocities = &resting;
-  ASSERT_TRUE(opt.setConstraints(in).ok());
-  EXPECT_EQ(opt.constraints()[0][0].drift, 0.0);
-  EXPECT_FALSE(opt.solve(w.path.durations).ok());
-  // Without an estimate of either robot the plane is the text's fixed one.
-  in.velocity_estimate = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
-  ASSERT_TRUE(opt.setConstraints(in).ok());
-  EXPECT_EQ(opt.constraints()[0][0].drift, 0.0);
-  TrajectoryOptimizer text(RlssConfig{}, 1, 4.88);  // the default: the text's fixed plane
-  in.velocity_estimate = Vector3(3.0, 0, 0);
-  in.robot_velocities = &teammate;
-  ASSERT_TRUE(text.setConstraints(in).ok());
-  EXPECT_EQ(text.constraints()[0][0].drift, 0.0);
-  EXPECT_FALSE(text.solve(w.path.durations).ok());
-}
-
-TEST(RlssTrajectoryOptimization, MovingPlaneDriftIsTheMeanUnlessItWouldPushARobot) {
-  const double m = 0.1;
-  EXPECT_DOUBLE_EQ(movingPlaneDrift(3.0, 3.0, m), 2.9);    // in formation: follows the leader less m
-  EXPECT_DOUBLE_EQ(movingPlaneDrift(3.0, 1.0, m), 0.9);    // catching up: the leader is not pushed
-  EXPECT_DOUBLE_EQ(movingPlaneDrift(1.0, 3.0, m), 2.0);    // falling behind: the pair's mean
-  EXPECT_DOUBLE_EQ(movingPlaneDrift(1.0, -1.0, m), 0.0);   // head-on: the text's fixed plane
-  EXPECT_DOUBLE_EQ(movingPlaneDrift(1.0, 0.0, m), 0.0);    // towards a robot at rest: fixed
-  EXPECT_DOUBLE_EQ(movingPlaneDrift(-1.0, 1.0, m), 0.0);   // separating: the mean, 0
-  EXPECT_DOUBLE_EQ(movingPlaneDrift(-2.0, -2.0, m), -1.9);  // both along -n: follows the ego
-  for (double a : {-2.0, -0.05, 0.0, 0.3, 2.5}) {
-    for (double b : {-1.5, 0.0, 0.02, 1.0, 3.0}) {
-      EXPECT_DOUBLE_EQ(movingPlaneDrift(a, b, m), -movingPlaneDrift(-b, -a, m)) << a << " " << b;
-      const double w = movingPlaneDrift(a, b, m);
-      EXPECT_LE(w, std::max(0.0, b - m) + 1e-15);  // the teammate keeps m of braking room
-      EXPECT_GE(w, std::min(0.0, a + m) - 1e-15);  // and so does the ego robot
-    }
-  }
-}
-
-TEST(RlssTrajectoryOptimization, BothRobotsOfAPairComputeTheSameMovingPlane) {
-  // Ego robot A and teammate B, each planning with the other as its sensed robot and the same
-  // two velocity estimates: opposite normals and opposite drifts, so that at every time t the
-  // two cells A: n.x <= -a_A + w t and B: -n.x <= -a_B - w t stay apart by the same gap.
-  const Vector3 pa(0, 0, 2);
-  const Vector3 pb(0.31, 0.17, 2.05);
-  const Vector3 va(1.2, 0.4, 0.0);
-  const Vector3 vb(0.9, -0.3, 0.1);
-  const auto planeOf = [&](const Vector3& self, const Vector3& v_self, const Vector3& other,
-                           const Vector3& v_other) {
-    OptimizationWorld w(1, v_self);
-    w.map = mrnav::map::ObstacleMap(0.5);
-    w.robots = {{RobotId{7}, AlignedBox::fromCenterSize(other, Vector3::Constant(0.2)), other}};
-    w.state[0] = self;
-    w.path.endpoints = {self, self, self + Vector3(2, 0, 0)};
-    w.path.durations = {0.11, 1.0};
-    const std::vector<Vector3> velocities{v_other};
-    OptimizationInput in = w.input();
-    in.velocity_estimate = v_self;
-    in.robot_velocities = &velocities;
-    RlssConfig moving;
-    moving.moving_robot_planes = true;
-    TrajectoryOptimizer opt(moving, 1, 4.88);
-    EXPECT_TRUE(opt.setConstraints(in).ok());
-    return opt.constraints()[0].at(0);
-  };
-  const PieceConstraint a = planeOf(pa, va, pb, vb);
-  const PieceConstraint b = planeOf(pb, vb, pa, va);
-  EXPECT_LT((a.plane.normal() + b.plane.normal()).norm(), 1e-9);
-  EXPECT_NEAR(a.drift, -b.drift, 1e-12);
-  EXPECT_GT(std::abs(a.drift), 0.1);  // both move along +x: the plane follows
-  // The unbuffered planes coincide at every t: undo each robot's shift by its own shape.
-  for (double t : {0.0, 0.05, 0.11}) {
-    const double support = 0.1 * a.plane.normal().cwiseAbs().sum();  // max over R0 of n.y
-    const double at_a = a.plane.offset() - a.drift * t - support;
-    const double at_b = b.plane.offset() - b.drift * t - support;
-    EXPECT_NEAR(at_a, -at_b, 1e-9) << t;
-  }
-}
-
 TEST(RlssTrajectoryOptimization, StateFixedControlPointsMayLieInTheTighteningNotBeyondThePlane) {
   // 2 cm gap: the buffered teammate plane is x <= 0.01, tightened by 1e-4 to x <= 0.0099. With
   // c = 1 the state fixes P1 = p + v T1 / h. At v = 0.00995 h / T1, P1 lies inside the tightening
@@ -537,31 +434,15 @@ TEST(RlssTrajectoryOptimization, VelocityAwareObstaclePlanesAskLeastBraking) {
   EXPECT_TRUE(face.normal().isApprox(Vector3::UnitX(), 1e-12));
   EXPECT_NEAR(face.offset(), -0.3, 1e-12);
   // Sliding past a corner whose x-range the robot box still overlaps by 2 cm, at (-0.8, -0.9)
-  // m/s (experiment 5, robot 6 at 3.2 s): the SVM and the only face plane are y >= -0.15,
-  // 5 cm below the robot box (0.9^2 / (2 * 0.05) = 8.1 m/s^2). A plane tilted towards the
-  // velocity's orthogonal complement still separates and asks far less.
+  // m/s: the SVM and the only face plane are y >= -0.15, which is kept.
   const AlignedBox corner_box(Vector3(0.08, -1.0, -1.0), Vector3(1.0, -0.15, 1.0));
   const Vector3 slide(-0.8, -0.9, 0.0);
   const collision::Separation below = collision::svm(body, corner_box);
   ASSERT_EQ(below.status, collision::SeparationStatus::kSeparated);
   ASSERT_TRUE(below.plane.normal().isApprox(-Vector3::UnitY(), 1e-9));
-  // Without tilted candidates (the default) only the face plane y >= -0.15 is left.
   EXPECT_TRUE(velocityAwareObstaclePlane(below.plane, kShape, body, p, slide, corner_box, limit)
                   .normal()
                   .isApprox(-Vector3::UnitY(), 1e-9));
-  const geometry::Hyperplane tilted =
-      velocityAwareObstaclePlane(below.plane, kShape, body, p, slide, corner_box, limit, true);
-  EXPECT_GT(tilted.normal().x(), 0.3) << tilted.normal().transpose();
-  const geometry::Hyperplane shifted = collision::shiftByShape(tilted, kShape);
-  const double w = std::max(shifted.normal().dot(slide), 0.0);
-  EXPECT_LT(w * w / (2.0 * -shifted.signedDistance(p)), 4.0);
-  for (int corner = 0; corner < 8; ++corner) {
-    const Vector3 sel((corner & 1) != 0, (corner & 2) != 0, (corner & 4) != 0);
-    const Vector3 b = body.min() + sel.cwiseProduct(body.max() - body.min());
-    const Vector3 o = corner_box.min() + sel.cwiseProduct(corner_box.max() - corner_box.min());
-    EXPECT_LE(tilted.signedDistance(b), -1e-3 + 1e-12);
-    EXPECT_GE(tilted.signedDistance(o), -1e-12);
-  }
 }
 
 TEST(RlssTrajectoryOptimization, StateFixedControlPointsMayLeaveTheBufferedWorkspace) {
