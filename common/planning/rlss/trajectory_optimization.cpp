@@ -851,21 +851,51 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
   return result;
 }
 
-Points TrajectoryOptimizer::startControlPoints(double first_duration) const {
-  const int h = config_.bezier_degree;
-  // Delta^k P_0 = p^(k) T^k / (h!/(h-k)!), k = 0..c.
-  Points start(static_cast<std::size_t>(continuity_) + 1);
-  start[0] = state_[0];
-  for (int k = 1; k <= continuity_; ++k) {
-    Vector3 diff = state_[static_cast<std::size_t>(k)] * std::pow(first_duration, k) /
-                   splines::fallingFactorial(h, k);
-    for (int m = 0; m < k; ++m) {
-      diff -=
-          (((k - m) % 2 == 0) ? 1.0 : -1.0) * splines::binomial(k, m) * start[static_cast<std::size_t>(m)];
+namespace {
+
+/// The k-th derivative of a degree-h piece of duration T at its start (`at_end` false) or end,
+/// as the row of linear_maps::derivativeControlPoints() acting on its control points.
+Eigen::RowVectorXd derivativeRow(int h, int k, double duration, bool at_end) {
+  const MatrixX d = splines::linear_maps::derivativeControlPoints(h, k, duration);
+  return at_end ? Eigen::RowVectorXd(d.row(d.rows() - 1)) : Eigen::RowVectorXd(d.row(0));
+}
+
+Vector3 derivativeValue(const Eigen::RowVectorXd& row, const Points& points) {
+  Vector3 value = Vector3::Zero();
+  for (Eigen::Index j = 0; j < row.size(); ++j) {
+    if (row[j] != 0.0) {
+      value += row[j] * points[static_cast<std::size_t>(j)];
     }
-    start[static_cast<std::size_t>(k)] = diff;
   }
-  return start;
+  return value;
+}
+
+/// Sets points[free] so that row . points = target, the other points kept.
+void solveFor(const Eigen::RowVectorXd& row, Eigen::Index free, const Vector3& target,
+              Points& points) {
+  Vector3 rest = Vector3::Zero();
+  for (Eigen::Index j = 0; j < row.size(); ++j) {
+    if (j != free && row[j] != 0.0) {
+      rest += row[j] * points[static_cast<std::size_t>(j)];
+    }
+  }
+  points[static_cast<std::size_t>(free)] = (target - rest) / row[free];
+}
+
+}  // namespace
+
+Points TrajectoryOptimizer::startControlPoints(double first_duration) const {
+  // f^(k)(0) = p^(k) for k = 0..c fixes P_0..P_c one after the other: the k-th derivative at
+  // the start involves P_0..P_k only.
+  const int h = config_.bezier_degree;
+  Points points(static_cast<std::size_t>(h) + 1, Vector3::Zero());
+  points[0] = state_[0];
+  for (int k = 1; k <= continuity_; ++k) {
+    solveFor(derivativeRow(h, k, first_duration, false), k, state_[static_cast<std::size_t>(k)],
+             points);
+  }
+  points.resize(static_cast<std::size_t>(continuity_) + 1);
+  return points;
 }
 
 void TrajectoryOptimizer::restoreContinuity(const std::vector<double>& durations,
@@ -878,42 +908,24 @@ void TrajectoryOptimizer::restoreContinuity(const std::vector<double>& durations
   for (int k = 0; k <= c; ++k) {
     first[static_cast<std::size_t>(k)] = start[static_cast<std::size_t>(k)];
   }
-  // Each boundary: the shorter piece takes the other's derivatives (the smaller correction).
+  // Each boundary: the shorter piece takes the other's derivatives (the smaller correction),
+  // derivative k by moving its control point k away from the boundary.
   for (std::size_t i = 0; i + 1 < pieces.size(); ++i) {
     Points& left = pieces[i];
     Points& right = pieces[i + 1];
-    const double ratio = durations[i] / durations[i + 1];
-    const auto hs = static_cast<std::size_t>(h);
-    if (durations[i] <= durations[i + 1]) {
-      left[hs] = right[0];
-      for (int k = 1; k <= c; ++k) {
-        // Forward difference of the right piece's start, scaled to the left piece's duration.
-        Vector3 forward = Vector3::Zero();
-        for (int m = 0; m <= k; ++m) {
-          forward += (((k - m) % 2 == 0) ? 1.0 : -1.0) * splines::binomial(k, m) *
-                     right[static_cast<std::size_t>(m)];
-        }
-        Vector3 backward = forward * std::pow(ratio, k);
-        for (int m = 0; m < k; ++m) {
-          backward -=
-              ((m % 2 == 0) ? 1.0 : -1.0) * splines::binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
-        }
-        left[hs - static_cast<std::size_t>(k)] = ((k % 2 == 0) ? 1.0 : -1.0) * backward;
-      }
+    const bool left_moves = durations[i] <= durations[i + 1];
+    if (left_moves) {
+      left[static_cast<std::size_t>(h)] = right[0];
     } else {
-      right[0] = left[hs];
-      for (int k = 1; k <= c; ++k) {
-        Vector3 backward = Vector3::Zero();
-        for (int m = 0; m <= k; ++m) {
-          backward +=
-              ((m % 2 == 0) ? 1.0 : -1.0) * splines::binomial(k, m) * left[hs - static_cast<std::size_t>(m)];
-        }
-        Vector3 forward = backward / std::pow(ratio, k);
-        for (int m = 0; m < k; ++m) {
-          forward -= (((k - m) % 2 == 0) ? 1.0 : -1.0) * splines::binomial(k, m) *
-                     right[static_cast<std::size_t>(m)];
-        }
-        right[static_cast<std::size_t>(k)] = forward;
+      right[0] = left[static_cast<std::size_t>(h)];
+    }
+    for (int k = 1; k <= c; ++k) {
+      const Eigen::RowVectorXd at_left_end = derivativeRow(h, k, durations[i], true);
+      const Eigen::RowVectorXd at_right_start = derivativeRow(h, k, durations[i + 1], false);
+      if (left_moves) {
+        solveFor(at_left_end, h - k, derivativeValue(at_right_start, right), left);
+      } else {
+        solveFor(at_right_start, k, derivativeValue(at_left_end, left), right);
       }
     }
   }
