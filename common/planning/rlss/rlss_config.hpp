@@ -184,16 +184,15 @@ struct RlssConfig {
   /// and the next first piece (0.11 s) cannot brake within the acceleration limit: the
   /// dynamics_violated failures that let teammates collide. Needs continuity >= 1 and gamma_2.
   bool braking_reserve{true};
-  /// Velocity-aware teammate planes (not in the text; docs/rlss.md "Velocity-aware teammate
-  /// planes"): when a teammate's SVM asks either robot of the pair to brake harder than
-  /// robot_plane_braking_fraction * gamma_2, use the plane turned from the pair's last plane
-  /// towards the SVM as far as both can brake, splitting the gap by their braking distances
-  /// (teammatePlane()). Both robots compute it from the same sensed positions (velocities by
-  /// finite differences, the last plane from the last call), so every teammate must run with
-  /// the same setting. On Table 4.3 with the braking-segment retry it took the failed calls
-  /// from 34 to 2 with no contact, and Table 4.2 from 2.8 to 0.1 per run (docs/results/rlss.md,
-  /// Session 8).
-  bool velocity_aware_robot_planes{true};
+  /// Velocity-aware teammate planes (not in the text; off by default; docs/rlss.md
+  /// "Velocity-aware teammate planes"): when a teammate's SVM asks either robot of the pair to
+  /// brake harder than robot_plane_braking_fraction * gamma_2, use the plane turned from the
+  /// pair's last plane towards the SVM as far as both can brake, splitting the gap by their
+  /// braking distances (teammatePlane()). Needs more sensing than Sec. 4.5 allows: teammate
+  /// velocities (finite differences of sensed positions) and identities (the pair's canonical
+  /// order and its last plane), and every teammate running the same setting, so that both
+  /// robots of a pair compute the same plane.
+  bool velocity_aware_robot_planes{false};
   /// Share of gamma_2 in (0, 1] the teammate-plane choice lets either robot brake at.
   double robot_plane_braking_fraction{0.5};
   /// Also apply the braking reserve to the obstacle planes of the first piece (those of R(p)).
@@ -237,8 +236,6 @@ struct RlssConfig {
   /// d = |v|^2 / (2 braking_segment_fraction gamma_2) ahead, if the sweep p -> e is free. The
   /// search from p ignores the velocity and may turn at p into a sweep whose obstacle planes
   /// ask more than gamma_2; this path first goes on along the velocity. Needs c >= 1 and gamma_2.
-  /// On by default since session 8: with velocity_aware_robot_planes no measured run has a
-  /// contact (with the text's teammate SVMs, runs with it had two robots touch).
   bool braking_segment_retry{true};
   /// Share of gamma_2 in (0, 1] that sizes the braking segment of braking_segment_retry.
   double braking_segment_fraction{0.5};
@@ -330,7 +327,7 @@ void RlssConfig::visitFields(V& v) {
     "end at rest when the goal is the desired trajectory's end");
   v("velocity_aware_robot_planes", velocity_aware_robot_planes,
     "turn a teammate plane from the pair's last one towards the SVM only as far as both robots "
-    "can brake (not in the text)");
+    "can brake (not in the text; needs teammate velocities and identities)");
   v("robot_plane_braking_fraction", robot_plane_braking_fraction,
     "share of gamma_2 the velocity-aware teammate plane lets a robot brake at, in (0, 1]");
   v("braking_reserve", braking_reserve,

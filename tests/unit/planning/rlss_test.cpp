@@ -52,6 +52,10 @@ TEST(RlssConfig, DefaultsAreTheDissertationValues) {
   EXPECT_TRUE(c.prepend);
   EXPECT_TRUE(c.preferred_distance_cost);
   EXPECT_DOUBLE_EQ(c.min_piece_duration, 0.05);
+  // Sec. 4.5 senses teammates' shapes only: no velocities, no identities.
+  EXPECT_FALSE(c.velocity_aware_robot_planes);
+  EXPECT_EQ(c.preset, RlssPreset::kDefault);
+  EXPECT_EQ(c.validity_check, ValidityCheck::kExact);
   EXPECT_NO_THROW(core::validateConfig(c, "rlss"));
 }
 
