@@ -3,7 +3,7 @@
 # docs/results/rlss.md (our rows beside the dissertation's) to OUT/tables.md.
 #
 #   tools/experiment/reproduce_rlss.sh [--out DIR] [--ablation-runs N] [--jobs J] [--only LIST]
-#                                      [--bin PATH] [--set KEY=VALUE ...]
+#                                      [--bin PATH] [--seed S] [--runs N] [--set KEY=VALUE ...]
 #
 #   --out DIR            output root (default out/rlss); one sub-directory per experiment
 #   --ablation-runs N    maze seeds per Table 4.2 variant (default 10, as in the dissertation)
@@ -13,8 +13,11 @@
 #                        ablation_no_pref, ablation_no_prepend, ablation_neither (default all)
 #   --bin PATH           mrnav-experiment to run (default build/bin/mrnav-experiment; a copy
 #                        lets you rebuild while a long reproduction runs)
+#   --seed S             first seed of every Table 4.3 run (default: the scenario's; seeds not
+#                        used in tuning measure the defaults on unseen cases)
+#   --runs N             runs (seeds S..S+N-1) per Table 4.3 experiment (default 1)
 #   --set KEY=VALUE      scenario override passed to every run (repeatable), e.g.
-#                        --set planner.rlss.moving_robot_planes=false for an ablation
+#                        --set planner.rlss.preset=dissertation for the published algorithm
 #
 # Needs build/bin/mrnav-experiment (./tests/run.sh or ./deploy/demo.sh builds it). Table 4.3
 # (RLSS and eBVC) takes about 35 min on a 2-core machine; the ablation's maze runs take 4-12
@@ -29,9 +32,10 @@ ablation_runs=10
 jobs=2
 only="exp1,exp2,exp3,exp4,exp5,exp6,exp7,exp8,exp9,exp10,ebvc,ablation"
 sets=()
+table_flags=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --out|--ablation-runs|--jobs|--only|--bin|--set)
+    --out|--ablation-runs|--jobs|--only|--bin|--set|--seed|--runs)
       if [ $# -lt 2 ]; then
         echo "reproduce_rlss.sh: $1 needs a value (see --help)" >&2
         exit 2
@@ -44,7 +48,9 @@ while [ $# -gt 0 ]; do
     --only) only="$2"; shift 2 ;;
     --bin) bin="$2"; shift 2 ;;
     --set) sets+=(--set "$2"); shift 2 ;;
-    -h|--help) sed -n 2,22p "$0"; exit 0 ;;
+    --seed) table_flags+=(--seed "$2"); shift 2 ;;
+    --runs) table_flags+=(--runs "$2"); shift 2 ;;
+    -h|--help) sed -n 2,26p "$0"; exit 0 ;;
     *) echo "reproduce_rlss.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -68,10 +74,11 @@ run() {  # run NAME SCENARIO [flags...]
 mkdir -p "$out"
 for k in 1 2 3 4 5 6 7 8 9 10; do
   if wanted "exp$k"; then
-    run "exp$k" "deploy/scenarios/rlss/table4_3_exp$k.yaml"
+    run "exp$k" "deploy/scenarios/rlss/table4_3_exp$k.yaml" ${table_flags[@]+"${table_flags[@]}"}
   fi
   if wanted ebvc || wanted "exp${k}_ebvc"; then
-    run "exp${k}_ebvc" "deploy/scenarios/rlss/table4_3_exp$k.yaml" --planner ebvc
+    run "exp${k}_ebvc" "deploy/scenarios/rlss/table4_3_exp$k.yaml" --planner ebvc \
+      ${table_flags[@]+"${table_flags[@]}"}
   fi
 done
 for v in full no_pref no_prepend neither; do

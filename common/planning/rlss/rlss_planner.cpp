@@ -445,9 +445,6 @@ bool RlssPlanner::constraintStep(Call& call) {
                           diag.search.status == SearchStatus::kReachedGoal;
   call.end_at_rest = opt_input.end_at_rest;
   diag.end_at_rest = opt_input.end_at_rest;
-  if (opt_input.end_at_rest) {
-    addStoppingTime(diag.path);
-  }
   diag.constraints = impl_->optimizer.setConstraints(opt_input);
   if (!diag.constraints.ok()) {
     impl_->last_rescalings = 0;
@@ -775,9 +772,6 @@ RescalingResult RlssPlanner::brakingSegmentRetry(const Snapshot& snapshot, const
   route = extractSegments(e, goal, config_.search_step, search.actions);
   route.insert(route.begin(), p);
   path = timeRoute(route, goal_time - snapshot.time, task.max_derivative.front(), config_);
-  if (end_at_rest) {
-    addStoppingTime(path);
-  }
 
   OptimizationInput input = optimizationInput(snapshot, path);
   input.end_at_rest = end_at_rest;
@@ -801,19 +795,6 @@ RescalingResult RlssPlanner::brakingSegmentRetry(const Snapshot& snapshot, const
   }
   retryFirstPiece(out, path.durations, stop);
   return out;
-}
-
-void RlssPlanner::addStoppingTime(DiscretePath& path) const {
-  // Alg. 2 times every segment at gamma_1; a last piece that must also end at rest needs
-  // gamma_1 / gamma_2 more to brake from gamma_1 (a bang-bang stop needs half of that, a smooth
-  // one more). Without it the rescaling, which stretches every piece alike, slows the whole
-  // plan for the last piece's braking (docs/rlss.md "Stopping at the end").
-  const RobotTask& task = this->task();
-  if (path.durations.size() < 2 || task.max_derivative.size() < 2 ||
-      !(task.max_derivative[1] > 0.0)) {
-    return;
-  }
-  path.durations.back() += task.max_derivative[0] / task.max_derivative[1];
 }
 
 bool RlssPlanner::updateStall(double time, const Vector3& p) {

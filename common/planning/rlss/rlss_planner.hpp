@@ -89,9 +89,6 @@ class RlssPlanner final : public Planner {
   [[nodiscard]] GoalSelectionInput goalInput(const Snapshot& snapshot) const;
   /// Copies the QP diagnostics of `first` (and of the last re-solve of `rescaling`).
   void recordSolves(const OptimizationResult& first, const RescalingResult* rescaling);
-  /// stop_at_desired_end: adds gamma_1 / gamma_2 to the last piece's duration of a path whose
-  /// last piece ends at rest (the time to brake from gamma_1; nothing without gamma_2).
-  void addStoppingTime(DiscretePath& path) const;
   /// Records (time, p) and returns whether the robot is stalled: the calls of the last
   /// stall_window seconds all lie within stall_distance of p, and p is farther than that from
   /// the end of d(t).

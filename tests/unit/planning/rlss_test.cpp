@@ -266,28 +266,6 @@ TEST(RlssPlanner, RescalingWarmStartBeginsOneStepBelowTheLastStretch) {
   EXPECT_EQ(other.lastDiagnostics().warm_rescalings, 0);
 }
 
-TEST(RlssPlanner, StoppingAtTheDesiredEndAddsTheBrakingTime) {
-  // 2 m before the end of d(t), after its end time: the goal is d(T), the last piece ends at
-  // rest and gets Alg. 2's 2 / gamma_1 plus gamma_1 / gamma_2 to brake. Without the stop the
-  // durations are Alg. 2's.
-  const Vector3 start(0, 0, 2);
-  const Vector3 goal(2, 0, 2);
-  const Snapshot s = atRest(start, 2, 10.0);
-  RlssPlanner planner(makeTask(start, goal), RlssConfig{});
-  ASSERT_TRUE(planner.plan(s).ok());
-  const RlssDiagnostics& diag = planner.lastDiagnostics();
-  ASSERT_TRUE(diag.end_at_rest);
-  ASSERT_EQ(diag.path.durations.size(), 2U);
-  EXPECT_DOUBLE_EQ(diag.path.durations[0], 0.11);
-  EXPECT_NEAR(diag.path.durations[1], 2.0 / 3.67 + 3.67 / 4.88, 1e-9);
-  RlssConfig moving_on;
-  moving_on.stop_at_desired_end = false;
-  RlssPlanner text(makeTask(start, goal), moving_on);
-  ASSERT_TRUE(text.plan(s).ok());
-  EXPECT_FALSE(text.lastDiagnostics().end_at_rest);
-  EXPECT_NEAR(text.lastDiagnostics().path.durations.back(), 2.0 / 3.67, 1e-9);
-}
-
 TEST(RlssPlanner, StallTestNeedsAFullWindowInPlaceAwayFromTheEnd) {
   const Vector3 start(-10, 0, 2);
   const Vector3 goal(10, 0, 2);
