@@ -16,7 +16,7 @@ cmake --build build -j2
 # failed: they start real DDS processes and are sensitive to other load on a 2-core machine.
 # ctest's output still lists every test that needed the second attempt.
 # Hostile input under AddressSanitizer + UndefinedBehaviorSanitizer: a second build tree with
-# only the fuzz test (tests/fuzz/, docs/security.md); a few minutes on 2 cores with ccache.
+# only the fuzz test and what it links (tests/fuzz/, docs/security.md).
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMRNAV_BUILD_TESTS=ON \
   -DMRNAV_SANITIZE=ON -DMRNAV_WARNINGS_AS_ERRORS=ON "$@"
 cmake --build build-asan -j2 --target mrnav-test-fuzz
