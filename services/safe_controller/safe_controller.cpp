@@ -52,7 +52,7 @@ SafeController::SafeController(service_kit::ServiceContext& context)
       motor_writer_(participant_, dds::topics::kMotorSpeeds, dds::qos::kCommandWriter, context.trace),
       motion_(setup_.start) {
   if (config_.reference == "desired") {
-    motion_.enqueue(splines::TimedTrajectory{0.0, 0, setup_.task.desired, 0.0});
+    motion_.enqueue(planning::TimedTrajectory{0.0, 0, setup_.task.desired, 0.0});
     motion_.activate(0.0);
   } else {
     trajectory_reader_ = std::make_unique<dds::Reader<msgs::Trajectory>>(
@@ -107,7 +107,7 @@ void SafeController::receive() {
         }
         continue;
       }
-      motion_.enqueue(splines::TimedTrajectory{s.activation_time_s, s.plan_id, std::move(s.trajectory), 0.0});
+      motion_.enqueue(planning::TimedTrajectory{s.activation_time_s, s.plan_id, std::move(s.trajectory), 0.0});
     }
     monitor_.observe(*trajectory_reader_);
   }
