@@ -170,6 +170,9 @@ void SafeController::step(const dds::OdometrySample& odometry) {
   state.velocity = odometry.velocity;
   state.orientation = odometry.orientation;
   state.angular_velocity = odometry.angular_velocity;
+  const double tracking_error = (state.position - ref.position).norm();
+  stats_.max_tracking_error_m = std::max(stats_.max_tracking_error_m, tracking_error);
+  stats_.sum_sq_tracking_error_m2 += tracking_error * tracking_error;
   Vector3 acceleration = lee_.desiredAcceleration(state, ref);
   if (config_.sbc) {
     const Vector3 centre = state.position + shape_.center();
@@ -226,6 +229,9 @@ std::string SafeController::statisticsDetail() const {
                          {"late_trajectories", stats_.late_trajectories},
                          {"max_step_us", stats_.max_step_us},
                          {"mean_step_us", stats_.steps > 0 ? stats_.sum_step_us / double(stats_.steps) : 0.0},
+                         {"max_tracking_error_m", stats_.max_tracking_error_m},
+                         {"rms_tracking_error_m",
+                          stats_.steps > 0 ? std::sqrt(stats_.sum_sq_tracking_error_m2 / double(stats_.steps)) : 0.0},
                          {"rejected_samples", monitor_.rejectedTotal()}};
   return j.dump();
 }

@@ -44,6 +44,10 @@ struct ControllerStatistics {
   std::uint64_t late_trajectories{0};  ///< received after their activation time (discarded)
   double max_step_us{0.0};             ///< slowest controller + SBC step [us], wall time
   double sum_step_us{0.0};
+  /// Tracking error |p - p_ref| at every control step [m]: what the planner's projection
+  /// tolerance (stack.planner.projection_tolerance_m) has to absorb.
+  double max_tracking_error_m{0.0};
+  double sum_sq_tracking_error_m2{0.0};
 };
 
 /// The service. Identity type; the constructor creates every DDS entity (throws

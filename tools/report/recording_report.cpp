@@ -97,6 +97,9 @@ Recording readRecording(const std::string& file) {
     const json& h = s.at("header");
     const auto robot = h.at("robot").get<std::uint32_t>();
     const double stamp = h.at("stamp_s").get<double>();
+    if (topic == dds::topics::kOdometry || topic == dds::topics::kMotorSpeeds) {
+      r.stamp_s.emplace(std::make_tuple(topic, robot, h.at("seq").get<std::uint64_t>()), stamp);
+    }
     if (tracked(topic)) {
       r.receive_wall_s.emplace(std::make_tuple(topic, robot, h.at("seq").get<std::uint64_t>()), wall);
     }
@@ -130,6 +133,9 @@ json latency(const Recording& recording, const std::vector<std::string>& trace_f
   std::map<std::string, std::vector<double>> latencies;
   std::map<std::string, std::uint64_t> published;
   std::map<std::string, std::uint64_t> delivered;
+  // (robot, stamp) -> publication wall time, for odometry and motor speeds.
+  std::map<std::pair<std::uint32_t, double>, double> odometry_wall;
+  std::vector<std::pair<std::pair<std::uint32_t, double>, double>> motor_wall;
   for (const std::string& file : trace_files) {
     std::ifstream in(file);
     if (!in) {
@@ -142,6 +148,18 @@ json latency(const Recording& recording, const std::vector<std::string>& trace_f
         continue;
       }
       const std::string topic = j.at("topic").get<std::string>();
+      if (topic == dds::topics::kOdometry || topic == dds::topics::kMotorSpeeds) {
+        const auto robot = j.at("robot").get<std::uint32_t>();
+        const auto stamp = recording.stamp_s.find(std::make_tuple(topic, robot, j.at("seq").get<std::uint64_t>()));
+        if (stamp != recording.stamp_s.end()) {
+          const double wall = j.at("wall_s").get<double>();
+          if (topic == dds::topics::kOdometry) {
+            odometry_wall.emplace(std::make_pair(robot, stamp->second), wall);
+          } else {
+            motor_wall.emplace_back(std::make_pair(robot, stamp->second), wall);
+          }
+        }
+      }
       if (!tracked(topic)) {
         continue;
       }
@@ -161,6 +179,18 @@ json latency(const Recording& recording, const std::vector<std::string>& trace_f
     entry["delivered"] = delivered[topic];
     entry["delivery_ratio"] = count == 0 ? 0.0 : double(delivered[topic]) / double(count);
     out[topic] = entry;
+  }
+  if (!motor_wall.empty()) {
+    std::vector<double> control_ms;
+    for (const auto& [key, wall] : motor_wall) {
+      const auto it = odometry_wall.find(key);
+      if (it != odometry_wall.end()) {
+        control_ms.push_back(1e3 * (wall - it->second));
+      }
+    }
+    json entry = stats(control_ms);
+    entry["motor_commands"] = motor_wall.size();
+    out["odometry_to_motor_speeds"] = entry;
   }
   return out;
 }

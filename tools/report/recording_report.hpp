@@ -39,6 +39,9 @@ struct Recording {
   /// Receive wall time of every (topic, robot, seq) of the odometry and reference trajectory
   /// topics, for latency.
   std::map<std::tuple<std::string, std::uint32_t, std::uint64_t>, double> receive_wall_s;
+  /// Header stamp of every (topic, robot, seq) of the odometry and motor-speed topics, to pair a
+  /// motor command with the odometry it answers (the safe controller stamps it so).
+  std::map<std::tuple<std::string, std::uint32_t, std::uint64_t>, double> stamp_s;
   std::map<std::string, std::uint64_t> samples_per_topic;
   double first_wall_s{0.0};
   double last_wall_s{0.0};
@@ -48,7 +51,10 @@ struct Recording {
 /// Reads a JSON-lines recording; throws std::runtime_error when the file cannot be read.
 [[nodiscard]] Recording readRecording(const std::string& file);
 
-/// Latency statistics of one topic from publication traces (service_kit/trace.hpp).
+/// Latency statistics per topic from publication traces (service_kit/trace.hpp): publication to
+/// the recorder's receipt; plus `odometry_to_motor_speeds`, the wall time from the world's
+/// publication of an odometry sample to the controller's publication of the motor command stamped
+/// with it (the control loop's latency, rigid-body runs).
 [[nodiscard]] nlohmann::json latency(const Recording& recording, const std::vector<std::string>& trace_files);
 
 /// summary.json content: the lab's keys for a one-run experiment plus `stack`. `processes` is

@@ -1,0 +1,69 @@
+# Rigid-body check (docs/physics.md, docs/stack.md): one quadrotor starts resting on the floor
+# plane (its 0.2 m box touches z = 0), takes off over a 1.2 m wall that spans the workspace,
+# and lands on the floor behind it. The desired trajectory is the shortest path over the wall;
+# the RLSS planner (medium_horizon_planner) plans along it and the safe controller (Lee + SBC)
+# flies it on the Bullet dynamics. tests/system/safe_controller_test.py (`physics_1`) asserts on
+# the run.
+name: stack_physics_1
+description: "Stack: 1 quadrotor, rigid-body world, take-off from the floor, over a wall, landing"
+seed: 0
+duration: 30.0
+replanning_period: 0.1
+workspace: {min: [-4, -2, 0], max: [4, 2, 3]}
+obstacles:
+  kind: boxes
+  resolution: 0.1
+  boxes:
+    - {min: [-0.3, -2.0, 0.0], max: [0.3, 2.0, 1.2]}
+prior_map:
+  kind: same
+robots:
+  formation: list
+  list:
+    - {start: [-2.5, 0.0, 0.1], goal: [2.5, 0.0, 0.1]}
+  shape: {size: [0.2, 0.2, 0.2]}
+  max_derivative: [2.0, 4.0]
+  continuity: 1
+desired:
+  kind: shortest_path
+  speed: 1.0
+  grid_step: 0.5
+  clearance: 0.0
+  shortcut: true
+planner:
+  name: rlss
+  rlss:
+    planning_horizon: 3.0
+    search_step: 0.5
+    safety_duration: 0.11
+    obstacle_check_distance: 1.0
+    robot_check_distance: 2.0
+    bezier_degree: 8
+metrics:
+  # At the goal = within 5 cm of resting on the floor (the box's bottom at z = 0), i.e. landed.
+  goal_reach_distance: 0.05
+  deadlock_window: 1.0
+  deadlock_distance: 0.01
+  stop_when_settled: false
+stack:
+  world:
+    dynamics: rigid_body
+    step_s: 0.01
+    real_time_factor: 1.0
+    lock_step: true
+    odometry_period_s: 0.01
+    start_timeout_s: 60.0
+    trajectory_topic: reference
+    end_linger_s: 1.0
+  planner:
+    planning_lag_s: 0.1
+    projection_tolerance_m: 0.1
+    teammate_timeout_s: 2.0
+  controller:
+    sbc: true
+    reference: reference
+    safety:
+      max_acceleration: 2.0
+      gamma: 0.2
+      margin: 0.1
+      sensing_range: 5.0
