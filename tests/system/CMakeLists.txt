@@ -21,3 +21,10 @@ add_test(NAME system.safe_controller_headon
           --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/safe_controller_headon)
 set_tests_properties(system.safe_controller_headon PROPERTIES
   TIMEOUT 700 RESOURCE_LOCK mrnav_stack LABELS "system")
+foreach(case IN ITEMS physics_1 physics_8)
+  add_test(NAME system.stack_${case}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/safe_controller_test.py --case ${case}
+            --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/stack_${case})
+  set_tests_properties(system.stack_${case} PROPERTIES
+    TIMEOUT 600 RESOURCE_LOCK mrnav_stack LABELS "system")
+endforeach()

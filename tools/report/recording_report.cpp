@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 
@@ -133,8 +134,9 @@ json latency(const Recording& recording, const std::vector<std::string>& trace_f
   std::map<std::string, std::vector<double>> latencies;
   std::map<std::string, std::uint64_t> published;
   std::map<std::string, std::uint64_t> delivered;
-  // (robot, stamp) -> publication wall time, for odometry and motor speeds.
-  std::map<std::pair<std::uint32_t, double>, double> odometry_wall;
+  // (robot, stamp) -> publication wall times of odometry (the world republishes the start state
+  // until the run starts) and of the motor commands answering them.
+  std::map<std::pair<std::uint32_t, double>, std::vector<double>> odometry_wall;
   std::vector<std::pair<std::pair<std::uint32_t, double>, double>> motor_wall;
   for (const std::string& file : trace_files) {
     std::ifstream in(file);
@@ -154,7 +156,7 @@ json latency(const Recording& recording, const std::vector<std::string>& trace_f
         if (stamp != recording.stamp_s.end()) {
           const double wall = j.at("wall_s").get<double>();
           if (topic == dds::topics::kOdometry) {
-            odometry_wall.emplace(std::make_pair(robot, stamp->second), wall);
+            odometry_wall[std::make_pair(robot, stamp->second)].push_back(wall);
           } else {
             motor_wall.emplace_back(std::make_pair(robot, stamp->second), wall);
           }
@@ -181,11 +183,19 @@ json latency(const Recording& recording, const std::vector<std::string>& trace_f
     out[topic] = entry;
   }
   if (!motor_wall.empty()) {
+    for (auto& [key, walls] : odometry_wall) {
+      std::sort(walls.begin(), walls.end());
+    }
+    // A command answers the latest publication of its odometry stamp before it.
     std::vector<double> control_ms;
     for (const auto& [key, wall] : motor_wall) {
       const auto it = odometry_wall.find(key);
-      if (it != odometry_wall.end()) {
-        control_ms.push_back(1e3 * (wall - it->second));
+      if (it == odometry_wall.end()) {
+        continue;
+      }
+      const auto after = std::upper_bound(it->second.begin(), it->second.end(), wall);
+      if (after != it->second.begin()) {
+        control_ms.push_back(1e3 * (wall - *std::prev(after)));
       }
     }
     json entry = stats(control_ms);
