@@ -71,8 +71,19 @@ struct RigidBodyDynamics::Impl {
     std::unique_ptr<btRigidBody> body;
   };
 
+  /// Bullet's default pools (4096 contact manifolds and 4096 collision algorithms, about 8 MB in
+  /// double precision, every page written at construction) were a third of the world process's
+  /// memory. 512 of each cover the overlapping pairs of a team with its obstacles; when a pool runs
+  /// out the dispatcher allocates from the heap, so the limit changes memory, not results.
+  static btDefaultCollisionConstructionInfo poolSizes() {
+    btDefaultCollisionConstructionInfo info;
+    info.m_defaultMaxPersistentManifoldPoolSize = 512;
+    info.m_defaultMaxCollisionAlgorithmPoolSize = 512;
+    return info;
+  }
+
   RigidBodyConfig config;
-  btDefaultCollisionConfiguration collision_config;
+  btDefaultCollisionConfiguration collision_config{poolSizes()};
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
