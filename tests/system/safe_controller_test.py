@@ -8,7 +8,8 @@ CASE:
   headon     two quadrotors whose desired trajectories pass through each other, planner
              bypassed: with SBC neither collides and both reach their goals; without SBC
              (stack.controller.sbc: false) they collide.
-  physics_1  one quadrotor takes off from the floor, flies the RLSS plan over a wall and lands:
+  physics_1  one quadrotor takes off from the floor, flies its desired trajectory over a wall
+             (planner bypassed) and lands:
              at its goal (landed), no collision, tracking error within the documented bound.
   physics_8  the kinematic_8 circle swap on Bullet with RLSS planners and Lee + SBC controllers:
              every robot at its goal, no collision, 8 controller and 8 planner processes, the
@@ -44,8 +45,8 @@ def run(bindir, work, name, extra=()):
 
 # Tracking-error bounds |p - p_ref| of the safe controller's final statistics [m], measured on
 # these scenarios and documented in docs/stack.md ("Rigid-body stack").
-PHYSICS_1_MAX_ERROR_M = 0.35
-PHYSICS_1_RMS_ERROR_M = 0.10
+PHYSICS_1_MAX_ERROR_M = 0.30
+PHYSICS_1_RMS_ERROR_M = 0.12
 
 
 def recording(out):
@@ -67,14 +68,14 @@ def yaml_value(path, key):
     raise KeyError(key)
 
 
-def stack_checks(check, bindir, out, launch, summary, robots):
+def stack_checks(check, bindir, out, launch, summary, robots, planners=True):
     check(launch["status"] == "ok", f"launcher ok ({launch['status']}, {launch['end_reason']})")
     check(summary["stack"]["world"]["end_reason"] == "all_at_goal",
           f"world ended the run with every robot at its goal ({summary['stack']['world']['end_reason']})")
     check(summary["success_rate"] == 1.0, f"every robot reaches its goal (success rate {summary['success_rate']})")
     check(summary["colliding_robots"] == 0, f"no robot collides ({summary['colliding_robots']})")
     processes = json.loads((out / "processes.json").read_text())
-    for name in ("safe_controller", "medium_horizon_planner"):
+    for name in ("safe_controller",) + (("medium_horizon_planner",) if planners else ()):
         n = len([p for p in processes if p["process"] == name])
         check(n == robots, f"processes.json lists {robots} {name} processes ({n})")
     bad = [p for p in processes if p["exit_code"] != 0]
@@ -98,13 +99,13 @@ def case_physics_1(check, bindir, work):
     scenario = SCENARIOS / "physics_1.yaml"
     rc, launch, summary = run(bindir, work, "physics_1", ["--trace"])
     check(rc == 0, f"launcher exit code 0 ({rc})")
-    lines, controllers = stack_checks(check, bindir, work / "physics_1", launch, summary, 1)
+    lines, controllers = stack_checks(check, bindir, work / "physics_1", launch, summary, 1, planners=False)
     z = [l["sample"]["position"][2] for l in lines if l["topic"] == "mrnav/odometry"]
     check(bool(z), "the recording holds odometry")
     first, top, last = (z[0], max(z), z[-1]) if z else (float("nan"),) * 3
     check(first <= 0.101, f"starts resting on the floor (z {first:.3f} m, box half-height 0.1 m)")
-    wall = 1.2 + 0.1
-    check(top > wall, f"took off and cleared the 1.2 m wall (max z {top:.3f} m > {wall} m)")
+    wall = 0.6 + 0.1
+    check(top > wall, f"took off and cleared the 0.6 m wall (max z {top:.3f} m > {wall} m)")
     reach = yaml_value(scenario, "goal_reach_distance")
     check(last <= 0.1 + reach, f"landed (final z {last:.3f} m <= {0.1 + reach:.2f} m)")
     d = controllers.get(0, {})

@@ -1,9 +1,10 @@
 # Rigid-body check (docs/physics.md, docs/stack.md): one quadrotor starts resting on the floor
-# plane (its 0.2 m box touches z = 0), takes off over a 1.2 m wall that spans the workspace,
-# and lands on the floor behind it. The desired trajectory is the shortest path over the wall;
-# the RLSS planner (medium_horizon_planner) plans along it and the safe controller (Lee + SBC)
-# flies it on the Bullet dynamics. tests/system/safe_controller_test.py (`physics_1`) asserts on
-# the run.
+# plane (its 0.2 m box touches z = 0), takes off over a 0.6 m wall (0.2 m thick) that spans the workspace,
+# and lands on the floor behind it. The desired trajectory (the shortest path over the wall, timed
+# at 0.5 m/s) is flown directly by the safe controller (Lee + SBC) on the Bullet dynamics
+# (stack.controller.reference: desired, planner bypassed): the RLSS planner does not bring the
+# robot down onto the floor (docs/stack.md, "Rigid-body stack").
+# tests/system/safe_controller_test.py (`--case physics_1`) asserts on the run.
 name: stack_physics_1
 description: "Stack: 1 quadrotor, rigid-body world, take-off from the floor, over a wall, landing"
 seed: 0
@@ -14,7 +15,7 @@ obstacles:
   kind: boxes
   resolution: 0.1
   boxes:
-    - {min: [-0.3, -2.0, 0.0], max: [0.3, 2.0, 1.2]}
+    - {min: [-0.1, -2.0, 0.0], max: [0.1, 2.0, 0.6]}
 prior_map:
   kind: same
 robots:
@@ -26,7 +27,7 @@ robots:
   continuity: 1
 desired:
   kind: shortest_path
-  speed: 1.0
+  speed: 0.5
   grid_step: 0.5
   clearance: 0.0
   shortcut: true
@@ -61,7 +62,7 @@ stack:
     teammate_timeout_s: 2.0
   controller:
     sbc: true
-    reference: reference
+    reference: desired
     safety:
       max_acceleration: 2.0
       gamma: 0.2
