@@ -71,9 +71,8 @@ struct RigidBodyDynamics::Impl {
     std::unique_ptr<btRigidBody> body;
   };
 
-  /// Bullet's default pools (4096 contact manifolds and 4096 collision algorithms, about 8 MB in
-  /// double precision, every page written at construction) were a third of the world process's
-  /// memory. 512 of each cover the overlapping pairs of a team with its obstacles; when a pool runs
+  /// Bullet's default pools (4096 contact manifolds and 4096 collision algorithms, every page
+  /// written at construction) cost the world process about 7 MB of resident memory. 512 of each cover the overlapping pairs of a team with its obstacles; when a pool runs
   /// out the dispatcher allocates from the heap, so the limit changes memory, not results.
   static btDefaultCollisionConstructionInfo poolSizes() {
     btDefaultCollisionConstructionInfo info;
