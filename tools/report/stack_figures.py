@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Markdown tables of stack runs for docs/stack.md: end-to-end latency per topic (from runs made
-with deploy/launch.sh --trace) and CPU / peak RSS per process, read from each run's summary.json.
+with deploy/launch.sh --trace), the control loop's odometry -> motor command latency (rigid-body
+runs) and CPU / peak RSS per process, read from each run's summary.json.
 
   tools/report/stack_figures.py LABEL=RUN_DIR [LABEL=RUN_DIR ...]
 """
@@ -29,6 +30,15 @@ def main(argv):
             if not lat or not lat.get("count"):
                 continue
             print(f"| {label} | {topic} | {lat['published']} | {lat['delivered']} | {lat['p50_ms']:.3f} | "
+                  f"{lat['p99_ms']:.3f} | {lat['max_ms']:.3f} |")
+    control = [(label, s["stack"]["latency"].get("odometry_to_motor_speeds")) for label, s in runs]
+    control = [(label, lat) for label, lat in control if lat and lat.get("count")]
+    if control:
+        print()
+        print("| run | motor commands | paired with their odometry | p50 [ms] | p90 [ms] | p99 [ms] | max [ms] |")
+        print("|---|---|---|---|---|---|---|")
+        for label, lat in control:
+            print(f"| {label} | {lat['motor_commands']} | {lat['count']} | {lat['p50_ms']:.3f} | {lat['p90_ms']:.3f} | "
                   f"{lat['p99_ms']:.3f} | {lat['max_ms']:.3f} |")
     print()
     print("| run | process | count | CPU [s] (mean) | CPU [% of run wall time] (mean) | peak RSS [MB] (max) |")
