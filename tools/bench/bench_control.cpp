@@ -6,6 +6,7 @@
 //                       rigid-body model (control/reference_model.hpp), counters in metres.
 //   BM_LeeStep          Lee response to a 1 m step in x on the same model.
 #include "control/lee_controller.hpp"
+#include "control_references.hpp"
 #include "control/reference_model.hpp"
 #include "control/sbc.hpp"
 
@@ -20,7 +21,6 @@ namespace {
 using mrnav::Vector3;
 namespace control = mrnav::control;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadius = 0.25;
 
 const char* solverName(int index) {
@@ -104,24 +104,14 @@ BENCHMARK(BM_SbcStep)
     ->ArgNames({"N", "solver"})
     ->Unit(benchmark::kMicrosecond);
 
-/// Lemniscate of Gerono x = R sin(wt), y = (R/2) sin(2wt) at z = 2 m, R = 3 m, peak speed
-/// sqrt(2) R w = `speed`.
-control::ReferenceSample figureEight(double t, double speed) {
-  const double r = 3.0;
-  const double w = speed / (std::sqrt(2.0) * r);
-  control::ReferenceSample s;
-  s.position = Vector3(r * std::sin(w * t), 0.5 * r * std::sin(2 * w * t), 2.0);
-  s.velocity = Vector3(r * w * std::cos(w * t), r * w * std::cos(2 * w * t), 0.0);
-  s.acceleration = Vector3(-r * w * w * std::sin(w * t), -2 * r * w * w * std::sin(2 * w * t), 0.0);
-  return s;
-}
+using mrnav::bench::figureEight;
 
 void BM_LeeFigureEight(benchmark::State& state) {
   const double speed = static_cast<double>(state.range(0));
   const control::QuadrotorParams params;
   const control::LeeController lee(params, control::ControllerConfig{});
   const control::QuadrotorReferenceModel model(params);
-  const double period = 2 * kPi * std::sqrt(2.0) * 3.0 / speed;
+  const double period = mrnav::bench::figureEightLap(speed);
   control::TrackingStatistics stats;
   for (auto _ : state) {
     // Start at rest at the first reference point; one lap to settle, errors over the second.

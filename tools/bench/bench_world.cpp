@@ -11,6 +11,7 @@
 //                    body's state at the control instant): BM_LeeFigureEight / BM_LeeStep of
 //                    bench_control.cpp on the stack's dynamics instead of the reference model.
 #include "control/lee_controller.hpp"
+#include "control_references.hpp"
 #include "dynamics/box_merge.hpp"
 #include "dynamics/make_dynamics.hpp"
 #include "dynamics/motor_model.hpp"
@@ -32,7 +33,6 @@ namespace scenario = mrnav::scenario;
 namespace control = mrnav::control;
 using mrnav::Vector3;
 
-constexpr double kPi = 3.14159265358979323846;
 
 void BM_WorldStep(benchmark::State& state) {
   const scenario::Scenario s = scenario::loadScenarioFile(
@@ -124,25 +124,13 @@ BulletTracking flyOnBullet(const std::function<control::ReferenceSample(double)>
   return out;
 }
 
-/// The lemniscate of bench_control.cpp: x = R sin(wt), y = (R/2) sin(2wt), z = 2 m, R = 3 m,
-/// peak speed sqrt(2) R w = `speed`.
-control::ReferenceSample lemniscate(double t, double speed) {
-  const double r = 3.0;
-  const double w = speed / (std::sqrt(2.0) * r);
-  control::ReferenceSample s;
-  s.position = Vector3(r * std::sin(w * t), 0.5 * r * std::sin(2 * w * t), 2.0);
-  s.velocity = Vector3(r * w * std::cos(w * t), r * w * std::cos(2 * w * t), 0.0);
-  s.acceleration = Vector3(-r * w * w * std::sin(w * t), -2 * r * w * w * std::sin(2 * w * t), 0.0);
-  return s;
-}
-
 void BM_LeeFigureEightBullet(benchmark::State& state) {
   const double speed = static_cast<double>(state.range(0));
-  const double period = 2 * kPi * std::sqrt(2.0) * 3.0 / speed;
+  const double period = mrnav::bench::figureEightLap(speed);
   BulletTracking result;
   for (auto _ : state) {
     // One lap to settle, errors over the second.
-    result = flyOnBullet([speed](double t) { return lemniscate(t, speed); }, 2 * period, period);
+    result = flyOnBullet([speed](double t) { return mrnav::bench::figureEight(t, speed); }, 2 * period, period);
     benchmark::DoNotOptimize(result);
   }
   state.counters["rms_error_m"] = result.rms;
