@@ -16,11 +16,6 @@ foreach(case IN ITEMS exit_codes clean_udp lossy_udp planner_killed multihost)
   set_tests_properties(system.stack_${case} PROPERTIES
     TIMEOUT 400 SKIP_RETURN_CODE 77 RESOURCE_LOCK mrnav_stack LABELS "system")
 endforeach()
-add_test(NAME system.safe_controller_headon
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/safe_controller_test.py
-          --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/safe_controller_headon)
-set_tests_properties(system.safe_controller_headon PROPERTIES
-  TIMEOUT 700 RESOURCE_LOCK mrnav_stack LABELS "system")
 foreach(case IN ITEMS physics_1 physics_8)
   add_test(NAME system.stack_${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/safe_controller_test.py --case ${case}
@@ -28,3 +23,8 @@ foreach(case IN ITEMS physics_1 physics_8)
   set_tests_properties(system.stack_${case} PROPERTIES
     TIMEOUT 600 RESOURCE_LOCK mrnav_stack LABELS "system")
 endforeach()
+add_test(NAME system.safe_controller_headon
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/safe_controller_test.py
+          --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/safe_controller_headon)
+set_tests_properties(system.safe_controller_headon PROPERTIES
+  TIMEOUT 700 RESOURCE_LOCK mrnav_stack LABELS "system")
