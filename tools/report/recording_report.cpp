@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 
@@ -97,6 +98,9 @@ Recording readRecording(const std::string& file) {
     const json& h = s.at("header");
     const auto robot = h.at("robot").get<std::uint32_t>();
     const double stamp = h.at("stamp_s").get<double>();
+    if (topic == dds::topics::kOdometry || topic == dds::topics::kMotorSpeeds) {
+      r.stamp_s.emplace(std::make_tuple(topic, robot, h.at("seq").get<std::uint64_t>()), stamp);
+    }
     if (tracked(topic)) {
       r.receive_wall_s.emplace(std::make_tuple(topic, robot, h.at("seq").get<std::uint64_t>()), wall);
     }
@@ -130,6 +134,10 @@ json latency(const Recording& recording, const std::vector<std::string>& trace_f
   std::map<std::string, std::vector<double>> latencies;
   std::map<std::string, std::uint64_t> published;
   std::map<std::string, std::uint64_t> delivered;
+  // (robot, stamp) -> publication wall times of odometry (the world republishes the start state
+  // until the run starts) and of the motor commands answering them.
+  std::map<std::pair<std::uint32_t, double>, std::vector<double>> odometry_wall;
+  std::vector<std::pair<std::pair<std::uint32_t, double>, double>> motor_wall;
   for (const std::string& file : trace_files) {
     std::ifstream in(file);
     if (!in) {
@@ -142,6 +150,18 @@ json latency(const Recording& recording, const std::vector<std::string>& trace_f
         continue;
       }
       const std::string topic = j.at("topic").get<std::string>();
+      if (topic == dds::topics::kOdometry || topic == dds::topics::kMotorSpeeds) {
+        const auto robot = j.at("robot").get<std::uint32_t>();
+        const auto stamp = recording.stamp_s.find(std::make_tuple(topic, robot, j.at("seq").get<std::uint64_t>()));
+        if (stamp != recording.stamp_s.end()) {
+          const double wall = j.at("wall_s").get<double>();
+          if (topic == dds::topics::kOdometry) {
+            odometry_wall[std::make_pair(robot, stamp->second)].push_back(wall);
+          } else {
+            motor_wall.emplace_back(std::make_pair(robot, stamp->second), wall);
+          }
+        }
+      }
       if (!tracked(topic)) {
         continue;
       }
@@ -161,6 +181,26 @@ json latency(const Recording& recording, const std::vector<std::string>& trace_f
     entry["delivered"] = delivered[topic];
     entry["delivery_ratio"] = count == 0 ? 0.0 : double(delivered[topic]) / double(count);
     out[topic] = entry;
+  }
+  if (!motor_wall.empty()) {
+    for (auto& [key, walls] : odometry_wall) {
+      std::sort(walls.begin(), walls.end());
+    }
+    // A command answers the latest publication of its odometry stamp before it.
+    std::vector<double> control_ms;
+    for (const auto& [key, wall] : motor_wall) {
+      const auto it = odometry_wall.find(key);
+      if (it == odometry_wall.end()) {
+        continue;
+      }
+      const auto after = std::upper_bound(it->second.begin(), it->second.end(), wall);
+      if (after != it->second.begin()) {
+        control_ms.push_back(1e3 * (wall - *std::prev(after)));
+      }
+    }
+    json entry = stats(control_ms);
+    entry["motor_commands"] = motor_wall.size();
+    out["odometry_to_motor_speeds"] = entry;
   }
   return out;
 }
