@@ -1,5 +1,7 @@
 #include "planning/bvc/integrator_mpc.hpp"
 
+#include "splines/bezier.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -19,14 +21,6 @@ double factorial(int k) {
     f *= i;
   }
   return f;
-}
-
-double binomial(int n, int k) {
-  double c = 1.0;
-  for (int i = 1; i <= k; ++i) {
-    c = c * (n - k + i) / i;
-  }
-  return c;
 }
 
 // Variable layout of the sparse MPC QP, one block per step k = 0..M-1: u_k (3 values) followed
@@ -175,7 +169,7 @@ splines::Bezier IntegratorChain::stepCurve(const std::vector<Vector3>& state,
   for (int i = 0; i <= n; ++i) {
     for (int j = 0; j <= i; ++j) {
       control[static_cast<std::size_t>(i)] +=
-          (binomial(i, j) / binomial(n, j)) * scaled[static_cast<std::size_t>(j)];
+          (splines::binomial(i, j) / splines::binomial(n, j)) * scaled[static_cast<std::size_t>(j)];
     }
   }
   return splines::Bezier(std::move(control), time_step_);
