@@ -17,6 +17,6 @@ mrnav_library(NAME dds
     link_measurement.cpp
     clock.cpp
     sim_clock.cpp
-  PUBLIC_DEPS mrnav::core mrnav::geometry mrnav::splines mrnav::idl fastrtps fastcdr
+  PUBLIC_DEPS mrnav::core mrnav::comm mrnav::geometry mrnav::splines mrnav::idl fastrtps fastcdr
     Threads::Threads
   PRIVATE_DEPS tinyxml2::tinyxml2)

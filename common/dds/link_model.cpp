@@ -41,13 +41,6 @@ bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefi
 
 }  // namespace
 
-std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t salt) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (salt + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
 std::optional<LinkModel> parseLinkModel(const std::map<std::string, std::string>& properties,
                                         std::uint64_t seed_salt) {
   bool any = false;
@@ -100,22 +93,9 @@ std::optional<LinkModel> parseLinkModel(const std::map<std::string, std::string>
   return model;
 }
 
-LinkImpairment::LinkImpairment(const LinkModel& model) : model_(model), rng_(model.seed) {}
-
-double LinkImpairment::uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
-
-LinkDecision LinkImpairment::next() {
-  LinkDecision d;
-  if (model_.drop_probability > 0.0 && uniform() < model_.drop_probability) {
-    d.drop = true;
-    return d;
-  }
-  if (model_.delay_mean_s > 0.0) {
-    // Inverse CDF of Exp(1/delta); 1 - u is in (0, 1], so the log is finite.
-    d.delay_s = -model_.delay_mean_s * std::log1p(-uniform());
-  }
-  return d;
-}
+LinkImpairment::LinkImpairment(const LinkModel& model)
+    : model_(model),
+      impairment_(model.drop_probability, model.delay_mean_s, model.seed) {}
 
 void LinkCounters::addDelayed(double delay_s) {
   delayed_.fetch_add(1, std::memory_order_relaxed);

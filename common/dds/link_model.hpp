@@ -11,6 +11,8 @@
 #include <random>
 #include <string>
 
+#include "comm/link_impairment.hpp"
+
 namespace mrnav::dds {
 
 /// Property names a participant profile uses to request an impaired link (docs/links.md).
@@ -52,31 +54,24 @@ struct LinkModel {
 [[nodiscard]] std::optional<LinkModel> parseLinkModel(
     const std::map<std::string, std::string>& properties, std::uint64_t seed_salt);
 
-/// Deterministic, well-spread combination of a seed and a salt (SplitMix64 finaliser), so that
-/// participants sharing one profile (e.g. one per robot, salt = robot id) get independent streams.
-[[nodiscard]] std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t salt);
+/// comm::mixSeed (SplitMix64 finaliser), so that participants sharing one profile (e.g. one per
+/// robot, salt = robot id) get independent streams.
+using comm::mixSeed;
 
-/// What happens to one outgoing message (all its destinations share the fate).
-struct LinkDecision {
-  bool drop{false};
-  double delay_s{0.0};  ///< meaningful when !drop
-};
+using comm::LinkDecision;
 
-/// Seeded source of LinkDecisions; not thread-safe (the transport serialises calls).
-/// Uses its own uniform-to-distribution transforms so that a seed gives the same decisions with
-/// every standard library.
+/// Seeded source of LinkDecisions for one link (comm::LinkImpairment with the model's kappa,
+/// delta and seed); not thread-safe (the transport serialises calls).
 class LinkImpairment {
  public:
   explicit LinkImpairment(const LinkModel& model);
   /// Drop with probability kappa; otherwise a delay ~ Exp(mean delta) (0 when delta = 0).
-  [[nodiscard]] LinkDecision next();
+  [[nodiscard]] LinkDecision next() { return impairment_.next(); }
   [[nodiscard]] const LinkModel& model() const { return model_; }
 
  private:
-  /// Uniform in [0, 1) with 53 random bits.
-  double uniform();
   LinkModel model_;
-  std::mt19937_64 rng_;
+  comm::LinkImpairment impairment_;
 };
 
 /// Counters of one impaired transport (one participant); snapshot of LinkCounters.

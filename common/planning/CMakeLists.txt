@@ -17,5 +17,5 @@ get_property(planner_targets GLOBAL PROPERTY MRNAV_PLANNER_TARGETS)
 # The planner registry (registry.hpp): name, config type and factory of every planner.
 mrnav_library(NAME planners
   SOURCES registry.cpp
-  PUBLIC_DEPS mrnav::planning mrnav::core yaml-cpp
+  PUBLIC_DEPS mrnav::planning mrnav::dsht mrnav::core yaml-cpp
   PRIVATE_DEPS ${planner_targets})

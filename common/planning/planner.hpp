@@ -134,6 +134,11 @@ struct PlanResult {
   /// The trajectory is the planner's safe fallback (e.g. RLSS's stop-in-cell plan), not its
   /// nominal plan; status is kSuccess and `message` says why the nominal plan failed.
   bool fallback{false};
+  /// With a failure status: the current state already violates the planner's robot-robot
+  /// constraints (the robot's collision shape is on a teammate's side of a separating plane),
+  /// so no plan exists until the constraints change; when it lasts this is the
+  /// synchronization-induced deadlock of Sec. 5.6.4 (Fig. 5.5).
+  bool start_infeasible{false};
   [[nodiscard]] bool ok() const { return status == PlanStatus::kSuccess; }
 };
 

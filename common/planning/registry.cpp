@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "core/config.hpp"
+#include "planning/bvc/bvc_planner.hpp"
 #include "planning/bvc/ebvc_planner.hpp"
 #include "planning/rlss/rlss_planner.hpp"
 
@@ -73,6 +74,18 @@ PlannerEntry entry(std::string name, std::string label, std::string description,
   return e;
 }
 
+/// `e` for a planner that ignores static obstacles.
+PlannerEntry withoutObstacles(PlannerEntry e) {
+  e.avoids_static_obstacles = false;
+  return e;
+}
+
+/// `e` for a planner that avoids teammates with DSHT constraints built with `separator`.
+PlannerEntry withDsht(PlannerEntry e, dsht::SeparatorKind separator) {
+  e.dsht_separator = separator;
+  return e;
+}
+
 }  // namespace
 
 const std::vector<PlannerEntry>& plannerRegistry() {
@@ -81,6 +94,12 @@ const std::vector<PlannerEntry>& plannerRegistry() {
           "rlss", "RLSS", "buffered-SVM planning without communication (Ch. 4)"),
       entry<bvc::EbvcConfig, bvc::EbvcPlanner>(
           "ebvc", "eBVC", "extended buffered Voronoi cell MPC baseline (Sec. 4.6.3.1)", 0.1),
+      withoutObstacles(entry<bvc::BvcConfig, bvc::BvcPlanner>(
+          "bvc", "BVC", "buffered Voronoi cell MPC, synchronous, obstacle-free (Sec. 5.6.1)")),
+      withDsht(withoutObstacles(entry<bvc::BvcConfig, bvc::AsyncBvcPlanner>(
+                   "async_bvc", "AsyncBVC",
+                   "BVC on Voronoi hyperplane trajectories, obstacle-free (Sec. 5.6.2)")),
+               dsht::SeparatorKind::kVoronoi),
   };
   return entries;
 }

@@ -10,9 +10,11 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "planning/dsht/mutual_separation.hpp"
 #include "planning/planner.hpp"
 
 namespace mrnav::planning {
@@ -43,6 +45,15 @@ struct PlannerEntry {
   /// Obstacle avoidance is guaranteed for this prefix of a plan [s] (infinity = the whole plan;
   /// eBVC constrains obstacles only within its check distance, so only its executed first step).
   double obstacle_guarantee_s{std::numeric_limits<double>::infinity()};
+  /// The planner keeps its plans out of the static obstacles of Snapshot::obstacles. BVC and
+  /// AsyncBVC do not (Ch. 5 is obstacle-free); the conformance suite skips its obstacle tests
+  /// for them.
+  bool avoids_static_obstacles{true};
+  /// Set when the planner avoids teammates through Snapshot::teammate_constraints (the active
+  /// sets of DSHTs built with this Omega, Sec. 5.5) instead of Snapshot::robots: whoever runs it
+  /// (the lab, a planner service) keeps one dsht::HyperplaneTrajectories per robot with this
+  /// separator and exchanges the success signals.
+  std::optional<dsht::SeparatorKind> dsht_separator;
   /// Loads `params` (a map, or null for defaults) strictly into the planner's config; violations
   /// are reported under `path` (e.g. "planner.rlss") in one core::ConfigError.
   std::function<std::shared_ptr<const LoadedPlanner>(const YAML::Node& params,

@@ -118,6 +118,35 @@ std::string violation(const MpcProblem& p, const std::vector<Vector3>& state, do
   return {};
 }
 
+// Describes the first constraint that a control point of `piece` (the exact response over one
+// step) or of its derivative curves violates by more than `tol` (continuous_constraints).
+std::string curveViolation(const MpcProblem& p, const splines::Bezier& piece, int order,
+                           double tol) {
+  for (int d = 0; d < order; ++d) {
+    const splines::Bezier curve = d == 0 ? piece : piece.derivativeCurve(d);
+    for (const Vector3& point : curve.controlPoints()) {
+      std::vector<Vector3> probe(static_cast<std::size_t>(d) + 1, Vector3::Zero());
+      probe[static_cast<std::size_t>(d)] = point;
+      if (d == 0) {
+        const std::string bad = violation(p, probe, tol);
+        if (!bad.empty()) {
+          return "control point: " + bad;
+        }
+        continue;
+      }
+      const double limit = p.derivative_limits[static_cast<std::size_t>(d - 1)];
+      const double worst = point.cwiseAbs().maxCoeff();
+      if (worst > limit + tol) {
+        std::ostringstream s;
+        s << "derivative " << d << " control point per-axis magnitude " << worst
+          << " exceeds its bound " << limit;
+        return s.str();
+      }
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 IntegratorChain::IntegratorChain(int order, double time_step)
@@ -267,6 +296,101 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
       builder.addRow(index, coeff, -kInf, -face.offset());
     }
   }
+  if (problem.continuous_constraints) {
+    // Control point r of derivative d over step k (degree q = n - d): with the scaled Taylor
+    // coefficients b_i = x_{d+i} dt^i / i! (x_n = u_k), P_r = sum_{i<=r} C(r,i)/C(q,i) b_i.
+    // The end points are the step states, already constrained; the inner ones get rows. They
+    // never involve u_k (i <= q - 1), so those of the first step are fixed by x_0 and get none.
+    const double dt = chain.timeStep();
+    std::vector<double> weight;
+    for (int k = 1; k < m; ++k) {
+      for (int d = 0; d < n; ++d) {
+        const int q = n - d;
+        const double limit =
+            d == 0 ? kInf : problem.derivative_limits[static_cast<std::size_t>(d - 1)];
+        if (d > 0 && !std::isfinite(limit)) {
+          continue;
+        }
+        for (int r = 1; r < q; ++r) {
+          weight.assign(static_cast<std::size_t>(r) + 1, 0.0);
+          for (int i = 0; i <= r; ++i) {
+            weight[static_cast<std::size_t>(i)] =
+                binomial(r, i) / binomial(q, i) * std::pow(dt, i) / factorial(i);
+          }
+          // One axis of P_r as (indices, coefficients, constant from the fixed x_0).
+          const auto axisTerms = [&](int axis, double scale, std::vector<int>& idx,
+                                     std::vector<double>& cf) {
+            for (int i = 0; i <= r; ++i) {
+              const int j = d + i;
+              const double w = scale * weight[static_cast<std::size_t>(i)];
+              if (j == n) {
+                idx.push_back(layout.input(k, axis));
+                cf.push_back(w);
+              } else {
+                idx.push_back(layout.state(k, axis, j));
+                cf.push_back(w);
+              }
+            }
+          };
+          if (d == 0) {
+            for (const auto& face : problem.cell) {
+              index.clear();
+              coeff.clear();
+              for (int axis = 0; axis < 3; ++axis) {
+                axisTerms(axis, face.normal()[axis], index, coeff);
+              }
+              builder.addRow(index, coeff, -kInf, -face.offset());
+            }
+          }
+          for (int axis = 0; axis < 3; ++axis) {
+            index.clear();
+            coeff.clear();
+            axisTerms(axis, 1.0, index, coeff);
+            const double lo = d == 0 ? problem.position_bounds.min()[axis] : -limit;
+            const double hi = d == 0 ? problem.position_bounds.max()[axis] : limit;
+            builder.addRow(index, coeff, lo, hi);
+          }
+        }
+      }
+    }
+  }
+  if (problem.continuous_constraints) {
+    // The first step's inner control points are fixed by x_0; its curve is constrained at
+    // kFirstStepSamples - 1 inner instants instead, where it is linear in u_0:
+    // x^(d)(t) = sum_{i < n-d} x_{d+i} t^i / i! + u_0 t^(n-d) / (n-d)!.
+    constexpr int kFirstStepSamples = 4;
+    for (int j = 1; j < kFirstStepSamples; ++j) {
+      const double t = chain.timeStep() * j / kFirstStepSamples;
+      for (int d = 0; d < n; ++d) {
+        const double limit =
+            d == 0 ? kInf : problem.derivative_limits[static_cast<std::size_t>(d - 1)];
+        if (d > 0 && !std::isfinite(limit)) {
+          continue;
+        }
+        const double w_input = std::pow(t, n - d) / factorial(n - d);
+        Vector3 fixed = Vector3::Zero();
+        for (int i = 0; d + i < n; ++i) {
+          fixed += problem.initial_state[static_cast<std::size_t>(d + i)] *
+                   (std::pow(t, i) / factorial(i));
+        }
+        if (d == 0) {
+          for (const auto& face : problem.cell) {
+            index.assign({layout.input(0, 0), layout.input(0, 1), layout.input(0, 2)});
+            coeff.assign({w_input * face.normal().x(), w_input * face.normal().y(),
+                          w_input * face.normal().z()});
+            builder.addRow(index, coeff, -kInf, -face.offset() - face.normal().dot(fixed));
+          }
+        }
+        for (int axis = 0; axis < 3; ++axis) {
+          const double lo = d == 0 ? problem.position_bounds.min()[axis] : -limit;
+          const double hi = d == 0 ? problem.position_bounds.max()[axis] : limit;
+          index.assign({layout.input(0, axis)});
+          coeff.assign({w_input});
+          builder.addRow(index, coeff, lo - fixed[axis], hi - fixed[axis]);
+        }
+      }
+    }
+  }
   const qp::Problem qp_problem = builder.build();
   out.num_variables = qp_problem.numVariables();
   out.num_constraints = qp_problem.numConstraints();
@@ -302,7 +426,10 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
     out.inputs[static_cast<std::size_t>(k)] = u;
     pieces.push_back(chain.stepCurve(out.states.back(), u));
     out.states.push_back(chain.step(out.states.back(), u));
-    const std::string bad = violation(problem, out.states.back(), tol);
+    std::string bad = violation(problem, out.states.back(), tol);
+    if (bad.empty() && problem.continuous_constraints && k > 0) {
+      bad = curveViolation(problem, pieces.back(), n, tol);
+    }
     if (!bad.empty()) {
       out.status = MpcStatus::kQpFailed;
       out.message =

@@ -66,6 +66,13 @@ struct MpcProblem {
   /// Violation of a constraint by the fixed x_0 or by the rolled-out solution that is still
   /// accepted (solver and round-off residue) [m, m/s^d].
   double tolerance{1e-5};
+  /// Also constrain the Bezier control points of every step's exact response (positions in the
+  /// cell and bounds, derivatives 1..order-1 within their limits), so that by the convex hull
+  /// property every constraint holds at every instant of the trajectory after the first step;
+  /// the first step's inner control points are fixed by x_0, so its curve is constrained at the
+  /// instants dt/4, dt/2 and 3 dt/4 instead. false: at the step instants only, as the text's
+  /// discrete-time MPC (Sec. 4.6.3.1).
+  bool continuous_constraints{false};
 };
 
 enum class MpcStatus {

@@ -1,7 +1,11 @@
 /// The planner conformance suite (conventions "Tests", after OMPL's PlannerTest): every planner
 /// of the registry (planning/registry.hpp) passes it with its default config. A planner whose
 /// entry declares a finite obstacle_guarantee_s must keep only that prefix of a plan out of
-/// obstacles (e.g. eBVC); by default the whole plan must be collision-free.
+/// obstacles (e.g. eBVC); by default the whole plan must be collision-free. A planner whose entry
+/// says it does not avoid static obstacles (BVC, AsyncBVC: Ch. 5 is obstacle-free) skips the
+/// obstacle tests and gets no obstacles in the others. Teammates are given both ways, as sensed
+/// robots and as the teammate constraints a DSHT would hand out, so every planner sees them in
+/// the form it reads.
 
 #include "planner_conformance.hpp"
 
@@ -20,7 +24,16 @@ class PlannerConformance : public ::testing::TestWithParam<std::string> {
   [[nodiscard]] double safeUntil(double duration) const {
     return std::min(duration, entry().obstacle_guarantee_s);
   }
+  /// `map` for planners that avoid static obstacles, none for the others.
+  [[nodiscard]] const map::ObstacleMap* obstaclesFor(const map::ObstacleMap& map) const {
+    return entry().avoids_static_obstacles ? &map : nullptr;
+  }
 };
+
+#define MRNAV_SKIP_WITHOUT_OBSTACLE_AVOIDANCE()                                          \
+  if (!this->entry().avoids_static_obstacles) {                                          \
+    GTEST_SKIP() << GetParam() << " does not avoid static obstacles (registry entry)"; \
+  }
 
 
 TEST_P(PlannerConformance, TrivialProblemSucceedsAndMovesTowardGoal) {
@@ -37,6 +50,7 @@ TEST_P(PlannerConformance, TrivialProblemSucceedsAndMovesTowardGoal) {
 }
 
 TEST_P(PlannerConformance, BlockedGoalReturnsAStatusAndStaysSafe) {
+  MRNAV_SKIP_WITHOUT_OBSTACLE_AVOIDANCE();
   // The goal sits inside a closed shell of obstacle boxes.
   const Vector3 start(0, 0, 2.0);
   const Vector3 goal(5, 0, 2.0);
@@ -129,7 +143,7 @@ TEST_P(PlannerConformance, TrajectoryIsContinuousUpToDegree) {
     const Vector3 start(0, 0, 2);
     auto planner = this->make(makeTask(start, Vector3(6, 0, 2), c));
     Snapshot s = atRest(start, c);
-    s.obstacles = &map;
+    s.obstacles = this->obstaclesFor(map);
     s.state[1] = Vector3(0.5, 0.0, 0.0);
     const PlanResult r = planner->plan(s);
     ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
@@ -137,7 +151,8 @@ TEST_P(PlannerConformance, TrajectoryIsContinuousUpToDegree) {
   }
 }
 
-TEST_P(PlannerConformance, AvoidsObstaclesAndOtherRobots) {
+TEST_P(PlannerConformance, AvoidsObstacles) {
+  MRNAV_SKIP_WITHOUT_OBSTACLE_AVOIDANCE();
   map::ObstacleMap map(0.5);
   for (const Vector3& c : {Vector3(2.0, 0.0, 0.0), Vector3(3.5, 1.0, 0.0), Vector3(3.5, -1.0, 0.0),
                            Vector3(5.0, 0.0, 0.0)}) {
@@ -149,6 +164,22 @@ TEST_P(PlannerConformance, AvoidsObstaclesAndOtherRobots) {
   Snapshot s = atRest(start, 2);
   s.state[1] = Vector3(1.0, 0.0, 0.0);
   s.obstacles = &map;
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    const PlanResult r = planner->plan(s);
+    ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+    EXPECT_TRUE(std::isnan(firstObstacleHit(r.trajectory, task.shape, map, 0.0,
+                                            this->safeUntil(r.trajectory.duration()))));
+    s.state = stateAt(r.trajectory, 0.1, 2);
+    s.time += 0.1;
+  }
+}
+
+TEST_P(PlannerConformance, AvoidsOtherRobots) {
+  const Vector3 start(0, 0, 2);
+  RobotTask task = makeTask(start, Vector3(7, 0, 2));
+  auto planner = this->make(task);
+  Snapshot s = atRest(start, 2);
+  s.state[1] = Vector3(1.0, 0.0, 0.0);
   // A robot beside the path, 0.2 m away; head-on at speed it would ask for a stop no planner
   // can make within one replanning period.
   SensedRobot other;
@@ -157,10 +188,15 @@ TEST_P(PlannerConformance, AvoidsObstaclesAndOtherRobots) {
   other.shape = geometry::AlignedBox::fromCenterSize(other.position, Vector3::Constant(0.2));
   s.robots.push_back(other);
   for (int iteration = 0; iteration < 5; ++iteration) {
+    // The same robot as the DSHT constraint of a teammate whose success signals arrive at
+    // once: the bisector of the two current centres (it separates the equal cubes), ego on its
+    // negative side.
+    s.teammate_constraints.assign(
+        1, TeammateConstraint{other.id, geometry::Hyperplane::throughPoint(
+                                            other.position - s.state[0],
+                                            0.5 * (other.position + s.state[0]))});
     const PlanResult r = planner->plan(s);
-    ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
-    EXPECT_TRUE(std::isnan(firstObstacleHit(r.trajectory, task.shape, map, 0.0,
-                                            this->safeUntil(r.trajectory.duration()))));
+    ASSERT_TRUE(r.ok()) << "iteration " << iteration << ": " << toString(r.status) << ": " << r.message;
     for (double t = 0.0; t <= kRobotSafeHorizon; t += kCheckStep) {
       ASSERT_FALSE(task.shape.translated(r.trajectory.eval(t)).intersects(other.shape))
           << "t=" << t;
@@ -208,7 +244,7 @@ TEST_P(PlannerConformance, RepeatedCallsAreSafeAndDeterministic) {
   RobotTask task = makeTask(start, goal);
   auto planner = this->make(task);
   Snapshot s = atRest(start, 2);
-  s.obstacles = &map;
+  s.obstacles = this->obstaclesFor(map);
   const PlanResult a = planner->plan(s);
   const PlanResult b = planner->plan(s);
   ASSERT_TRUE(a.ok() && b.ok()) << a.message << " / " << b.message;
@@ -222,7 +258,9 @@ TEST_P(PlannerConformance, RepeatedCallsAreSafeAndDeterministic) {
     const PlanResult r = planner->plan(s);
     ASSERT_TRUE(r.ok()) << "iteration " << iteration << ": " << toString(r.status) << ": "
                         << r.message;
-    EXPECT_TRUE(std::isnan(firstObstacleHit(r.trajectory, task.shape, map, 0.0, 0.1)));
+    if (s.obstacles != nullptr) {
+      EXPECT_TRUE(std::isnan(firstObstacleHit(r.trajectory, task.shape, map, 0.0, 0.1)));
+    }
     s.state = stateAt(r.trajectory, 0.1, 2);
     s.time += 0.1;
     closest = std::min(closest, (s.state[0] - goal).norm());

@@ -1,0 +1,202 @@
+#include "planning/bvc/bvc_planner.hpp"
+
+#include "geometry/convex_polytope.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace mrnav::planning::bvc {
+
+namespace {
+
+/// The ego robot's sphere at the origin: radius r around the shape centre, or the enclosing
+/// sphere of the shape when r = 0.
+Sphere egoSphere(const geometry::AlignedBox& shape, double radius) {
+  const Sphere enclosing = enclosingSphere(shape);
+  if (radius <= 0.0) {
+    return enclosing;
+  }
+  if (radius < enclosing.radius - 1e-12) {
+    std::ostringstream msg;
+    msg << "BvcPlanner: robot_radius " << radius
+        << " m does not contain the robot shape (enclosing radius " << enclosing.radius << " m)";
+    throw std::invalid_argument(msg.str());
+  }
+  return Sphere{enclosing.center, radius};
+}
+
+BvcConfig validated(BvcConfig config) {
+  core::validateConfig(config);
+  return config;
+}
+
+}  // namespace
+
+void BvcConfig::validate(core::Violations& out, const std::string& path) const {
+  using core::joinPath;
+  out.require(horizon_steps >= 1 && horizon_steps <= 10000, joinPath(path, "horizon_steps"),
+              "in [1, 10000]", horizon_steps);
+  out.require(time_step > 0.0 && std::isfinite(time_step), joinPath(path, "time_step"),
+              "finite and > 0", time_step);
+  out.require(goal_weight >= 0.0 && std::isfinite(goal_weight), joinPath(path, "goal_weight"),
+              "finite and >= 0", goal_weight);
+  out.require(input_weight > 0.0 && std::isfinite(input_weight), joinPath(path, "input_weight"),
+              "finite and > 0", input_weight);
+  for (std::size_t k = 0; k < axis_limits.size(); ++k) {
+    out.require(axis_limits[k] > 0.0 && std::isfinite(axis_limits[k]),
+                joinPath(path, "axis_limits") + "[" + std::to_string(k) + "]", "finite and > 0",
+                axis_limits[k]);
+  }
+  out.require(robot_radius >= 0.0 && robot_radius <= 100.0, joinPath(path, "robot_radius"),
+              "in [0, 100]", robot_radius);
+  out.require(constraint_tolerance >= 0.0 && constraint_tolerance <= 1e-2,
+              joinPath(path, "constraint_tolerance"), "in [0, 1e-2]", constraint_tolerance);
+}
+
+BvcPlanner::BvcPlanner(RobotTask task, BvcConfig config, TeammateSource source)
+    : Planner(std::move(task)),
+      config_(validated(std::move(config))),
+      source_(source),
+      chain_(IntegratorChain::forContinuity(this->task().continuity, config_.time_step)),
+      sphere_(egoSphere(this->task().shape, config_.robot_radius)),
+      position_bounds_(geometry::shrinkWorkspace(
+          this->task().workspace,
+          geometry::AlignedBox::fromCenterSize(sphere_.center,
+                                               Vector3::Constant(2.0 * sphere_.radius)))),
+      solver_(qp::makeSolver(config_.qp)) {
+  // Sec. 5.6.3: per-axis bounds on velocity and acceleration; the task's norm limits gamma_k
+  // hold as well when every axis stays within gamma_k / sqrt 3.
+  const auto& gamma = this->task().max_derivative;
+  for (int k = 1; k <= chain_.order(); ++k) {
+    const auto i = static_cast<std::size_t>(k - 1);
+    double limit = std::numeric_limits<double>::infinity();
+    if (i < config_.axis_limits.size()) {
+      limit = config_.axis_limits[i];
+    }
+    if (i < gamma.size()) {
+      limit = std::min(limit, gamma[i] / std::sqrt(3.0));
+    }
+    derivative_limits_.push_back(limit);
+  }
+}
+
+BvcPlanner::~BvcPlanner() = default;
+
+const char* BvcPlanner::name() const {
+  return source_ == TeammateSource::kVoronoiCell ? "bvc" : "async_bvc";
+}
+
+std::optional<std::vector<geometry::Hyperplane>> BvcPlanner::faces(
+    const Snapshot& snapshot) const {
+  const Vector3& position = snapshot.state.front();
+  if (source_ == TeammateSource::kVoronoiCell) {
+    // Sec. 5.6.1: the Voronoi cell of the robot against every sensed robot, buffered by the
+    // radii (bufferedVoronoiHalfSpace splits the pair's radius sum equally).
+    std::vector<Sphere> robots;
+    robots.reserve(snapshot.robots.size());
+    for (const SensedRobot& robot : snapshot.robots) {
+      if (robot.id == task().id) {
+        continue;
+      }
+      Sphere other = enclosingSphere(robot.shape);
+      if (config_.robot_radius > 0.0) {
+        other.radius = config_.robot_radius;
+      }
+      robots.push_back(other);
+    }
+    auto cell = bufferedVoronoiCell(position, sphere_, robots, {});
+    if (!cell) {
+      return std::nullopt;
+    }
+    return std::move(cell->faces);
+  }
+  // Sec. 5.6.2: R_i(p_k) in H-_ij(t) for every stored t, i.e. the sphere centre p + c0 at least
+  // r inside the plane: n.p + (a + n.c0 + r) <= 0 (|n| = 1).
+  std::vector<geometry::Hyperplane> out;
+  out.reserve(snapshot.teammate_constraints.size());
+  for (const TeammateConstraint& c : snapshot.teammate_constraints) {
+    const geometry::Hyperplane& h = c.plane;
+    out.emplace_back(h.normal(), h.offset() + h.normal().dot(sphere_.center) + sphere_.radius);
+  }
+  return out;
+}
+
+PlanResult BvcPlanner::doPlan(const Snapshot& snapshot, const core::StopCondition& stop) {
+  PlanResult result;
+  if (stop.stopRequested()) {
+    result.status = PlanStatus::kTimeLimit;
+    result.message = "stop requested before planning";
+    return result;
+  }
+
+  core::Stopwatch watch;
+  auto cell = faces(snapshot);
+  result.stages.push_back({"constraints", watch.elapsedS()});
+  if (!cell) {
+    result.status = PlanStatus::kOptimizationFailed;
+    result.message =
+        "the robot's sphere centre coincides with a teammate's: the Voronoi cell is undefined";
+    return result;
+  }
+  // Sec. 5.6.4: a robot whose sphere already crosses a robot-robot plane cannot plan at all
+  // until the planes change (a synchronization-induced deadlock when it lasts).
+  const Vector3& position = snapshot.state.front();
+  for (std::size_t f = 0; f < cell->size(); ++f) {
+    const double violation = (*cell)[f].signedDistance(position);
+    if (violation > config_.constraint_tolerance) {
+      result.status = PlanStatus::kOptimizationFailed;
+      result.start_infeasible = true;
+      std::ostringstream msg;
+      msg << "current position violates robot-robot face " << f << " of " << cell->size()
+          << " by " << violation << " m (Sec. 5.6.4)";
+      result.message = msg.str();
+      return result;
+    }
+  }
+
+  const int m = config_.horizon_steps;
+  MpcProblem problem;
+  problem.steps = m;
+  problem.initial_state = snapshot.state;
+  // Sec. 5.6.1: every position is pulled towards the goal g_i (the end of d).
+  problem.goal = task().desired.eval(task().desired.duration());
+  problem.goal_weights.assign(static_cast<std::size_t>(m), config_.goal_weight);
+  problem.input_weights.assign(static_cast<std::size_t>(m), config_.input_weight);
+  problem.cell = std::move(*cell);
+  problem.position_bounds = position_bounds_;
+  problem.derivative_limits = derivative_limits_;
+  problem.tolerance = config_.constraint_tolerance;
+  problem.continuous_constraints = config_.continuous_constraints;
+
+  MpcSolution solution = solveMpc(chain_, problem, *solver_, stop);
+  result.stages.push_back({"qp_build", solution.build_seconds});
+  result.stages.push_back({"qp_solve", solution.qp.solve_time_s});
+
+  std::ostringstream detail;
+  detail << problem.cell.size() << " robot-robot faces; qp " << solution.num_variables
+         << " variables, " << solution.num_constraints << " rows, " << solution.qp.iterations
+         << " iterations";
+  switch (solution.status) {
+    case MpcStatus::kSolved:
+      result.status = PlanStatus::kSuccess;
+      result.trajectory = std::move(solution.trajectory);
+      result.message = detail.str();
+      break;
+    case MpcStatus::kTimeLimit:
+      result.status = PlanStatus::kTimeLimit;
+      result.message = solution.message;
+      break;
+    case MpcStatus::kInitialStateInfeasible:
+    case MpcStatus::kQpFailed:
+      result.status = PlanStatus::kOptimizationFailed;
+      result.message = solution.message + " (" + detail.str() + ")";
+      break;
+  }
+  return result;
+}
+
+}  // namespace mrnav::planning::bvc

@@ -1,0 +1,3 @@
+mrnav_unit_test(NAME comm
+  SOURCES medium_test.cpp
+  DEPS mrnav::comm)
