@@ -196,6 +196,7 @@ RunMetrics computeRunMetrics(const std::vector<RobotOutcome>& outcomes) {
     m.successes += o.success ? 1 : 0;
     m.deadlocked += o.deadlocked ? 1 : 0;
     m.stalled += o.stalled ? 1 : 0;
+    m.sync_deadlocked += o.sync_deadlocked ? 1 : 0;
     m.static_colliding += o.static_collision ? 1 : 0;
     m.dynamic_colliding += o.dynamic_collision ? 1 : 0;
     m.teammate_colliding += o.teammate_collision ? 1 : 0;

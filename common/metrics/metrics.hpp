@@ -50,6 +50,10 @@ struct RobotOutcome {
   /// Deadlocked and stationary at the end: moved at most deadlock_distance during the last
   /// deadlock_window (Sec. 4.6); the other deadlocked robots were still moving (livelock).
   bool stalled{false};
+  /// Deadlocked in a synchronization-induced deadlock (Sec. 5.6.4): every plan() call from
+  /// some instant to the end of the run failed because the current state violated the
+  /// planner's robot-robot constraints (planning::PlanResult::start_infeasible).
+  bool sync_deadlocked{false};
   bool collided{false};                       ///< collided with anything at least once
   bool static_collision{false};               ///< with a static obstacle at least once
   bool dynamic_collision{false};              ///< with a dynamic obstacle at least once
@@ -65,6 +69,8 @@ struct RobotOutcome {
   std::size_t planning_failures{0};    ///< calls whose nominal plan failed (fallbacks included)
   std::size_t planning_fallbacks{0};   ///< failed calls that returned a safe fallback plan
   double planning_seconds{0.0};        ///< summed wall time of this robot's plan() calls [s]
+  /// Planning instants skipped because the DSHT active set said hold (docs/dsht.md "Holding").
+  std::size_t planning_holds{0};
   bool desired_fallback{false};        ///< see scenario::DesiredPath::fallback
 };
 
@@ -138,6 +144,7 @@ struct RunMetrics {
   std::size_t successes{0};                 ///< reached and never collided
   std::size_t deadlocked{0};                ///< did not reach the goal (Sec. 6.4.1.3)
   std::size_t stalled{0};                   ///< deadlocked and stationary (Sec. 4.6)
+  std::size_t sync_deadlocked{0};           ///< synchronization-induced deadlocks (Sec. 5.6.4)
   std::size_t colliding{0};                 ///< collided at least once
   std::size_t colliding_not_deadlocked{0};  ///< Table 4.3 "# Coll. Robots": among non-deadlocked
   std::size_t static_colliding{0};          ///< collided with a static obstacle

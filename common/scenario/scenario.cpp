@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "geometry/aligned_box.hpp"
+#include "planning/dsht/dsht_config.hpp"
 #include "planning/registry.hpp"
 
 namespace mrnav::scenario {
@@ -87,6 +88,48 @@ const char* toString(DesiredKind kind) {
 
 bool parseEnum(const std::string& text, DesiredKind& kind) {
   return core::parseEnumByName(text, kind, {DesiredKind::kStraight, DesiredKind::kShortestPath});
+}
+
+const char* toString(PhaseKind kind) {
+  switch (kind) {
+    case PhaseKind::kRandom:
+      return "random";
+    case PhaseKind::kZero:
+      return "zero";
+  }
+  return "unknown";
+}
+
+bool parseEnum(const std::string& text, PhaseKind& kind) {
+  return core::parseEnumByName(text, kind, {PhaseKind::kRandom, PhaseKind::kZero});
+}
+
+void AsynchronyConfig::validate(core::Violations& out, const std::string& path) const {
+  out.require(std::isfinite(period_min) && period_min >= 0.0, core::joinPath(path, "period_min"),
+              "finite and >= 0", period_min);
+  out.require(std::isfinite(period_max) && period_max >= period_min,
+              core::joinPath(path, "period_max"), "finite and >= period_min", period_max);
+  if ((period_min == 0.0) != (period_max == 0.0)) {
+    out.add(core::joinPath(path, "period_max"),
+            "period_min and period_max must both be 0 (replanning_period) or both > 0");
+  }
+  out.require(std::isfinite(planning_duration) && planning_duration >= 0.0,
+              core::joinPath(path, "planning_duration"), "finite and >= 0", planning_duration);
+}
+
+void CommunicationConfig::validate(core::Violations& out, const std::string& path) const {
+  out.require(std::isfinite(mean_delay) && mean_delay >= 0.0 && mean_delay <= 3600.0,
+              core::joinPath(path, "mean_delay"), "in [0, 3600]", mean_delay);
+  out.require(drop_probability >= 0.0 && drop_probability <= 1.0,
+              core::joinPath(path, "drop_probability"), "in [0, 1]", drop_probability);
+}
+
+void DshtSimulationConfig::validate(core::Violations& out, const std::string& path) const {
+  planning::dsht::DshtConfig config;
+  config.detection_rate = detection_rate;
+  config.capacity_per_teammate = capacity_per_teammate;
+  config.max_success_interval = max_success_interval;
+  config.validate(out, path);
 }
 
 void BoxSpec::validate(core::Violations& out, const std::string& path) const {
@@ -185,6 +228,15 @@ void Scenario::validate(core::Violations& out, const std::string& path) const {
   if (replanning_period > 0.0 && duration > 0.0 && replanning_period > duration) {
     out.add(core::joinPath(path, "replanning_period"),
             "must be <= duration (" + std::to_string(duration) + ")");
+  }
+  if (simulation.asynchrony.enabled) {
+    const double smallest = simulation.asynchrony.period_min > 0.0
+                                ? simulation.asynchrony.period_min
+                                : replanning_period;
+    if (!(simulation.asynchrony.planning_duration < smallest)) {
+      out.add(core::joinPath(path, "simulation.asynchrony.planning_duration"),
+              "must be < the smallest planning period (" + std::to_string(smallest) + " s)");
+    }
   }
   if (obstacles.kind == MapKind::kSame) {
     out.add(core::joinPath(path, "obstacles.kind"), "'same' is only valid for prior_map");

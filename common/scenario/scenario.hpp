@@ -228,6 +228,82 @@ struct MetricsConfig {
   void validate(core::Violations& out, const std::string& path) const;
 };
 
+/// When each robot's planning iterations start in the lab (docs/lab.md "Asynchronous runs").
+enum class PhaseKind {
+  kRandom,  ///< robot i starts at a phase drawn uniformly from [0, period_i) with the run seed
+  kZero,    ///< every robot starts at t = 0
+};
+[[nodiscard]] const char* toString(PhaseKind kind);
+[[nodiscard]] bool parseEnum(const std::string& text, PhaseKind& kind);
+
+/// Asynchronous planning (Sec. 5.6.5): each robot plans with its own period and phase, and a
+/// plan takes effect a planning duration after it started.
+struct AsynchronyConfig {
+  /// Off: every robot plans at k * replanning_period from one snapshot and its plan takes
+  /// effect at once (the synchronized simulation of Sec. 4.6).
+  bool enabled{false};
+  /// Robot i's planning period is drawn uniformly from [period_min, period_max] with the run
+  /// seed [s]; 0 = replanning_period. Both 0 or both > 0, min <= max.
+  double period_min{0.0};
+  double period_max{0.0};            ///< see period_min [s]
+  PhaseKind phase{PhaseKind::kRandom};  ///< random | zero
+  /// Nominal planning duration d [s], >= 0 and < the smallest period: a plan started at t is
+  /// computed from the state the robot reaches at t + d (it keeps executing its current plan
+  /// meanwhile) and takes effect then; sensing (and the DSHT active set) is that of t.
+  double planning_duration{0.1};
+  /// Use the measured wall time of plan() when it exceeds planning_duration: the plan then
+  /// takes effect that late, at the matching point of the plan (non-deterministic).
+  bool measure_planning_duration{false};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("enabled", enabled, "robots plan with their own periods and phases");
+    v("period_min", period_min, "smallest planning period [s], >= 0 (0 = replanning_period)");
+    v("period_max", period_max, "largest planning period [s], >= period_min (0 = replanning_period)");
+    v("phase", phase, "random (uniform in [0, period)) | zero");
+    v("planning_duration", planning_duration,
+      "nominal planning duration [s], in [0, smallest period)");
+    v("measure_planning_duration", measure_planning_duration,
+      "a plan slower than planning_duration takes effect after its measured wall time");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// The best-effort medium that carries the DSHT success signals (Sec. 5.6.3; docs/links.md "The
+/// model"): exponential delay with mean delta, Bernoulli drop with probability kappa.
+struct CommunicationConfig {
+  double mean_delay{0.0};        ///< delta [s], in [0, 3600]; 0 = no delay
+  double drop_probability{0.0};  ///< kappa, in [0, 1]
+
+  template <class V>
+  void visitFields(V& v) {
+    v("mean_delay", mean_delay, "mean of the exponential message delay [s], in [0, 3600]");
+    v("drop_probability", drop_probability, "probability that a message is lost, in [0, 1]");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// The per-robot DSHT bookkeeping of the lab (dsht::DshtConfig without the separator, which is
+/// the planner's: planning::PlannerEntry::dsht_separator).
+struct DshtSimulationConfig {
+  /// Detection rate of the shared frame clock [Hz], in (0, 1000] (Sec. 5.6.3: 30).
+  double detection_rate{30.0};
+  /// Stored hyperplane runs per teammate, in [2, 1000000] (docs/dsht.md "Capacity").
+  int capacity_per_teammate{900};
+  /// U, bound on the time between successful plans [s]; 0 = none (Sec. 5.6.5: infinity).
+  double max_success_interval{0.0};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("detection_rate", detection_rate, "frame clock rate [Hz], in (0, 1000] (30)");
+    v("capacity_per_teammate", capacity_per_teammate,
+      "stored hyperplane runs per teammate, in [2, 1000000] (900)");
+    v("max_success_interval", max_success_interval,
+      "U, bound on the time between successful plans [s], 0 = none");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
 /// Numerical settings of the synchronized simulation.
 struct SimulationConfig {
   /// Collision checks sample every robot at least this densely along its path [m] > 0.
@@ -238,6 +314,9 @@ struct SimulationConfig {
   double output_period{0.0};
   /// Wall-time budget of one plan() call [s] >= 0; 0 = unlimited (keeps runs deterministic).
   double planning_time_limit{0.0};
+  AsynchronyConfig asynchrony;        ///< asynchronous planning (off: synchronized)
+  CommunicationConfig communication;  ///< medium of the DSHT success signals
+  DshtSimulationConfig dsht;          ///< DSHT bookkeeping for planners that use it
 
   template <class V>
   void visitFields(V& v) {
@@ -249,6 +328,9 @@ struct SimulationConfig {
       "executed-trajectory output period [s], >= 0 (0 = replanning period)");
     v("planning_time_limit", planning_time_limit,
       "wall-time budget per plan() [s], >= 0 (0 = none)");
+    v("asynchrony", asynchrony, "asynchronous planning periods, phases and durations");
+    v("communication", communication, "delay and loss of the DSHT success signals");
+    v("dsht", dsht, "DSHT bookkeeping (planners with DSHT constraints)");
   }
   void validate(core::Violations& out, const std::string& path) const;
 };

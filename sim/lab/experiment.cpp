@@ -184,6 +184,8 @@ Summary summarize(const ExperimentResult& result) {
   std::size_t teammate_colliding = 0;
   std::vector<double> makespans;
   std::vector<double> deadlocks;
+  std::vector<double> sync_deadlocks;
+  std::vector<double> reached_counts;
   std::vector<double> colliding;
   std::vector<double> colliding_nd;
   std::vector<double> failures;
@@ -202,6 +204,7 @@ Summary summarize(const ExperimentResult& result) {
     s.colliding_not_deadlocked_robots += m.colliding_not_deadlocked;
     s.deadlocked_robots += m.deadlocked;
     s.stalled_robots += m.stalled;
+    s.sync_deadlocked_robots += m.sync_deadlocked;
     reached += m.reached;
     static_colliding += m.static_colliding;
     dynamic_colliding += m.dynamic_colliding;
@@ -210,8 +213,23 @@ Summary summarize(const ExperimentResult& result) {
     s.planning_failures += m.planning_failures;
     s.planning_fallbacks += m.planning_fallbacks;
     s.simulated_time_s += run.end_time_s;
+    s.dsht.used = s.dsht.used || run.dsht.used;
+    s.dsht.signals_broadcast += run.dsht.signals_broadcast;
+    s.dsht.signals_dropped += run.dsht.signals_dropped;
+    s.dsht.signal_deliveries += run.dsht.signal_deliveries;
+    s.dsht.signals_stale += run.dsht.signals_stale;
+    s.dsht.holds += run.dsht.holds;
+    s.dsht.gaps += run.dsht.gaps;
+    s.dsht.capacity_resets += run.dsht.capacity_resets;
+    s.dsht.bound_violations += run.dsht.bound_violations;
+    s.dsht.active_sets += run.dsht.active_sets;
+    s.dsht.max_constraints = std::max(s.dsht.max_constraints, run.dsht.max_constraints);
+    s.dsht.constraints_sum += run.dsht.constraints_sum;
+    sync_deadlocks.push_back(static_cast<double>(m.sync_deadlocked));
+    reached_counts.push_back(static_cast<double>(m.reached));
     for (const metrics::RobotOutcome& o : run.robots) {
       s.desired_fallbacks += o.desired_fallback ? 1 : 0;
+      s.planning_holds += o.planning_holds;
       if (o.collided) {
         collision_sum += o.collision_duration_s;
         if (!o.deadlocked) {
@@ -280,7 +298,11 @@ Summary summarize(const ExperimentResult& result) {
     s.max_planning_ms = 1e3 * *std::max_element(calls.begin(), calls.end());
   }
   s.status_counts.assign(statuses.begin(), statuses.end());
+  s.reached_robots = reached;
   s.deadlocks_per_run = meanStd(deadlocks);
+  s.sync_deadlocks_per_run = meanStd(sync_deadlocks);
+  s.reached_per_run = meanStd(reached_counts);
+  s.makespan_per_run = meanStd(makespans);
   s.colliding_per_run = meanStd(colliding);
   s.colliding_not_deadlocked_per_run = meanStd(colliding_nd);
   s.failures_per_run = meanStd(failures);

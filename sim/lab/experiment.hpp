@@ -78,6 +78,8 @@ struct Summary {
   std::size_t colliding_not_deadlocked_robots{0};  ///< Table 4.3 "# Coll. Robots"
   std::size_t deadlocked_robots{0};                ///< did not reach the goal
   std::size_t stalled_robots{0};                   ///< deadlocked and stationary (Sec. 4.6)
+  std::size_t sync_deadlocked_robots{0};  ///< synchronization-induced deadlocks (Sec. 5.6.4)
+  std::size_t reached_robots{0};          ///< reached their goal (Table 5.1 "# Goal Reaching")
   std::size_t desired_fallbacks{0};  ///< robots whose shortest path fell back to a straight line
   // Durations pooled over robots of all runs.
   double avg_collision_duration_s{metrics::kNotAvailable};                 ///< colliding robots
@@ -89,6 +91,8 @@ struct Summary {
   std::size_t planning_iterations{0};        ///< plan() calls of all robots and runs
   std::size_t planning_failures{0};          ///< calls whose nominal plan failed
   std::size_t planning_fallbacks{0};         ///< of which a fallback plan was executed
+  std::size_t planning_holds{0};             ///< planning instants skipped by a DSHT hold
+  DshtRunStats dsht;  ///< summed over runs (max_constraints: the largest of any run)
   double planning_fail_rate{metrics::kNotAvailable};  ///< failures / iterations
   double avg_planning_ms{metrics::kNotAvailable};     ///< mean wall time per call [ms]
   double p50_planning_ms{metrics::kNotAvailable};     ///< median wall time per call [ms]
@@ -98,6 +102,9 @@ struct Summary {
   std::vector<std::pair<std::string, std::size_t>> status_counts;
   // Per-run mean (std), Table 4.2 style.
   MeanStd deadlocks_per_run;
+  MeanStd sync_deadlocks_per_run;            ///< synchronization-induced deadlocks (Sec. 5.6.4)
+  MeanStd reached_per_run;                   ///< robots at their goal (Table 5.1)
+  MeanStd makespan_per_run;                  ///< per-run makespan (Table 5.2)
   MeanStd colliding_per_run;                 ///< all colliding robots
   MeanStd colliding_not_deadlocked_per_run;  ///< Table 4.3 "# Coll. Robots"
   MeanStd failures_per_run;

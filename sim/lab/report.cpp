@@ -109,6 +109,7 @@ json robotJson(std::size_t run, const metrics::RobotOutcome& o) {
               {"navigation_duration_s", number(o.navigation_duration_s)},
               {"deadlocked", o.deadlocked},
               {"stalled", o.stalled},
+              {"sync_deadlocked", o.sync_deadlocked},
               {"collided", o.collided},
               {"static_collision", o.static_collision},
               {"dynamic_collision", o.dynamic_collision},
@@ -121,6 +122,7 @@ json robotJson(std::size_t run, const metrics::RobotOutcome& o) {
               {"planning_iterations", o.planning_iterations},
               {"planning_failures", o.planning_failures},
               {"planning_fallbacks", o.planning_fallbacks},
+              {"planning_holds", o.planning_holds},
               {"avg_planning_ms",
                o.planning_iterations == 0
                    ? json(nullptr)
@@ -172,6 +174,8 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
   j["colliding_not_deadlocked_robots"] = s.colliding_not_deadlocked_robots;
   j["deadlocked_robots"] = s.deadlocked_robots;
   j["stalled_robots"] = s.stalled_robots;
+  j["sync_deadlocked_robots"] = s.sync_deadlocked_robots;
+  j["reached_robots"] = s.reached_robots;
   j["desired_fallbacks"] = s.desired_fallbacks;
 
   j["avg_collision_duration_s"] = number(s.avg_collision_duration_s);
@@ -183,6 +187,7 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
   j["planning_iterations"] = s.planning_iterations;
   j["planning_failures"] = s.planning_failures;
   j["planning_fallbacks"] = s.planning_fallbacks;
+  j["planning_holds"] = s.planning_holds;
   j["planning_fail_rate"] = number(s.planning_fail_rate);
   j["avg_planning_ms"] = number(s.avg_planning_ms);
   j["p50_planning_ms"] = number(s.p50_planning_ms);
@@ -214,6 +219,7 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
 
   j["per_run_stats"] =
       json{{"deadlocked_robots", meanStdJson(s.deadlocks_per_run)},
+           {"sync_deadlocked_robots", meanStdJson(s.sync_deadlocks_per_run)},
            {"colliding_robots", meanStdJson(s.colliding_per_run)},
            {"colliding_not_deadlocked_robots", meanStdJson(s.colliding_not_deadlocked_per_run)},
            {"planning_failures", meanStdJson(s.failures_per_run)},
@@ -222,6 +228,31 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
            {"avg_collision_duration_not_deadlocked_s", meanStdJson(s.collision_duration_per_run)},
            {"avg_planning_ms", meanStdJson(s.planning_ms_per_run)}};
   j["table4_3"] = table43(scenario, s);
+  // Tables 5.1 / 5.2 (Sec. 5.6.4): robots in at least one collision, deadlocked robots (did
+  // not reach the goal; Table 5.1 counts the synchronization-induced ones), goal reaching,
+  // makespan; means over runs.
+  j["table5"] = json{{"collisions", meanStdJson(s.colliding_per_run)},
+                     {"deadlocks", meanStdJson(s.deadlocks_per_run)},
+                     {"sync_deadlocks", meanStdJson(s.sync_deadlocks_per_run)},
+                     {"goal_reaching", meanStdJson(s.reached_per_run)},
+                     {"makespan_s", meanStdJson(s.makespan_per_run)}};
+  if (s.dsht.used) {
+    j["dsht"] = json{
+        {"signals_broadcast", s.dsht.signals_broadcast},
+        {"signals_dropped", s.dsht.signals_dropped},
+        {"signal_deliveries", s.dsht.signal_deliveries},
+        {"signals_stale", s.dsht.signals_stale},
+        {"holds", s.dsht.holds},
+        {"gaps", s.dsht.gaps},
+        {"capacity_resets", s.dsht.capacity_resets},
+        {"bound_violations", s.dsht.bound_violations},
+        {"active_sets", s.dsht.active_sets},
+        {"max_constraints", s.dsht.max_constraints},
+        {"mean_constraints",
+         number(s.dsht.active_sets == 0
+                    ? metrics::kNotAvailable
+                    : s.dsht.constraints_sum / static_cast<double>(s.dsht.active_sets))}};
+  }
   j["simulated_time_s"] = s.simulated_time_s;
   j["wall_time_s"] = s.wall_time_s;
 
@@ -241,6 +272,7 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
              {"successes", m.successes},
              {"deadlocked_robots", m.deadlocked},
              {"stalled_robots", m.stalled},
+             {"sync_deadlocked_robots", m.sync_deadlocked},
              {"colliding_robots", m.colliding},
              {"colliding_not_deadlocked_robots", m.colliding_not_deadlocked},
              {"static_colliding_robots", m.static_colliding},
@@ -435,7 +467,8 @@ std::string formatTable(const scenario::Scenario& scenario, const Summary& s) {
       << ", collision rate " << fixed(s.collision_rate, 3) << " (static "
       << fixed(s.static_collision_rate, 3) << ", dynamic " << fixed(s.dynamic_collision_rate, 3)
       << ", teammate " << fixed(s.teammate_collision_rate, 3) << "), deadlock rate "
-      << fixed(s.deadlock_rate, 3) << "\n"
+      << fixed(s.deadlock_rate, 3) << " (" << s.sync_deadlocked_robots
+      << " synchronization-induced, Sec. 5.6.4)\n"
       << "avg. navigation duration " << fixed(s.avg_navigation_duration_s, 2)
       << " s (successful robots), makespan " << fixed(s.makespan_s, 2) << " s, planning fail rate "
       << fixed(s.planning_fail_rate, 4) << " (" << s.planning_failures << " / "
@@ -450,6 +483,17 @@ std::string formatTable(const scenario::Scenario& scenario, const Summary& s) {
                      : 1e3 * st.total_s / static_cast<double>(s.planning_iterations),
                  2)
         << " ms";
+  }
+  if (s.dsht.used) {
+    out << "\nDSHT: " << s.dsht.signals_broadcast << " success signals, "
+        << s.dsht.signals_dropped << " dropped, " << s.dsht.signal_deliveries
+        << " deliveries (" << s.dsht.signals_stale << " stale), " << s.dsht.holds
+        << " holds; active set mean "
+        << fixed(s.dsht.active_sets == 0
+                     ? metrics::kNotAvailable
+                     : s.dsht.constraints_sum / static_cast<double>(s.dsht.active_sets),
+                 1)
+        << ", max " << s.dsht.max_constraints << " hyperplanes";
   }
   out << "\n"
       << "simulated " << fixed(s.simulated_time_s, 1) << " s in " << fixed(s.wall_time_s, 1)

@@ -1,7 +1,12 @@
 #pragma once
-/// The synchronized simulation of Sec. 4.6: every robot plans from the same snapshot, robots
-/// follow their trajectories perfectly for one replanning period, failed plans keep the previous
-/// trajectory, collisions are counted with the true shapes and colliding robots go on.
+/// The batch lab's simulation. Synchronized (Sec. 4.6): every robot plans from the same snapshot,
+/// robots follow their trajectories perfectly for one replanning period, failed plans keep the
+/// previous trajectory, collisions are counted with the true shapes and colliding robots go on.
+/// Asynchronous (Sec. 5.6, `simulation.asynchrony`, and every planner with DSHT constraints):
+/// each robot plans with its own period and phase, plans take effect a planning duration later,
+/// and DSHT planners get their teammate constraints from per-robot hyperplane trajectories fed
+/// at the detection rate, with success signals over a simulated lossy medium (docs/lab.md
+/// "Asynchronous runs").
 
 #include <cstdint>
 #include <functional>
@@ -50,6 +55,22 @@ struct PlanFailure {
   std::string message;  ///< PlanResult::message
 };
 
+/// DSHT bookkeeping and signal traffic of one run (asynchronous runs of DSHT planners).
+struct DshtRunStats {
+  bool used{false};                     ///< the planner avoided teammates through DSHTs
+  std::uint64_t signals_broadcast{0};   ///< success signals sent (accepted own successes)
+  std::uint64_t signals_dropped{0};     ///< lost in the medium
+  std::uint64_t signal_deliveries{0};   ///< (signal, receiver) pairs delivered
+  std::uint64_t signals_stale{0};       ///< delivered but not newer than T_ij (re-ordered)
+  std::uint64_t holds{0};               ///< planning instants skipped (active set on hold)
+  std::uint64_t gaps{0};                ///< trajectory resets after missing frames
+  std::uint64_t capacity_resets{0};     ///< trajectory resets at capacity_per_teammate
+  std::uint64_t bound_violations{0};    ///< own plans later than U after the previous stamp
+  std::size_t active_sets{0};           ///< ready active sets handed to the planner
+  std::size_t max_constraints{0};       ///< largest active set (hyperplanes)
+  double constraints_sum{0.0};          ///< summed active-set sizes (mean = sum / active_sets)
+};
+
 /// Everything a run produced.
 struct RunResult {
   std::size_t index{0};    ///< run number r
@@ -58,7 +79,9 @@ struct RunResult {
   /// Why the run ended: "all_at_goal", "settled" (every robot at goal or stalled) or "duration".
   std::string end_reason;
   double wall_time_s{0.0};           ///< wall time of the run, world building included [s]
-  std::size_t iterations{0};         ///< synchronized planning iterations
+  /// Synchronized planning iterations; asynchronous runs: planning instants of all robots.
+  std::size_t iterations{0};
+  DshtRunStats dsht;                 ///< DSHT bookkeeping (asynchronous DSHT runs)
   std::vector<metrics::RobotOutcome> robots;  ///< outcomes with planning counters, by robot id
   PlanningStats planning;
   std::vector<PlanFailure> failures;       ///< every failed call, in call order

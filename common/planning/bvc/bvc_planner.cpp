@@ -53,6 +53,8 @@ void BvcConfig::validate(core::Violations& out, const std::string& path) const {
   }
   out.require(robot_radius >= 0.0 && robot_radius <= 100.0, joinPath(path, "robot_radius"),
               "in [0, 100]", robot_radius);
+  out.require(right_hand_offset >= 0.0 && right_hand_offset <= 100.0,
+              joinPath(path, "right_hand_offset"), "in [0, 100]", right_hand_offset);
   out.require(constraint_tolerance >= 0.0 && constraint_tolerance <= 1e-2,
               joinPath(path, "constraint_tolerance"), "in [0, 1e-2]", constraint_tolerance);
 }
@@ -63,6 +65,7 @@ BvcPlanner::BvcPlanner(RobotTask task, BvcConfig config, TeammateSource source)
       source_(source),
       chain_(IntegratorChain::forContinuity(this->task().continuity, config_.time_step)),
       sphere_(egoSphere(this->task().shape, config_.robot_radius)),
+      true_radius_(enclosingSphere(this->task().shape).radius),
       position_bounds_(geometry::shrinkWorkspace(
           this->task().workspace,
           geometry::AlignedBox::fromCenterSize(sphere_.center,
@@ -145,8 +148,20 @@ PlanResult BvcPlanner::doPlan(const Snapshot& snapshot, const core::StopConditio
   // Sec. 5.6.4: a robot whose sphere already crosses a robot-robot plane cannot plan at all
   // until the planes change (a synchronization-induced deadlock when it lasts).
   const Vector3& position = snapshot.state.front();
+  int relaxed = 0;
   for (std::size_t f = 0; f < cell->size(); ++f) {
-    const double violation = (*cell)[f].signedDistance(position);
+    geometry::Hyperplane& face = (*cell)[f];
+    double violation = face.signedDistance(position);
+    if (config_.relax_violated_buffers && violation > 0.0) {
+      // The buffer is sphere_.radius (AsyncBVC) or half the pair's radius sum (BVC); give up
+      // at most the part above the true radius.
+      const double give_up = std::min(violation, sphere_.radius - true_radius_);
+      if (give_up > 0.0) {
+        face = face.shifted(give_up);
+        violation -= give_up;
+        ++relaxed;
+      }
+    }
     if (violation > config_.constraint_tolerance) {
       result.status = PlanStatus::kOptimizationFailed;
       result.start_infeasible = true;
@@ -164,6 +179,12 @@ PlanResult BvcPlanner::doPlan(const Snapshot& snapshot, const core::StopConditio
   problem.initial_state = snapshot.state;
   // Sec. 5.6.1: every position is pulled towards the goal g_i (the end of d).
   problem.goal = task().desired.eval(task().desired.duration());
+  const Vector3 to_goal(problem.goal.x() - position.x(), problem.goal.y() - position.y(), 0.0);
+  const double distance = to_goal.norm();
+  if (config_.right_hand_offset > 0.0 && distance > 1e-9) {
+    const Vector3 right(to_goal.y() / distance, -to_goal.x() / distance, 0.0);
+    problem.goal += std::min(config_.right_hand_offset, 0.5 * distance) * right;
+  }
   problem.goal_weights.assign(static_cast<std::size_t>(m), config_.goal_weight);
   problem.input_weights.assign(static_cast<std::size_t>(m), config_.input_weight);
   problem.cell = std::move(*cell);
@@ -177,7 +198,7 @@ PlanResult BvcPlanner::doPlan(const Snapshot& snapshot, const core::StopConditio
   result.stages.push_back({"qp_solve", solution.qp.solve_time_s});
 
   std::ostringstream detail;
-  detail << problem.cell.size() << " robot-robot faces; qp " << solution.num_variables
+  detail << problem.cell.size() << " robot-robot faces (" << relaxed << " relaxed); qp " << solution.num_variables
          << " variables, " << solution.num_constraints << " rows, " << solution.qp.iterations
          << " iterations";
   switch (solution.status) {

@@ -39,6 +39,17 @@ struct BvcConfig {
   /// buffer), in [0, 100]; 0 = the enclosing sphere of the task shape for the ego robot and of
   /// each sensed shape for teammates (Sec. 4.6.3.3). A positive r must contain the task shape.
   double robot_radius{0.0};
+  /// Right-hand rule (the deadlock resolution of BVC [135], not in Sec. 5.6.1) [m], in
+  /// [0, 100]: the goal of the cost moves sideways, to the right of the horizontal direction
+  /// from the robot to g_i, by min(right_hand_offset, half that distance), so a symmetric jam
+  /// turns into a roundabout. 0 = the text's goal g_i.
+  double right_hand_offset{0.0};
+  /// When the current position is already inside the buffer of a robot-robot plane, shrink that
+  /// plane's buffer to the current clearance, but never below the enclosing radius of the task
+  /// shape (the true robot): the true shapes stay on their sides of the shared plane, only the
+  /// tracking margin r - r_true is given up (docs/ebvc.md "BVC and AsyncBVC"). Not in the text;
+  /// false: such a state is start-infeasible (Sec. 5.6.4).
+  bool relax_violated_buffers{false};
   /// Constrain every step's Bezier control points as well as the step states, so that the
   /// robot-robot planes, the workspace and the per-axis limits hold at every instant (the
   /// kinematic lab executes plans exactly); false = at the step instants only, as the text's
@@ -59,6 +70,10 @@ struct BvcConfig {
       "per-axis bounds on velocity, acceleration, ... [m/s^k], each > 0 (2, 5)");
     v("robot_radius", robot_radius,
       "sphere radius of every robot [m], in [0, 100]; 0 = enclosing spheres (Sec. 5.6.3: 0.4)");
+    v("right_hand_offset", right_hand_offset,
+      "sideways goal offset to the right [m], in [0, 100]; 0 = the text's goal");
+    v("relax_violated_buffers", relax_violated_buffers,
+      "shrink a violated plane buffer down to the true shape's radius (not in the text)");
     v("continuous_constraints", continuous_constraints,
       "constraints hold between the steps too (control points); false = at the steps only");
     v("constraint_tolerance", constraint_tolerance,
@@ -105,6 +120,7 @@ class BvcPlanner : public Planner {
   TeammateSource source_;
   IntegratorChain chain_;
   Sphere sphere_;  // the ego sphere at the origin (centre = shape centre offset)
+  double true_radius_;  // enclosing radius of the task shape
   geometry::AlignedBox position_bounds_;
   std::vector<double> derivative_limits_;
   std::unique_ptr<qp::Solver> solver_;

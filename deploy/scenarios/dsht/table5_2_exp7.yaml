@@ -1,0 +1,40 @@
+# Table 5.2 experiment 7: AsyncBVC under a best-effort medium (Sec. 5.6.6), planning at
+# 1 Hz with random phases, mean delay 10 s, drop probability 0.5. U = infinity as in the text
+# (--set simulation.dsht.max_success_interval=U sets a bound).
+name: table5_2_exp7
+description: "Table 5.2 experiment 7: mean delay 10 s, drop probability 0.5"
+seed: 0
+duration: 300.0
+replanning_period: 1.0
+workspace: {min: [-15, -15, 0], max: [15, 15, 10]}
+obstacles: {kind: empty}
+robots:
+  # Sec. 5.6.3: four robots on a square, opposite robots swap. The true shape is a 0.31 m cube
+  # (inside the 0.27 m AscTec Hummingbird sphere); the planners' spheres are 0.4 m.
+  formation: circle
+  circle: {count: 4, radius: 10.0, height: 5.0, start_jitter: 0.05}  # breaks the exact symmetry
+  shape: {size: [0.31, 0.31, 0.31]}
+  # Norm limits whose inscribed boxes are the text's per-axis 2 m/s and 5 m/s^2 (x sqrt 3).
+  max_derivative: [3.4642, 8.6603]
+  continuity: 1       # double integrator (Sec. 5.6.3)
+desired:
+  kind: straight
+  speed: 2.0
+planner:
+  name: async_bvc
+  bvc: {robot_radius: 0.4, right_hand_offset: 1.0}
+  async_bvc: {robot_radius: 0.4, right_hand_offset: 1.0, relax_violated_buffers: true}
+metrics:
+  goal_reach_distance: 0.25
+  deadlock_window: 1.0
+  deadlock_distance: 0.01
+  stop_when_settled: false   # a robot may wait long for signals and then go on (Table 5.2)
+simulation:
+  asynchrony:
+    enabled: true
+    period_min: 0.0        # = replanning_period for every robot
+    period_max: 0.0
+    phase: random          # start mismatch up to one period (Sec. 5.6.5)
+    planning_duration: 0.1 # the text's planning never took longer than 100 ms
+  communication: {mean_delay: 10.0, drop_probability: 0.5}
+  dsht: {detection_rate: 30.0, capacity_per_teammate: 900, max_success_interval: 0.0}

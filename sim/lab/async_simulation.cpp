@@ -1,0 +1,287 @@
+#include "lab/async_simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+
+#include "comm/medium.hpp"
+#include "core/stop_condition.hpp"
+#include "lab/run_support.hpp"
+#include "planning/dsht/hyperplane_trajectories.hpp"
+
+namespace mrnav::lab::detail {
+namespace {
+
+/// Salts of the run seed for the lab's own random streams, so that they never disturb the world
+/// drawn by scenario::drawRun and stay independent of each other.
+constexpr std::uint64_t kScheduleSalt = 0x5D5A11;
+constexpr std::uint64_t kMediumSalt = 0xC0111;
+
+/// Uniform in [0, 1) with 53 random bits (the same transform on every standard library).
+double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+/// A plan computed but not yet in effect.
+struct PendingPlan {
+  splines::PiecewiseBezier trajectory;
+  double base{0.0};     ///< absolute time of the plan's local t = 0 [s]
+  double effect{0.0};   ///< when the robot switches to it [s]
+  double stamp{0.0};    ///< DSHT information time of its active set [s]
+  bool signal{false};   ///< a nominal DSHT success: broadcast when it takes effect
+};
+
+}  // namespace
+
+RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
+                                  const scenario::RunSetup& world,
+                                  const scenario::PlannerFactory& factory,
+                                  const RunOptions& options,
+                                  const std::optional<planning::dsht::SeparatorKind>& separator) {
+  namespace dsht = planning::dsht;
+  const core::Stopwatch wall;
+  const std::size_t n = world.robots.size();
+  const int continuity = scenario.robots.continuity;
+  const scenario::AsynchronyConfig& async = scenario.simulation.asynchrony;
+  const double output_period = scenario.simulation.output_period > 0.0
+                                   ? scenario.simulation.output_period
+                                   : scenario.replanning_period;
+
+  RunResult result;
+  detail::recordWorld(world, options, result);
+
+  std::vector<std::unique_ptr<planning::Planner>> planners;
+  std::vector<Motion> motions;
+  std::vector<metrics::RobotBody> bodies;
+  planners.reserve(n);
+  motions.reserve(n);
+  for (const scenario::RobotSetup& robot : world.robots) {
+    planners.push_back(factory(robot.task));
+    motions.emplace_back(robot.start);
+    bodies.push_back(metrics::RobotBody{robot.task.shape, robot.goal});
+  }
+
+  // Planning schedule: robot i plans at phase_i + k period_i; a plan started at t takes effect
+  // at t + d (asynchrony off: the synchronized schedule with d = 0).
+  std::vector<double> periods(n, scenario.replanning_period);
+  std::vector<double> phases(n, 0.0);
+  double duration_d = 0.0;
+  if (async.enabled) {
+    std::mt19937_64 rng(comm::mixSeed(world.seed, kScheduleSalt));
+    const double lo = async.period_min > 0.0 ? async.period_min : scenario.replanning_period;
+    const double hi = async.period_max > 0.0 ? async.period_max : scenario.replanning_period;
+    for (std::size_t i = 0; i < n; ++i) {
+      periods[i] = lo + uniform(rng) * (hi - lo);
+      phases[i] = async.phase == scenario::PhaseKind::kRandom ? uniform(rng) * periods[i] : 0.0;
+    }
+    duration_d = async.planning_duration;
+  }
+  std::vector<std::size_t> starts(n, 0);
+  const auto nextStart = [&](std::size_t i) {
+    return phases[i] + static_cast<double>(starts[i]) * periods[i];
+  };
+  std::vector<std::optional<PendingPlan>> pending(n);
+
+  // DSHT bookkeeping and the signal medium.
+  std::vector<dsht::HyperplaneTrajectories> books;
+  if (separator) {
+    dsht::DshtConfig config;
+    config.detection_rate = scenario.simulation.dsht.detection_rate;
+    config.capacity_per_teammate = scenario.simulation.dsht.capacity_per_teammate;
+    config.max_success_interval = scenario.simulation.dsht.max_success_interval;
+    config.separator = *separator;
+    books.reserve(n);
+    for (const scenario::RobotSetup& robot : world.robots) {
+      books.emplace_back(robot.task.id, config, 0.0);
+    }
+    result.dsht.used = true;
+  }
+  comm::SimulatedBroadcast<dsht::SuccessSignal> medium(
+      n, scenario.simulation.communication.drop_probability,
+      scenario.simulation.communication.mean_delay, comm::mixSeed(world.seed, kMediumSalt));
+  std::vector<comm::SimulatedBroadcast<dsht::SuccessSignal>::Delivery> deliveries;
+  const double frame_rate = scenario.simulation.dsht.detection_rate;
+
+  metrics::MetricsRecorder recorder(bodies, world.obstacles.get(), scenario.metrics);
+  detail::PlanBook plan_book(n);
+  Points positions(n);
+  const std::function<const Points&(double)> positionsAt = [&](double t) -> const Points& {
+    for (std::size_t i = 0; i < n; ++i) {
+      positions[i] = motions[i].position(t);
+    }
+    return positions;
+  };
+  detail::TrajectoryOutput output(options.record_trajectories, output_period, n);
+  const auto shapeAt = [&](std::size_t i, double t) {
+    return world.robots[i].task.shape.translated(motions[i].position(t));
+  };
+
+  // A pending plan takes effect: the robot switches to it and a DSHT success is broadcast.
+  const auto takeEffect = [&](std::size_t i, double t) {
+    PendingPlan& p = *pending[i];
+    motions[i] = Motion(std::move(p.trajectory), p.base);
+    if (separator && p.signal) {
+      const dsht::OwnSuccess own = books[i].onOwnPlanSuccess(p.stamp, t);
+      if (own.accepted) {
+        ++result.dsht.signals_broadcast;
+        (void)medium.broadcast(t, i, own.signal);
+      }
+    }
+    pending[i].reset();
+  };
+
+  const core::StopCondition no_limit;
+  dsht::ActiveSet active;
+  std::int64_t frame = 0;
+  std::size_t instants = 0;
+  double t = 0.0;
+  recorder.record(0.0, positionsAt(0.0));
+  while (true) {
+    // The next event: a detection frame, a planning start, a plan taking effect, a delivery
+    // or the end of the run.
+    double next = std::min(static_cast<double>(frame) / frame_rate, scenario.duration);
+    for (std::size_t i = 0; i < n; ++i) {
+      next = std::min(next, nextStart(i));
+      if (pending[i]) {
+        next = std::min(next, pending[i]->effect);
+      }
+    }
+    next = std::min(next, medium.nextDue());
+    if (next > t + kTimeEpsilon) {
+      output.until(next, false, positionsAt, result);
+      double v_max = 0.0;
+      for (const Motion& m : motions) {
+        v_max = std::max(v_max, m.speedBound());
+      }
+      detail::sampleInterval(recorder, scenario.simulation, t, next - t, next, v_max, positionsAt);
+      t = next;
+      if (options.progress) {
+        options.progress(t);
+      }
+    }
+    const double now = t + kTimeEpsilon;
+
+    // Events at t, in this order: plans taking effect (and their signals), deliveries, the
+    // detection frame, the end checks, planning starts (robots in id order).
+    for (std::size_t i = 0; i < n; ++i) {
+      if (pending[i] && pending[i]->effect <= now) {
+        takeEffect(i, t);
+      }
+    }
+    deliveries.clear();
+    medium.deliverUntil(now, deliveries);
+    for (const auto& d : deliveries) {
+      if (separator) {
+        (void)books[d.receiver].onSuccessSignal(d.message);
+      }
+    }
+    if (static_cast<double>(frame) / frame_rate <= now) {
+      const double frame_time = static_cast<double>(frame) / frame_rate;
+      if (separator) {
+        for (std::size_t i = 0; i < n; ++i) {
+          const geometry::AlignedBox own = shapeAt(i, t);
+          for (std::size_t j = 0; j < n; ++j) {
+            if (j != i) {
+              (void)books[i].addSample(frame_time, world.robots[j].task.id, own, shapeAt(j, t));
+            }
+          }
+        }
+      }
+      ++frame;
+      if (recorder.allAtGoal()) {
+        result.end_reason = "all_at_goal";
+        break;
+      }
+      if (scenario.metrics.stop_when_settled && recorder.settled()) {
+        result.end_reason = "settled";
+        break;
+      }
+    }
+    if (t >= scenario.duration - kTimeEpsilon) {
+      result.end_reason = "duration";
+      break;
+    }
+
+    for (std::size_t i = 0; i < n; ++i) {
+      if (nextStart(i) > now) {
+        continue;
+      }
+      while (nextStart(i) <= now) {
+        ++starts[i];
+      }
+      if (pending[i]) {
+        continue;  // still planning (a measured duration beyond the period): skip this start
+      }
+      ++instants;
+      planning::Snapshot snapshot;
+      double stamp = 0.0;
+      if (separator) {
+        books[i].activeSet(t, active);
+        if (!active.ready()) {
+          plan_book.hold(i);
+          ++result.dsht.holds;
+          continue;
+        }
+        stamp = active.information_time;
+        snapshot.teammate_constraints.reserve(active.constraints.size());
+        for (const dsht::TeammatePlane& c : active.constraints) {
+          snapshot.teammate_constraints.push_back(planning::TeammateConstraint{c.teammate, c.plane});
+        }
+        ++result.dsht.active_sets;
+        result.dsht.max_constraints =
+            std::max(result.dsht.max_constraints, active.constraints.size());
+        result.dsht.constraints_sum += static_cast<double>(active.constraints.size());
+      }
+      // Sensing at t; the plan starts from the state the robot reaches at t + d.
+      const double t_plan = t + duration_d;
+      snapshot.time = t_plan;
+      snapshot.state = motions[i].state(t_plan, continuity);
+      snapshot.obstacles = world.obstacles.get();
+      snapshot.previous = motions[i].previous(t_plan);
+      snapshot.robots.reserve(n - 1);
+      for (std::size_t j = 0; j < n; ++j) {
+        if (j != i) {
+          const Vector3 p = motions[j].position(t);
+          snapshot.robots.push_back(planning::SensedRobot{
+              world.robots[j].task.id, world.robots[j].task.shape.translated(p), p});
+        }
+      }
+      const core::StopCondition stop =
+          scenario.simulation.planning_time_limit > 0.0
+              ? core::StopCondition::after(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                    std::chrono::duration<double>(scenario.simulation.planning_time_limit)))
+              : no_limit;
+      planning::PlanResult plan = planners[i]->plan(snapshot, stop);
+      const bool nominal = plan.ok() && !plan.fallback;
+      if (plan_book.record(result, i, t, plan)) {
+        double effect = t_plan;
+        if (async.enabled && async.measure_planning_duration) {
+          effect = std::max(effect, t + plan.total_seconds);
+        }
+        pending[i] = PendingPlan{std::move(plan.trajectory), t_plan, effect, stamp, nominal};
+        if (effect <= now) {
+          takeEffect(i, t);
+        }
+      }
+    }
+  }
+  result.end_time_s = t;
+  result.iterations = instants;
+  output.finish(t, positionsAt, result);
+
+  result.robots = recorder.outcomes();
+  plan_book.finish(result, world);
+  result.dsht.signals_dropped = medium.stats().dropped;
+  result.dsht.signal_deliveries = medium.stats().deliveries;
+  for (const dsht::HyperplaneTrajectories& b : books) {
+    result.dsht.gaps += b.stats().gaps;
+    result.dsht.capacity_resets += b.stats().capacity_resets;
+    result.dsht.bound_violations += b.stats().own_bound_violations;
+    result.dsht.signals_stale += b.stats().signals_stale;
+  }
+  result.wall_time_s = wall.elapsedS();
+  return result;
+}
+
+}  // namespace mrnav::lab::detail
