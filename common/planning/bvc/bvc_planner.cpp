@@ -192,6 +192,7 @@ PlanResult BvcPlanner::doPlan(const Snapshot& snapshot, const core::StopConditio
   problem.derivative_limits = derivative_limits_;
   problem.tolerance = config_.constraint_tolerance;
   problem.continuous_constraints = config_.continuous_constraints;
+  problem.skip_unreachable_faces = config_.continuous_constraints;
 
   MpcSolution solution = solveMpc(chain_, problem, *solver_, stop);
   result.stages.push_back({"qp_build", solution.build_seconds});

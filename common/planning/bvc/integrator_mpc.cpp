@@ -244,6 +244,17 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
 
   const Layout layout{n, m};
   qp::ProblemBuilder builder(layout.size());
+  // skip_unreachable_faces: whether `face` can be active anywhere in the reach box at time t.
+  const double speed_limit = problem.derivative_limits.front();
+  const bool prune = problem.skip_unreachable_faces && std::isfinite(speed_limit);
+  const Vector3& p0 = problem.initial_state.front();
+  const auto reachable = [&](const geometry::Hyperplane& face, double t) {
+    if (!prune) {
+      return true;
+    }
+    const double reach = speed_limit * t + 1e-3;
+    return face.signedDistance(p0) + reach * face.normal().lpNorm<1>() >= 0.0;
+  };
   for (int k = 1; k <= m; ++k) {
     const double lambda = problem.goal_weights[static_cast<std::size_t>(k - 1)];
     for (int axis = 0; axis < 3; ++axis) {
@@ -291,6 +302,9 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
   }
   for (int k = 1; k <= m; ++k) {
     for (const auto& face : problem.cell) {
+      if (!reachable(face, k * chain.timeStep())) {
+        continue;
+      }
       index.assign({layout.state(k, 0, 0), layout.state(k, 1, 0), layout.state(k, 2, 0)});
       coeff.assign({face.normal().x(), face.normal().y(), face.normal().z()});
       builder.addRow(index, coeff, -kInf, -face.offset());
@@ -334,6 +348,9 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
           };
           if (d == 0) {
             for (const auto& face : problem.cell) {
+              if (!reachable(face, (k + 1) * dt)) {
+                continue;
+              }
               index.clear();
               coeff.clear();
               for (int axis = 0; axis < 3; ++axis) {
@@ -375,6 +392,9 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
         }
         if (d == 0) {
           for (const auto& face : problem.cell) {
+            if (!reachable(face, t)) {
+              continue;
+            }
             index.assign({layout.input(0, 0), layout.input(0, 1), layout.input(0, 2)});
             coeff.assign({w_input * face.normal().x(), w_input * face.normal().y(),
                           w_input * face.normal().z()});

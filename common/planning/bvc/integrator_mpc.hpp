@@ -73,6 +73,11 @@ struct MpcProblem {
   /// instants dt/4, dt/2 and 3 dt/4 instead. false: at the step instants only, as the text's
   /// discrete-time MPC (Sec. 4.6.3.1).
   bool continuous_constraints{false};
+  /// Leave out the cell rows of every step that the step cannot reach: with the per-axis speed
+  /// bound v, p_k stays in the box x_0 +- v k dt, and a face that holds on the whole box is
+  /// redundant there. The optimum is unchanged; the QP shrinks when the cell has many far faces
+  /// (AsyncBVC's hyperplane trajectories).
+  bool skip_unreachable_faces{false};
 };
 
 enum class MpcStatus {

@@ -26,6 +26,23 @@ if(MRNAV_BUILD_TESTS AND TARGET mrnav-experiment)
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_invalid_input
       -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_invalid_input.cmake)
   set_tests_properties(lab.cli_run_smoke lab.cli_run_smoke_ebvc PROPERTIES TIMEOUT 600)
+  # What Tables 5.1 / 5.2 claim, on one seed each (docs/results/dsht.md).
+  add_test(NAME lab.dsht_table5_1_05hz_bvc_mismatch
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE=$<TARGET_FILE:mrnav-experiment>
+      -DSCENARIO=${PROJECT_SOURCE_DIR}/deploy/scenarios/dsht/table5_1_05hz.yaml
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dsht_table5_1_05hz_bvc
+      -DPLANNER=bvc -DSEED=0 -DDURATION=60 -DCLAIM=mismatched
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/dsht_table_claim.cmake)
+  add_test(NAME lab.dsht_table5_2_exp8_async_bvc_safe
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE=$<TARGET_FILE:mrnav-experiment>
+      -DSCENARIO=${PROJECT_SOURCE_DIR}/deploy/scenarios/dsht/table5_2_exp8.yaml
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dsht_table5_2_exp8_async_bvc
+      -DPLANNER=async_bvc -DSEED=0 -DDURATION=150 -DCLAIM=safe
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/dsht_table_claim.cmake)
+  set_tests_properties(lab.dsht_table5_1_05hz_bvc_mismatch lab.dsht_table5_2_exp8_async_bvc_safe
+    PROPERTIES TIMEOUT 900)
   # The reproduction table script reads what the two smoke runs wrote (as exp1 and exp1_ebvc).
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
