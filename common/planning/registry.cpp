@@ -44,12 +44,21 @@ YAML::Node withContext(const YAML::Node& given, const std::string& path,
   return params;
 }
 
-template <class Config, class PlannerType>
+/// Constructs PlannerType(task, config, extra...) for a fixed constructor argument list.
+template <class PlannerType, auto... Extra>
+struct Construct {
+  template <class Config>
+  static std::unique_ptr<Planner> make(RobotTask task, const Config& config) {
+    return std::make_unique<PlannerType>(std::move(task), config, Extra...);
+  }
+};
+
+template <class Config, class Maker>
 class Loaded final : public LoadedPlanner {
  public:
   explicit Loaded(Config config) : config_(std::move(config)) {}
   std::unique_ptr<Planner> create(RobotTask task) const override {
-    return std::make_unique<PlannerType>(std::move(task), config_);
+    return Maker::make(std::move(task), config_);
   }
   YAML::Node describe() const override { return YAML::Load(core::describeConfig(config_)); }
 
@@ -57,8 +66,8 @@ class Loaded final : public LoadedPlanner {
   Config config_;
 };
 
-/// The registry entry of a planner type constructed from (RobotTask, Config).
-template <class Config, class PlannerType>
+/// The registry entry of a planner type constructed from (RobotTask, Config, Extra...).
+template <class Config, class PlannerType, auto... Extra>
 PlannerEntry entry(std::string name, std::string label, std::string description,
                    double obstacle_guarantee_s = std::numeric_limits<double>::infinity()) {
   PlannerEntry e;
@@ -69,7 +78,8 @@ PlannerEntry entry(std::string name, std::string label, std::string description,
   e.load = [](const YAML::Node& params, const std::string& path, const PlannerContext& context) {
     const YAML::Node effective = withContext<Config>(params, path, context);
     return std::shared_ptr<const LoadedPlanner>(
-        std::make_shared<Loaded<Config, PlannerType>>(core::loadConfig<Config>(effective, path)));
+        std::make_shared<Loaded<Config, Construct<PlannerType, Extra...>>>(
+            core::loadConfig<Config>(effective, path)));
   };
   return e;
 }
@@ -100,6 +110,10 @@ const std::vector<PlannerEntry>& plannerRegistry() {
                    "async_bvc", "AsyncBVC",
                    "BVC on Voronoi hyperplane trajectories, obstacle-free (Sec. 5.6.2)")),
                dsht::SeparatorKind::kVoronoi),
+      withDsht(entry<rlss::RlssConfig, rlss::RlssPlanner, true>(
+                   "async_rlss", "async RLSS",
+                   "RLSS with DSHT teammate constraints on the whole plan (Ch. 4 + Sec. 5.5)"),
+               dsht::SeparatorKind::kSvm),
   };
   return entries;
 }

@@ -205,8 +205,8 @@ struct RlssPlanner::Impl {
   std::map<std::uint32_t, Vector3> pair_normals;
 };
 
-RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config)
-    : Planner(std::move(task)), config_(std::move(config)) {
+RlssPlanner::RlssPlanner(RobotTask task, RlssConfig config, bool dsht_teammates)
+    : Planner(std::move(task)), config_(std::move(config)), dsht_teammates_(dsht_teammates) {
   core::validateConfig(config_, "rlss");
   const RobotTask& t = this->task();
   if (t.max_derivative.empty()) {
@@ -570,6 +570,9 @@ OptimizationInput RlssPlanner::optimizationInput(const Snapshot& snapshot,
   input.state = snapshot.state;
   input.shape = task().shape;
   input.workspace = task().workspace;
+  if (dsht_teammates_) {
+    input.teammate_constraints = &snapshot.teammate_constraints;
+  }
   input.velocity_estimate = impl_->velocity_estimate;
   input.robot_velocities = &impl_->robot_velocities;
   if (config_.velocity_aware_robot_planes) {

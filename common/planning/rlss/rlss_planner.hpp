@@ -57,9 +57,14 @@ struct RlssDiagnostics {
 /// optimisation buffers between calls; one instance per robot, not thread-safe.
 class RlssPlanner final : public Planner {
  public:
-  RlssPlanner(RobotTask task, RlssConfig config);
+  /// `dsht_teammates` (asynchronous RLSS, Ch. 5 applied to Ch. 4): the teammate constraints
+  /// are Snapshot::teammate_constraints (the DSHT active set, SVM Omega), buffered by the shape
+  /// and imposed on every piece, instead of the BSVMs against Snapshot::robots on piece 1.
+  RlssPlanner(RobotTask task, RlssConfig config, bool dsht_teammates = false);
   ~RlssPlanner() override;
-  [[nodiscard]] const char* name() const override { return "rlss"; }
+  [[nodiscard]] const char* name() const override {
+    return dsht_teammates_ ? "async_rlss" : "rlss";
+  }
   [[nodiscard]] const RlssConfig& config() const { return config_; }
   /// Stage outputs of the last plan() call.
   [[nodiscard]] const RlssDiagnostics& lastDiagnostics() const;
@@ -102,6 +107,7 @@ class RlssPlanner final : public Planner {
   PlanResult stopInCell(const Snapshot& snapshot, const core::StopCondition& stop,
                         PlanResult failed);
   RlssConfig config_;
+  bool dsht_teammates_{false};
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -234,7 +234,15 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
   const bool moving = config_.moving_robot_planes && input.velocity_estimate.allFinite() &&
                       input.robot_velocities != nullptr && input.robots != nullptr &&
                       input.robot_velocities->size() == input.robots->size();
-  if (input.robots != nullptr) {
+  if (input.teammate_constraints != nullptr) {
+    // DSHT constraints hold over the whole plan (Sec. 5.5.3), so on every piece.
+    for (std::size_t i = 0; i < pieces; ++i) {
+      for (const TeammateConstraint& c : *input.teammate_constraints) {
+        planes_[i].push_back({collision::shiftByShape(c.plane, input.shape), 0.0, true, 0.0});
+      }
+    }
+    report.robot_planes = static_cast<int>(input.teammate_constraints->size());
+  } else if (input.robots != nullptr) {
     for (std::size_t k = 0; k < input.robots->size(); ++k) {
       const SensedRobot& robot = (*input.robots)[k];
       if (body.distance(robot.shape) > config_.robot_check_distance) {

@@ -43,6 +43,10 @@ struct OptimizationInput {
   /// Separating planes to use instead of svm(R(p), robots[k]) (velocity_aware_robot_planes;
   /// same size as robots, ego robot on the negative side), or null for the SVMs (Alg. 3).
   const std::vector<collision::Separation>* robot_separations{nullptr};
+  /// Asynchronous RLSS: DSHT hyperplanes (ego on the negative side, unbuffered) that every
+  /// piece must satisfy, buffered by the shape, in place of the robot BSVMs of piece 1
+  /// (`robots` then only serve the other stages); null = Alg. 3's robot BSVMs.
+  const std::vector<TeammateConstraint>* teammate_constraints{nullptr};
 };
 
 /// One buffered constraint n.x + a - w t <= -tightening on a piece: on every control point j
