@@ -23,7 +23,8 @@ planner:
   name: async_bvc
   bvc: {robot_radius: 0.4, right_hand_offset: 1.0}
   async_bvc: {robot_radius: 0.4, right_hand_offset: 1.0, relax_violated_buffers: true}
-  async_rlss: {safety_duration: 0.55}  # RLSS needs >= replanning_period
+  rlss: {safety_duration: 0.55}        # RLSS needs >= replanning_period
+  async_rlss: {safety_duration: 0.55}
 metrics:
   goal_reach_distance: 0.25
   deadlock_window: 1.0
