@@ -96,6 +96,24 @@ void PlanBook::finish(RunResult& result, const scenario::RunSetup& world) const 
   result.planning.status_counts.assign(status_counts_.begin(), status_counts_.end());
 }
 
+Team::Team(const scenario::RunSetup& world, const scenario::PlannerFactory& factory) {
+  planners.reserve(world.robots.size());
+  motions.reserve(world.robots.size());
+  for (const scenario::RobotSetup& robot : world.robots) {
+    planners.push_back(factory(robot.task));
+    motions.emplace_back(robot.start);
+    bodies.push_back(metrics::RobotBody{robot.task.shape, robot.goal});
+  }
+}
+
+const Points& Team::positionsAt(double t) {
+  positions_.resize(motions.size());
+  for (std::size_t i = 0; i < motions.size(); ++i) {
+    positions_[i] = motions[i].position(t);
+  }
+  return positions_;
+}
+
 void recordWorld(const scenario::RunSetup& world, const RunOptions& options, RunResult& result) {
   result.seed = world.seed;
   result.prior_is_obstacles = world.prior_is_obstacles;

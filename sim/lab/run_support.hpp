@@ -5,12 +5,14 @@
 #include <cstddef>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "lab/simulation.hpp"
 #include "metrics/metrics.hpp"
 #include "planning/planner.hpp"
+#include "scenario/planner_setup.hpp"
 #include "scenario/run_setup.hpp"
 #include "scenario/scenario.hpp"
 #include "splines/piecewise_bezier.hpp"
@@ -65,6 +67,19 @@ class PlanBook {
   /// The robot's calls have failed with start_infeasible since its last other call.
   std::vector<bool> start_infeasible_streak_;
   std::map<std::string, std::size_t> status_counts_;
+};
+
+/// The robots of a run: one planner per robot from `factory`, each at rest at its start.
+struct Team {
+  Team(const scenario::RunSetup& world, const scenario::PlannerFactory& factory);
+  std::vector<std::unique_ptr<planning::Planner>> planners;
+  std::vector<Motion> motions;
+  std::vector<metrics::RobotBody> bodies;
+  /// Every robot's executed position at time t (one buffer, overwritten by the next call).
+  [[nodiscard]] const Points& positionsAt(double t);
+
+ private:
+  Points positions_;
 };
 
 /// Records the map boxes and the desired-trajectory waypoints of `world` into `result`.

@@ -34,26 +34,16 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
   RunResult result;
   detail::recordWorld(world, options, result);
 
-  std::vector<std::unique_ptr<planning::Planner>> planners;
-  std::vector<Motion> motions;
-  std::vector<metrics::RobotBody> bodies;
-  planners.reserve(n);
-  motions.reserve(n);
-  for (const scenario::RobotSetup& robot : world.robots) {
-    planners.push_back(factory(robot.task));
-    motions.emplace_back(robot.start);
-    bodies.push_back(metrics::RobotBody{robot.task.shape, robot.goal});
-  }
+  detail::Team team(world, factory);
+  std::vector<std::unique_ptr<planning::Planner>>& planners = team.planners;
+  std::vector<Motion>& motions = team.motions;
+  const std::vector<metrics::RobotBody>& bodies = team.bodies;
 
   metrics::MetricsRecorder recorder(bodies, world.obstacles.get(), scenario.metrics);
   detail::PlanBook book(n);
 
-  Points positions(n);
-  const std::function<const Points&(double)> positionsAt = [&](double t) -> const Points& {
-    for (std::size_t i = 0; i < n; ++i) {
-      positions[i] = motions[i].position(t);
-    }
-    return positions;
+  const std::function<const Points&(double)> positionsAt = [&team](double t) -> const Points& {
+    return team.positionsAt(t);
   };
   detail::TrajectoryOutput output(options.record_trajectories, output_period, n);
 

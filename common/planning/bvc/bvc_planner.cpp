@@ -195,29 +195,11 @@ PlanResult BvcPlanner::doPlan(const Snapshot& snapshot, const core::StopConditio
   problem.skip_unreachable_faces = config_.continuous_constraints;
 
   MpcSolution solution = solveMpc(chain_, problem, *solver_, stop);
-  result.stages.push_back({"qp_build", solution.build_seconds});
-  result.stages.push_back({"qp_solve", solution.qp.solve_time_s});
-
   std::ostringstream detail;
-  detail << problem.cell.size() << " robot-robot faces (" << relaxed << " relaxed); qp " << solution.num_variables
-         << " variables, " << solution.num_constraints << " rows, " << solution.qp.iterations
+  detail << problem.cell.size() << " robot-robot faces (" << relaxed << " relaxed); qp "
+         << solution.num_variables << " variables, " << solution.num_constraints << " rows, " << solution.qp.iterations
          << " iterations";
-  switch (solution.status) {
-    case MpcStatus::kSolved:
-      result.status = PlanStatus::kSuccess;
-      result.trajectory = std::move(solution.trajectory);
-      result.message = detail.str();
-      break;
-    case MpcStatus::kTimeLimit:
-      result.status = PlanStatus::kTimeLimit;
-      result.message = solution.message;
-      break;
-    case MpcStatus::kInitialStateInfeasible:
-    case MpcStatus::kQpFailed:
-      result.status = PlanStatus::kOptimizationFailed;
-      result.message = solution.message + " (" + detail.str() + ")";
-      break;
-  }
+  toPlanResult(std::move(solution), detail.str(), result);
   return result;
 }
 

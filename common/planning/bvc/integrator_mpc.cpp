@@ -464,4 +464,25 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
   return out;
 }
 
+void toPlanResult(MpcSolution solution, const std::string& detail, PlanResult& result) {
+  result.stages.push_back({"qp_build", solution.build_seconds});
+  result.stages.push_back({"qp_solve", solution.qp.solve_time_s});
+  switch (solution.status) {
+    case MpcStatus::kSolved:
+      result.status = PlanStatus::kSuccess;
+      result.trajectory = std::move(solution.trajectory);
+      result.message = detail;
+      break;
+    case MpcStatus::kTimeLimit:
+      result.status = PlanStatus::kTimeLimit;
+      result.message = solution.message;
+      break;
+    case MpcStatus::kInitialStateInfeasible:
+    case MpcStatus::kQpFailed:
+      result.status = PlanStatus::kOptimizationFailed;
+      result.message = solution.message + " (" + detail + ")";
+      break;
+  }
+}
+
 }  // namespace mrnav::planning::bvc

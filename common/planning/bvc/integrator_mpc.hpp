@@ -7,6 +7,7 @@
 #include "core/types.hpp"
 #include "geometry/aligned_box.hpp"
 #include "geometry/hyperplane.hpp"
+#include "planning/planner.hpp"
 #include "qp/qp.hpp"
 #include "splines/piecewise_bezier.hpp"
 
@@ -107,5 +108,10 @@ struct MpcSolution {
 [[nodiscard]] MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
                                    const qp::Solver& solver,
                                    const core::StopCondition& stop = core::StopCondition());
+
+/// The planner's result for a solved (or failed) MPC: stage timings qp_build and qp_solve
+/// appended, status kSuccess / kTimeLimit / kOptimizationFailed, the trajectory on success, and
+/// `detail` (sizes of the problem) in the message.
+void toPlanResult(MpcSolution solution, const std::string& detail, PlanResult& result);
 
 }  // namespace mrnav::planning::bvc

@@ -324,3 +324,79 @@ TEST(Report, WritesSummaryAndCsvFiles) {
 
 }  // namespace
 }  // namespace mrnav::lab
+
+namespace mrnav::lab {
+namespace {
+
+TEST(AsynchronousSimulation, EachRobotPlansWithItsOwnPeriodAndPhase) {
+  const scenario::Scenario s = swapScenario(
+      "{metrics: {stop_when_settled: false}, duration: 6, simulation: {asynchrony: {enabled: "
+      "true, period_min: 0.5, period_max: 1.5, phase: random, planning_duration: 0.05}}}");
+  const RunResult a = simulateRun(s, 3, factoryOf<testing::FailingPlanner>());
+  const RunResult b = simulateRun(s, 3, factoryOf<testing::FailingPlanner>());
+  std::vector<std::vector<double>> starts(2);
+  for (const PlanFailure& f : a.failures) {
+    starts.at(f.robot).push_back(f.t);
+  }
+  for (const std::vector<double>& t : starts) {
+    ASSERT_GE(t.size(), 3U);
+    const double period = t[1] - t[0];
+    EXPECT_GE(period, 0.5 - 1e-9);
+    EXPECT_LE(period, 1.5 + 1e-9);
+    EXPECT_LT(t[0], period + 1e-9) << "the phase lies in [0, period)";
+    for (std::size_t k = 2; k < t.size(); ++k) {
+      EXPECT_NEAR(t[k] - t[k - 1], period, 1e-9);
+    }
+  }
+  EXPECT_NE(starts[0][1] - starts[0][0], starts[1][1] - starts[1][0]) << "periods are per robot";
+  ASSERT_EQ(a.failures.size(), b.failures.size());
+  for (std::size_t k = 0; k < a.failures.size(); ++k) {
+    EXPECT_EQ(a.failures[k].t, b.failures[k].t) << "a seed fixes the schedule";
+  }
+  EXPECT_EQ(a.end_reason, "duration");
+}
+
+TEST(AsynchronousSimulation, APlanTakesEffectAPlanningDurationAfterItsStart) {
+  // One straight plan per robot at phase 0 (asynchrony on, zero phases): the robots sit still
+  // for d = 0.3 s, then fly at 1 m/s, so after 2 s they moved 1.7 m.
+  const scenario::Scenario s = swapScenario(
+      "{metrics: {stop_when_settled: false}, duration: 2, replanning_period: 0.5, simulation: "
+      "{output_period: 0.1, asynchrony: {enabled: true, phase: zero, planning_duration: 0.3}}}");
+  const RunResult run = simulateRun(s, 0, factoryOf<testing::StraightPlanner>());
+  for (const TrajectorySample& sample : run.executed) {
+    const double start_x = sample.robot == 0 ? -3.0 : 3.0;
+    const double moved = std::abs(sample.position.x() - start_x);
+    EXPECT_NEAR(moved, std::max(0.0, sample.t - 0.3), 1e-9) << "t=" << sample.t;
+  }
+}
+
+TEST(AsynchronousSimulation, ADshtPlannerWithoutSignalsStaysBehindItsFirstPlanes) {
+  // async_bvc with every signal lost and no bound U: H_ij(0) (the bisector x = 0) is never
+  // discarded, so the swapping robots stop short of it: no collision, both deadlocked.
+  scenario::Scenario s = swapScenario(
+      "{metrics: {stop_when_settled: false}, duration: 12, replanning_period: 0.5, "
+      "robots: {formation: list, list: [{start: [-3, 0, 1], goal: [3, 0, 1]}, {start: [3, 0.3, 1],"
+      " goal: [-3, 0.3, 1]}], max_derivative: [3.4642, 8.6603], continuity: 1}, "
+      "planner: {name: async_bvc}, "
+      "simulation: {communication: {drop_probability: 1.0}, asynchrony: {enabled: true}}}");
+  const RunResult run = simulateRun(s, 0, scenario::plannerFactory(s));
+  ASSERT_TRUE(run.dsht.used);
+  EXPECT_GT(run.dsht.signals_broadcast, 0U);
+  EXPECT_EQ(run.dsht.signals_dropped, run.dsht.signals_broadcast);
+  for (const metrics::RobotOutcome& o : run.robots) {
+    EXPECT_FALSE(o.collided);
+    EXPECT_TRUE(o.deadlocked);
+    EXPECT_LT(std::abs(o.final_position.x()), 3.0);
+    EXPECT_GT(o.final_position.x() * o.start.x(), 0.0) << "still on its own side of x = 0";
+  }
+  // With U = 2 s the old planes expire without any message and both robots get through.
+  s.simulation.dsht.max_success_interval = 2.0;
+  const RunResult bounded = simulateRun(s, 0, scenario::plannerFactory(s));
+  for (const metrics::RobotOutcome& o : bounded.robots) {
+    EXPECT_FALSE(o.collided);
+    EXPECT_TRUE(o.reached_goal);
+  }
+}
+
+}  // namespace
+}  // namespace mrnav::lab
