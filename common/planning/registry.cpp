@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "core/config.hpp"
+#include "planning/bvc/bvc_planner.hpp"
 #include "planning/bvc/ebvc_planner.hpp"
 #include "planning/rlss/rlss_planner.hpp"
 
@@ -43,12 +44,21 @@ YAML::Node withContext(const YAML::Node& given, const std::string& path,
   return params;
 }
 
-template <class Config, class PlannerType>
+/// Constructs PlannerType(task, config, extra...) for a fixed constructor argument list.
+template <class PlannerType, auto... Extra>
+struct Construct {
+  template <class Config>
+  static std::unique_ptr<Planner> make(RobotTask task, const Config& config) {
+    return std::make_unique<PlannerType>(std::move(task), config, Extra...);
+  }
+};
+
+template <class Config, class Maker>
 class Loaded final : public LoadedPlanner {
  public:
   explicit Loaded(Config config) : config_(std::move(config)) {}
   std::unique_ptr<Planner> create(RobotTask task) const override {
-    return std::make_unique<PlannerType>(std::move(task), config_);
+    return Maker::make(std::move(task), config_);
   }
   YAML::Node describe() const override { return YAML::Load(core::describeConfig(config_)); }
 
@@ -56,8 +66,8 @@ class Loaded final : public LoadedPlanner {
   Config config_;
 };
 
-/// The registry entry of a planner type constructed from (RobotTask, Config).
-template <class Config, class PlannerType>
+/// The registry entry of a planner type constructed from (RobotTask, Config, Extra...).
+template <class Config, class PlannerType, auto... Extra>
 PlannerEntry entry(std::string name, std::string label, std::string description,
                    double obstacle_guarantee_s = std::numeric_limits<double>::infinity()) {
   PlannerEntry e;
@@ -68,8 +78,21 @@ PlannerEntry entry(std::string name, std::string label, std::string description,
   e.load = [](const YAML::Node& params, const std::string& path, const PlannerContext& context) {
     const YAML::Node effective = withContext<Config>(params, path, context);
     return std::shared_ptr<const LoadedPlanner>(
-        std::make_shared<Loaded<Config, PlannerType>>(core::loadConfig<Config>(effective, path)));
+        std::make_shared<Loaded<Config, Construct<PlannerType, Extra...>>>(
+            core::loadConfig<Config>(effective, path)));
   };
+  return e;
+}
+
+/// `e` for a planner that ignores static obstacles.
+PlannerEntry withoutObstacles(PlannerEntry e) {
+  e.avoids_static_obstacles = false;
+  return e;
+}
+
+/// `e` for a planner that avoids teammates with DSHT constraints built with `separator`.
+PlannerEntry withDsht(PlannerEntry e, dsht::SeparatorKind separator) {
+  e.dsht_separator = separator;
   return e;
 }
 
@@ -81,6 +104,16 @@ const std::vector<PlannerEntry>& plannerRegistry() {
           "rlss", "RLSS", "buffered-SVM planning without communication (Ch. 4)"),
       entry<bvc::EbvcConfig, bvc::EbvcPlanner>(
           "ebvc", "eBVC", "extended buffered Voronoi cell MPC baseline (Sec. 4.6.3.1)", 0.1),
+      withoutObstacles(entry<bvc::BvcConfig, bvc::BvcPlanner>(
+          "bvc", "BVC", "buffered Voronoi cell MPC, synchronous, obstacle-free (Sec. 5.6.1)")),
+      withDsht(withoutObstacles(entry<bvc::BvcConfig, bvc::AsyncBvcPlanner>(
+                   "async_bvc", "AsyncBVC",
+                   "BVC on Voronoi hyperplane trajectories, obstacle-free (Sec. 5.6.2)")),
+               dsht::SeparatorKind::kVoronoi),
+      withDsht(entry<rlss::RlssConfig, rlss::RlssPlanner, true>(
+                   "async_rlss", "async RLSS",
+                   "RLSS with DSHT teammate constraints on the whole plan (Ch. 4 + Sec. 5.5)"),
+               dsht::SeparatorKind::kSvm),
   };
   return entries;
 }

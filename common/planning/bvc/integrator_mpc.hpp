@@ -7,6 +7,7 @@
 #include "core/types.hpp"
 #include "geometry/aligned_box.hpp"
 #include "geometry/hyperplane.hpp"
+#include "planning/planner.hpp"
 #include "qp/qp.hpp"
 #include "splines/piecewise_bezier.hpp"
 
@@ -66,6 +67,18 @@ struct MpcProblem {
   /// Violation of a constraint by the fixed x_0 or by the rolled-out solution that is still
   /// accepted (solver and round-off residue) [m, m/s^d].
   double tolerance{1e-5};
+  /// Also constrain the Bezier control points of every step's exact response (positions in the
+  /// cell and bounds, derivatives 1..order-1 within their limits), so that by the convex hull
+  /// property every constraint holds at every instant of the trajectory after the first step;
+  /// the first step's inner control points are fixed by x_0, so its curve is constrained at the
+  /// instants dt/4, dt/2 and 3 dt/4 instead. false: at the step instants only, as the text's
+  /// discrete-time MPC (Sec. 4.6.3.1).
+  bool continuous_constraints{false};
+  /// Leave out the cell rows of every step that the step cannot reach: with the per-axis speed
+  /// bound v, p_k stays in the box x_0 +- v k dt, and a face that holds on the whole box is
+  /// redundant there. The optimum is unchanged; the QP shrinks when the cell has many far faces
+  /// (AsyncBVC's hyperplane trajectories).
+  bool skip_unreachable_faces{false};
 };
 
 enum class MpcStatus {
@@ -95,5 +108,10 @@ struct MpcSolution {
 [[nodiscard]] MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
                                    const qp::Solver& solver,
                                    const core::StopCondition& stop = core::StopCondition());
+
+/// The planner's result for a solved (or failed) MPC: stage timings qp_build and qp_solve
+/// appended, status kSuccess / kTimeLimit / kOptimizationFailed, the trajectory on success, and
+/// `detail` (sizes of the problem) in the message.
+void toPlanResult(MpcSolution solution, const std::string& detail, PlanResult& result);
 
 }  // namespace mrnav::planning::bvc

@@ -175,7 +175,15 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
 
   // Robot-robot BSVMs on the first piece (Alg. 3 lines 5-7).
   const geometry::AlignedBox body = input.shape.translated(p);
-  if (input.robots != nullptr) {
+  if (input.teammate_constraints != nullptr) {
+    // DSHT constraints hold over the whole plan (Sec. 5.5.3), so on every piece.
+    for (std::size_t i = 0; i < pieces; ++i) {
+      for (const TeammateConstraint& c : *input.teammate_constraints) {
+        planes_[i].push_back({collision::shiftByShape(c.plane, input.shape), 0.0, true});
+      }
+    }
+    report.robot_planes = static_cast<int>(input.teammate_constraints->size());
+  } else if (input.robots != nullptr) {
     for (std::size_t k = 0; k < input.robots->size(); ++k) {
       const SensedRobot& robot = (*input.robots)[k];
       if (body.distance(robot.shape) > config_.robot_check_distance) {
