@@ -53,7 +53,7 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
 
   recorder.record(0.0, positionsAt(0.0));
   if (observer != nullptr) {
-    observer->sampled(0.0, positions, recorder);
+    observer->sampled(0.0, positionsAt(0.0), recorder);
   }
   const core::StopCondition no_limit;
   std::size_t k = 0;

@@ -323,7 +323,7 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
           weight.assign(static_cast<std::size_t>(r) + 1, 0.0);
           for (int i = 0; i <= r; ++i) {
             weight[static_cast<std::size_t>(i)] =
-                binomial(r, i) / binomial(q, i) * std::pow(dt, i) / factorial(i);
+                splines::binomial(r, i) / splines::binomial(q, i) * std::pow(dt, i) / factorial(i);
           }
           // One axis of P_r as (indices, coefficients, constant from the fixed x_0).
           const auto axisTerms = [&](int axis, double scale, std::vector<int>& idx,

@@ -1,9 +1,10 @@
 # Stack system-test scenario (tests/system, docs/deploy.md): 8 robots on a circle of radius 4 m
-# swap to antipodal points through the centre in the kinematic world, each running RLSS in its
-# own medium_horizon_planner process. Two pillars near the straight paths make the planners use
+# swap to antipodal points through the centre in the kinematic world, each running async RLSS
+# (RLSS with DSHT teammate constraints, Ch. 5) in its own medium_horizon_planner process; the
+# planners exchange planning-success signals over the radio (--link). Two pillars near the straight paths make the planners use
 # the static map. Small enough to finish in well under a minute of wall time on 2 cores.
 name: stack_kinematic_8
-description: "Stack: 8-robot circle swap, kinematic world, RLSS planners over Fast DDS"
+description: "Stack: 8-robot circle swap, kinematic world, async RLSS planners over Fast DDS"
 seed: 0
 duration: 40.0
 replanning_period: 0.1
@@ -26,7 +27,15 @@ desired:
   kind: straight
   speed: 1.2
 planner:
-  name: rlss
+  name: async_rlss
+  async_rlss:
+    planning_horizon: 3.0
+    search_step: 0.5
+    safety_duration: 0.11
+    obstacle_check_distance: 1.0
+    robot_check_distance: 2.0
+    bezier_degree: 8
+  # The synchronous RLSS of Ch. 4 (`--set planner.name=rlss`), for comparison.
   rlss:
     planning_horizon: 3.0
     search_step: 0.5
