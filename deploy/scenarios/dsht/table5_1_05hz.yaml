@@ -21,7 +21,7 @@ desired:
   speed: 2.0
 planner:
   name: async_bvc
-  bvc: {robot_radius: 0.4, right_hand_offset: 3.0}
+  bvc: {robot_radius: 0.4, right_hand_offset: 2.0}
   async_bvc: {robot_radius: 0.4, right_hand_offset: 3.0, relax_violated_buffers: true}
   rlss: {safety_duration: 2.2}        # RLSS needs >= replanning_period
   async_rlss: {safety_duration: 2.2}
