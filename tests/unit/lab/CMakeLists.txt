@@ -32,7 +32,7 @@ if(MRNAV_BUILD_TESTS AND TARGET mrnav-experiment)
       -DEXE=$<TARGET_FILE:mrnav-experiment>
       -DSCENARIO=${PROJECT_SOURCE_DIR}/deploy/scenarios/dsht/table5_1_05hz.yaml
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dsht_table5_1_05hz_bvc
-      -DPLANNER=bvc -DSEED=0 -DDURATION=60 -DCLAIM=mismatched
+      -DPLANNER=bvc -DSEED=1 -DDURATION=60 -DCLAIM=mismatched
       -P ${CMAKE_CURRENT_SOURCE_DIR}/dsht_table_claim.cmake)
   add_test(NAME lab.dsht_table5_2_exp8_async_bvc_safe
     COMMAND ${CMAKE_COMMAND}
