@@ -64,11 +64,13 @@ PlannerService::PlannerService(service_kit::ServiceContext& context)
     // sample the same instants (docs/deploy.md, "DSHT in the stack").
     planning::dsht::DshtConfig dsht = config_.dsht;
     dsht.separator = *entry.dsht_separator;
-    dsht.detection_rate = 1.0 / context.config.stack.world.odometry_period_s;
+    const double publication_rate = 1.0 / context.config.stack.world.odometry_period_s;
+    frame_stride_ = std::max<std::int64_t>(1, std::llround(publication_rate / config_.dsht.detection_rate));
+    dsht.detection_rate = publication_rate / double(frame_stride_);
     dsht_.emplace(robot_, dsht, 0.0);
-    spdlog::info("DSHT: separator {}, detection rate {:.1f} Hz (world publication period), capacity {} per "
+    spdlog::info("DSHT: separator {}, detection rate {:.1f} Hz (every {} world publications), capacity {} per "
                  "teammate, U {} s",
-                 planning::dsht::toString(dsht.separator), dsht.detection_rate, dsht.capacity_per_teammate,
+                 planning::dsht::toString(dsht.separator), dsht.detection_rate, frame_stride_, dsht.capacity_per_teammate,
                  dsht.max_success_interval);
   }
   spdlog::info("config loaded: planner {} {}", planner_->name(),
@@ -108,8 +110,11 @@ void PlannerService::receive() {
   std::vector<dds::TeammateShapeStateSample> samples = teammate_reader_.take();
   if (dsht_) {
     for (const dds::TeammateShapeStateSample& s : samples) {
-      const std::int64_t frame = std::llround(s.header.stamp_s * dsht_->config().detection_rate);
-      if (frame > last_frame_) {
+      // Every frame_stride_-th publication is a detection frame, the same ones for every robot.
+      const std::int64_t publication = std::llround(s.header.stamp_s * dsht_->config().detection_rate *
+                                                    double(frame_stride_));
+      const std::int64_t frame = publication / frame_stride_;
+      if (publication % frame_stride_ == 0 && frame > last_frame_) {
         planning::SensedRobot r;
         r.id = s.header.robot_id;
         r.position = s.position;
@@ -222,7 +227,16 @@ void PlannerService::planOnce(double start_s) {
                         std::chrono::duration<double>(limit)))
                   : core::StopCondition();
   const std::uint64_t iteration = stats_.iterations++;
-  planning::PlanResult result = planner_->plan(snapshot, stop);
+  planning::PlanResult result;
+  try {
+    result = planner_->plan(snapshot, stop);
+  } catch (const std::exception& e) {
+    // Conventions "Errors": caught once per request; the robot keeps its current plan.
+    result.status = planning::PlanStatus::kOptimizationFailed;
+    result.message = std::string("planner threw: ") + e.what();
+    ++stats_.exceptions;
+    spdlog::error("iteration {} at t = {:.3f} s: {}", iteration, start_s, result.message);
+  }
   stats_.planning_s += result.total_seconds;
   stats_.call_ms.push_back(1e3 * result.total_seconds);
   ++stats_.statuses[planning::toString(result.status)];
@@ -315,6 +329,7 @@ std::string PlannerService::statisticsDetail() const {
                          {"rejected_samples", monitor_.rejectedTotal()},
                          {"radio", radioStatistics()},
                          {"dsht_holds", stats_.dsht_holds},
+                         {"planner_exceptions", stats_.exceptions},
                          {"signals_sent", stats_.signals_sent},
                          {"signals_received", stats_.signals_received}};
   return j.dump();

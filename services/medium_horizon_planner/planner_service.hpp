@@ -43,6 +43,7 @@ struct PlanningStatistics {
   std::map<std::string, std::pair<std::uint64_t, double>> stages;  ///< calls, seconds per stage
   std::map<std::string, std::uint64_t> projections;               ///< by toString(planning::Projection)
   std::uint64_t dsht_holds{0};     ///< iterations skipped because the DSHT active set said hold
+  std::uint64_t exceptions{0};     ///< plan() calls that threw (a bug; counted as failures)
   std::uint64_t signals_sent{0};   ///< own planning-success signals published
   std::uint64_t signals_received{0};  ///< teammates' signals applied or found stale
 };
@@ -109,6 +110,9 @@ class PlannerService {
   /// Shapes of every robot (self included) by world publication stamp, until the frame is fed.
   std::map<std::int64_t, std::vector<planning::SensedRobot>> frames_;
   std::int64_t last_frame_{-1};
+  /// World publications per detection frame (the publication rate over stack.planner.dsht's
+  /// detection rate, rounded, >= 1).
+  std::int64_t frame_stride_{1};
   std::vector<PendingSignal> pending_signals_;
 };
 

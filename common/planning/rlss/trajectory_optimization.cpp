@@ -394,6 +394,15 @@ int TrajectoryOptimizer::firstPiecePlanes(bool with_obstacles) const {
       }));
 }
 
+int TrajectoryOptimizer::robotPlanes() const {
+  int count = 0;
+  for (const std::vector<PieceConstraint>& piece : planes_) {
+    count += static_cast<int>(std::count_if(piece.begin(), piece.end(),
+                                            [](const PieceConstraint& c) { return c.robot; }));
+  }
+  return count;
+}
+
 bool TrajectoryOptimizer::brakingReserveOn() const {
   return config_.braking_reserve && config_.braking_weight > 0.0 && braking_deceleration_ > 0.0 &&
          continuity_ >= 1;
@@ -825,7 +834,7 @@ OptimizationResult TrajectoryOptimizer::solveOnce(const std::vector<double>& dur
   Qp q(durations, config_.bezier_degree, pieces,
        brakingReserveOn() ? firstPiecePlanes(config_.braking_reserve_obstacles) : 0,
        oneSidedPreference() ? firstPiecePlanes(false) : 0,
-       soft_robot_planes_ ? firstPiecePlanes(false) : 0);
+       soft_robot_planes_ ? robotPlanes() : 0);
   q.origin = state_[0];
   q.start = startControlPoints(durations[0]);
   q.t_b = std::min(config_.replanning_period, durations[0]);

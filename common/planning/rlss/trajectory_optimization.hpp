@@ -221,6 +221,9 @@ class TrajectoryOptimizer {
                                                         int j) const;
   /// Planes of piece 1: the teammate ones, and the obstacle ones too when `with_obstacles`.
   [[nodiscard]] int firstPiecePlanes(bool with_obstacles) const;
+  /// Robot planes of every piece (one soft slack each when soft_robot_planes_; async RLSS puts
+  /// its DSHT planes on every piece, synchronous RLSS only on the first).
+  [[nodiscard]] int robotPlanes() const;
   [[nodiscard]] bool brakingReserveOn() const;
   [[nodiscard]] bool oneSidedPreference() const;
   /// Adds the BSVM of every map obstacle that piece i of `trajectory` may reach but that has no

@@ -60,3 +60,5 @@ stack:
     planning_lag_s: 0.1
     projection_tolerance_m: 0.05
     teammate_timeout_s: 2.0
+    # DSHT frames at 10 Hz (every 5th world publication): fewer planes per QP than 50 Hz.
+    dsht: {detection_rate: 10.0}
