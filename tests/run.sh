@@ -16,13 +16,15 @@ cmake --build build -j2
 # failed: they start real DDS processes and are sensitive to other load on a 2-core machine.
 # ctest's output still lists every test that needed the second attempt.
 # Hostile input under AddressSanitizer + UndefinedBehaviorSanitizer: a second build tree with
-# only the fuzz test and what it links (tests/fuzz/, docs/security.md).
+# only the fuzz test and what it links (tests/fuzz/, docs/security.md). new_delete_type_mismatch
+# is off because Fast DDS 2.9.1 itself deletes an RTPSWriter through a base of another size when
+# a writer goes (outside MRNAV's code, reported in docs/security.md); every other check stays on.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMRNAV_BUILD_TESTS=ON \
   -DMRNAV_SANITIZE=ON -DMRNAV_WARNINGS_AS_ERRORS=ON "$@"
 cmake --build build-asan -j2 --target mrnav-test-fuzz
 
 set +e
-ASAN_OPTIONS=detect_leaks=0 build-asan/tests/mrnav-test-fuzz
+ASAN_OPTIONS=detect_leaks=0:new_delete_type_mismatch=0 build-asan/tests/mrnav-test-fuzz
 fuzz_status=$?
 ctest --test-dir build --output-on-failure -j2 --timeout 600 -LE system
 status=$?
