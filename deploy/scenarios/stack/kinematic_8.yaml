@@ -43,6 +43,9 @@ planner:
     obstacle_check_distance: 1.0
     robot_check_distance: 2.0
     bezier_degree: 8
+# The lab (mrnav-experiment) samples the DSHTs at the rate the stack uses (stack.planner.dsht).
+simulation:
+  dsht: {detection_rate: 10.0}
 metrics:
   goal_reach_distance: 0.25
   deadlock_window: 1.0
