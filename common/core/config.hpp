@@ -309,6 +309,13 @@ void validateConfig(const Config& config, const std::string& path = "") {
   out.throwIfAny();
 }
 
+/// `config` after validateConfig(): for constructors that validate in their initialiser list.
+template <class Config>
+[[nodiscard]] Config validated(Config config, const std::string& path = "") {
+  validateConfig(config, path);
+  return config;
+}
+
 /// YAML text of the effective values (with field documentation as comments if requested).
 template <class Config>
 std::string describeConfig(const Config& config, bool with_docs = false) {

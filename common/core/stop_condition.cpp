@@ -16,6 +16,13 @@ StopCondition StopCondition::after(std::chrono::nanoseconds budget) {
   return deadline(Clock::now() + budget);
 }
 
+StopCondition StopCondition::afterSeconds(double seconds) {
+  if (!(seconds > 0.0)) {
+    return StopCondition();
+  }
+  return after(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(seconds)));
+}
+
 StopCondition StopCondition::cancelFlag(std::shared_ptr<const std::atomic<bool>> flag) {
   MRNAV_DEMAND(flag != nullptr, "cancel flag must not be null");
   StopCondition c;

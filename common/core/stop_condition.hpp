@@ -20,6 +20,9 @@ class StopCondition {
   static StopCondition deadline(Clock::time_point deadline);
   /// Stops `budget` after now.
   static StopCondition after(std::chrono::nanoseconds budget);
+  /// Stops `seconds` after now; a budget <= 0 never stops (the convention of time-limit keys
+  /// such as simulation.planning_time_limit).
+  static StopCondition afterSeconds(double seconds);
   /// Stops when `*flag` becomes true; the flag must outlive every copy.
   static StopCondition cancelFlag(std::shared_ptr<const std::atomic<bool>> flag);
 

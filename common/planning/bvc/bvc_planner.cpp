@@ -29,10 +29,6 @@ Sphere egoSphere(const geometry::AlignedBox& shape, double radius) {
   return Sphere{enclosing.center, radius};
 }
 
-BvcConfig validated(BvcConfig config) {
-  core::validateConfig(config);
-  return config;
-}
 
 }  // namespace
 
@@ -61,7 +57,7 @@ void BvcConfig::validate(core::Violations& out, const std::string& path) const {
 
 BvcPlanner::BvcPlanner(RobotTask task, BvcConfig config, TeammateSource source)
     : Planner(std::move(task)),
-      config_(validated(std::move(config))),
+      config_(core::validated(std::move(config))),
       source_(source),
       chain_(IntegratorChain::forContinuity(this->task().continuity, config_.time_step)),
       sphere_(egoSphere(this->task().shape, config_.robot_radius)),

@@ -10,15 +10,6 @@
 
 namespace mrnav::planning::bvc {
 
-namespace {
-
-EbvcConfig validated(EbvcConfig config) {
-  core::validateConfig(config);
-  return config;
-}
-
-}  // namespace
-
 void EbvcConfig::validate(core::Violations& out, const std::string& path) const {
   using core::joinPath;
   out.require(horizon_steps >= 1 && horizon_steps <= 10000, joinPath(path, "horizon_steps"),
@@ -44,7 +35,7 @@ void EbvcConfig::validate(core::Violations& out, const std::string& path) const 
 
 EbvcPlanner::EbvcPlanner(RobotTask task, EbvcConfig config)
     : Planner(std::move(task)),
-      config_(validated(std::move(config))),
+      config_(core::validated(std::move(config))),
       chain_(IntegratorChain::forContinuity(this->task().continuity, config_.time_step)),
       position_bounds_(geometry::shrinkWorkspace(this->task().workspace, this->task().shape)),
       sphere_(enclosingSphere(this->task().shape)),

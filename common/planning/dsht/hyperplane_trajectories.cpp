@@ -18,10 +18,6 @@ constexpr Frame kNoFrame = std::numeric_limits<Frame>::max();
 // Times beyond this are rejected so that frame arithmetic cannot overflow [s].
 constexpr double kMaxAbsTime = 1e9;
 
-DshtConfig validated(DshtConfig config) {
-  core::validateConfig(config);
-  return config;
-}
 
 }  // namespace
 
@@ -96,7 +92,7 @@ HyperplaneTrajectories::Track::Track(RobotId teammate, int capacity, Frame start
     : id(teammate), tail(start), last_input(start - 1), complete_from(start), runs(capacity) {}
 
 HyperplaneTrajectories::HyperplaneTrajectories(RobotId self, DshtConfig config, double start_time)
-    : self_(self), config_(validated(config)), start_(0), own_stamp_(0), newest_information_(0) {
+    : self_(self), config_(core::validated(config)), start_(0), own_stamp_(0), newest_information_(0) {
   if (!std::isfinite(start_time) || std::abs(start_time) > kMaxAbsTime) {
     throw std::invalid_argument(
         "HyperplaneTrajectories: start_time must be finite and within 1e9 s");
