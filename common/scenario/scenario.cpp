@@ -124,12 +124,17 @@ void CommunicationConfig::validate(core::Violations& out, const std::string& pat
               core::joinPath(path, "drop_probability"), "in [0, 1]", drop_probability);
 }
 
-void DshtSimulationConfig::validate(core::Violations& out, const std::string& path) const {
+planning::dsht::DshtConfig DshtSimulationConfig::toDshtConfig(planning::dsht::SeparatorKind separator) const {
   planning::dsht::DshtConfig config;
   config.detection_rate = detection_rate;
   config.capacity_per_teammate = capacity_per_teammate;
   config.max_success_interval = max_success_interval;
-  config.validate(out, path);
+  config.separator = separator;
+  return config;
+}
+
+void DshtSimulationConfig::validate(core::Violations& out, const std::string& path) const {
+  toDshtConfig(planning::dsht::SeparatorKind::kSvm).validate(out, path);
 }
 
 void BoxSpec::validate(core::Violations& out, const std::string& path) const {

@@ -13,6 +13,7 @@
 #include "core/config.hpp"
 #include "core/types.hpp"
 #include "map/generators.hpp"
+#include "planning/dsht/dsht_config.hpp"
 
 namespace mrnav::scenario {
 
@@ -283,8 +284,8 @@ struct CommunicationConfig {
   void validate(core::Violations& out, const std::string& path) const;
 };
 
-/// The per-robot DSHT bookkeeping of the lab (dsht::DshtConfig without the separator, which is
-/// the planner's: planning::PlannerEntry::dsht_separator).
+/// The per-robot DSHT bookkeeping of the lab and of the planner service (dsht::DshtConfig
+/// without the separator, which is the planner's: planning::PlannerEntry::dsht_separator).
 struct DshtSimulationConfig {
   /// Detection rate of the shared frame clock [Hz], in (0, 1000] (Sec. 5.6.3: 30).
   double detection_rate{30.0};
@@ -302,6 +303,8 @@ struct DshtSimulationConfig {
       "U, bound on the time between successful plans [s], 0 = none");
   }
   void validate(core::Violations& out, const std::string& path) const;
+  /// The DshtConfig of these values with the planner's separator.
+  [[nodiscard]] planning::dsht::DshtConfig toDshtConfig(planning::dsht::SeparatorKind separator) const;
 };
 
 /// Numerical settings of the synchronized simulation.

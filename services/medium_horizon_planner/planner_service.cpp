@@ -62,10 +62,9 @@ PlannerService::PlannerService(service_kit::ServiceContext& context)
   if (entry.dsht_separator) {
     // The frames are the world's publication stamps of teammate shapes, so both robots of a pair
     // sample the same instants (docs/deploy.md, "DSHT in the stack").
-    planning::dsht::DshtConfig dsht = config_.dsht;
-    dsht.separator = *entry.dsht_separator;
+    planning::dsht::DshtConfig dsht = scenario_.simulation.dsht.toDshtConfig(*entry.dsht_separator);
     const double publication_rate = 1.0 / context.config.stack.world.odometry_period_s;
-    frame_stride_ = std::max<std::int64_t>(1, std::llround(publication_rate / config_.dsht.detection_rate));
+    frame_stride_ = std::max<std::int64_t>(1, std::llround(publication_rate / dsht.detection_rate));
     dsht.detection_rate = publication_rate / double(frame_stride_);
     dsht_.emplace(robot_, dsht, 0.0);
     spdlog::info("DSHT: separator {}, detection rate {:.1f} Hz (every {} world publications), capacity {} per "
@@ -221,11 +220,7 @@ void PlannerService::planOnce(double start_s) {
       snapshot.teammate_constraints.push_back({c.teammate, c.plane});
     }
   }
-  const double limit = scenario_.simulation.planning_time_limit;
-  const core::StopCondition stop =
-      limit > 0.0 ? core::StopCondition::after(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                        std::chrono::duration<double>(limit)))
-                  : core::StopCondition();
+  const core::StopCondition stop = core::StopCondition::afterSeconds(scenario_.simulation.planning_time_limit);
   const std::uint64_t iteration = stats_.iterations++;
   planning::PlanResult result;
   try {

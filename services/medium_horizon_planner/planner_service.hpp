@@ -110,7 +110,7 @@ class PlannerService {
   /// Shapes of every robot (self included) by world publication stamp, until the frame is fed.
   std::map<std::int64_t, std::vector<planning::SensedRobot>> frames_;
   std::int64_t last_frame_{-1};
-  /// World publications per detection frame (the publication rate over stack.planner.dsht's
+  /// World publications per detection frame (the publication rate over simulation.dsht's
   /// detection rate, rounded, >= 1).
   std::int64_t frame_stride_{1};
   std::vector<PendingSignal> pending_signals_;

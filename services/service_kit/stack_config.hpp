@@ -7,7 +7,6 @@
 #include "control/sbc.hpp"
 #include "core/config.hpp"
 #include "dynamics/make_dynamics.hpp"
-#include "planning/dsht/dsht_config.hpp"
 #include "scenario/scenario.hpp"
 
 #include <string>
@@ -70,18 +69,12 @@ struct PlannerStackConfig {
   double projection_tolerance_m{0.05};
   /// Teammate states older than this are dropped [s], > 0.
   double teammate_timeout_s{2.0};
-  /// DSHT parameters for planners that use DSHTs (async_bvc, async_rlss, DREAM). The separator is
-  /// the planner's own, and the detection rate is the world's publication rate of teammate
-  /// shapes (1 / stack.world.odometry_period_s), so that both robots of a pair sample the same
-  /// instants; the other keys apply as written (docs/dsht.md).
-  planning::dsht::DshtConfig dsht;
 
   template <class V>
   void visitFields(V& v) {
     v("planning_lag_s", planning_lag_s, "activation delay and inflation horizon [s], >= 0");
     v("projection_tolerance_m", projection_tolerance_m, "open-loop projection tolerance [m], > 0");
     v("teammate_timeout_s", teammate_timeout_s, "teammate states older than this are dropped [s], > 0");
-    v("dsht", dsht, "DSHT parameters of DSHT planners (separator and rate set by the stack)");
   }
   void validate(core::Violations& out, const std::string& path) const;
 };

@@ -80,11 +80,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
   // DSHT bookkeeping and the signal medium.
   std::vector<dsht::HyperplaneTrajectories> books;
   if (separator) {
-    dsht::DshtConfig config;
-    config.detection_rate = scenario.simulation.dsht.detection_rate;
-    config.capacity_per_teammate = scenario.simulation.dsht.capacity_per_teammate;
-    config.max_success_interval = scenario.simulation.dsht.max_success_interval;
-    config.separator = *separator;
+    const dsht::DshtConfig config = scenario.simulation.dsht.toDshtConfig(*separator);
     books.reserve(n);
     for (const scenario::RobotSetup& robot : world.robots) {
       books.emplace_back(robot.task.id, config, 0.0);
@@ -121,7 +117,6 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
     pending[i].reset();
   };
 
-  const core::StopCondition no_limit;
   dsht::ActiveSet active;
   std::int64_t frame = 0;
   std::size_t instants = 0;
@@ -246,10 +241,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
         }
       }
       const core::StopCondition stop =
-          scenario.simulation.planning_time_limit > 0.0
-              ? core::StopCondition::after(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                    std::chrono::duration<double>(scenario.simulation.planning_time_limit)))
-              : no_limit;
+          core::StopCondition::afterSeconds(scenario.simulation.planning_time_limit);
       planning::PlanResult plan = planners[i]->plan(snapshot, stop);
       if (observer != nullptr) {
         observer->planned(static_cast<std::uint32_t>(i), t, plan);

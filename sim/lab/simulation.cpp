@@ -55,7 +55,6 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
   if (observer != nullptr) {
     observer->sampled(0.0, positionsAt(0.0), recorder);
   }
-  const core::StopCondition no_limit;
   std::size_t k = 0;
   double t = 0.0;
   while (true) {
@@ -96,10 +95,7 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
         }
       }
       const core::StopCondition stop =
-          scenario.simulation.planning_time_limit > 0.0
-              ? core::StopCondition::after(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                    std::chrono::duration<double>(scenario.simulation.planning_time_limit)))
-              : no_limit;
+          core::StopCondition::afterSeconds(scenario.simulation.planning_time_limit);
       planning::PlanResult plan = planners[i]->plan(snapshot, stop);
       if (observer != nullptr) {
         observer->planned(static_cast<std::uint32_t>(i), t, plan);

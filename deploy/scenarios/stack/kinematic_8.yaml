@@ -43,7 +43,8 @@ planner:
     obstacle_check_distance: 1.0
     robot_check_distance: 2.0
     bezier_degree: 8
-# The lab (mrnav-experiment) samples the DSHTs at the rate the stack uses (stack.planner.dsht).
+# DSHT frames at 10 Hz, in the lab and the stack (there every 5th world publication): fewer
+# planes per QP than at 30 or 50 Hz.
 simulation:
   dsht: {detection_rate: 10.0}
 metrics:
@@ -63,5 +64,3 @@ stack:
     planning_lag_s: 0.1
     projection_tolerance_m: 0.05
     teammate_timeout_s: 2.0
-    # DSHT frames at 10 Hz (every 5th world publication): fewer planes per QP than 50 Hz.
-    dsht: {detection_rate: 10.0}
