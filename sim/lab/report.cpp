@@ -155,6 +155,8 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
   j["scenario"] = scenario.name;
   j["scenario_file"] = context.scenario_file;
   j["planner"] = scenario.planner.name;
+  const planning::PlannerEntry* entry = planning::findPlanner(scenario.planner.name);
+  j["planner_uses_dsht"] = entry != nullptr && entry->dsht_separator.has_value();
   j["seed"] = context.seed;
   j["jobs"] = context.jobs;
   j["runs"] = s.runs;

@@ -28,11 +28,6 @@ class Failure(Exception):
     pass
 
 
-# Planners that keep teammates safe under asynchronous planning and lossy links (DSHT, Ch. 5):
-# for them the stack must report no colliding robot.
-ASYNC_SAFE_PLANNERS = {"async_rlss", "async_bvc", "dream"}
-
-
 def check(cond, what):
     if not cond:
         raise Failure(what)
@@ -131,7 +126,9 @@ def run_checks(work, outcome, robots=8, expect_loss=False):
     colliding = summary["colliding_robots"]
     check(isinstance(events, int) and (events == 0) == (colliding == 0),
           f"collisions counted and reported: {events} events, {colliding} colliding robots")
-    if summary["planner"] in ASYNC_SAFE_PLANNERS:
+    # Planners with DSHTs (the registry's dsht_separator, Ch. 5) keep every pair apart whatever
+    # the asynchrony and the link: the stack must report no colliding robot for them.
+    if summary["planner_uses_dsht"]:
         check(colliding == 0, f"{summary['planner']} keeps every pair apart under asynchrony ({colliding} colliding)")
     else:
         # Known gap, the DSHT issue ("DSHT: teammates stay safe under asynchronous planning and
