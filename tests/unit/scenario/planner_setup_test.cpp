@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "scenario/desired.hpp"
+#include "shipped_scenarios.hpp"
 
 namespace mrnav::scenario {
 namespace {
@@ -89,17 +90,7 @@ TEST(PlannerSetup, DescribesTheEffectiveConfig) {
 }
 
 TEST(PlannerSetup, EveryShippedScenarioBuildsItsPlanners) {
-  std::vector<std::filesystem::path> files;
-  const std::filesystem::path data(MRNAV_TEST_DATA_DIR);
-  for (const auto& dir : {data / "scenarios", data / ".." / ".." / "deploy" / "scenarios"}) {
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
-      if (entry.path().extension() == ".yaml" &&
-          entry.path().stem().string().find("bad") == std::string::npos) {
-        files.push_back(entry.path());
-      }
-    }
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<std::filesystem::path> files = testing::shippedScenarios();
   ASSERT_GE(files.size(), 15U);
   for (const auto& file : files) {
     SCOPED_TRACE(file.string());

@@ -11,6 +11,7 @@
 #include "scenario/desired.hpp"
 #include "scenario/run_setup.hpp"
 #include "search/grid_path.hpp"
+#include "shipped_scenarios.hpp"
 
 namespace mrnav::scenario {
 namespace {
@@ -310,20 +311,7 @@ TEST(RunSetup, SameSeedSameWorld) {
   }
 }
 
-std::vector<std::filesystem::path> shippedScenarios() {
-  std::vector<std::filesystem::path> files;
-  const std::filesystem::path data(MRNAV_TEST_DATA_DIR);
-  for (const auto& dir : {data / "scenarios", data / ".." / ".." / "deploy" / "scenarios"}) {
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
-      if (entry.path().extension() == ".yaml" &&
-          entry.path().stem().string().find("bad") == std::string::npos) {
-        files.push_back(entry.path());
-      }
-    }
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
+using testing::shippedScenarios;
 
 TEST(ShippedScenarios, EveryFileLoads) {
   const auto files = shippedScenarios();
