@@ -63,13 +63,13 @@ PlannerService::PlannerService(service_kit::ServiceContext& context)
     // The frames are the world's publication stamps of teammate shapes, so both robots of a pair
     // sample the same instants (docs/deploy.md, "DSHT in the stack").
     planning::dsht::DshtConfig dsht = scenario_.simulation.dsht.toDshtConfig(*entry.dsht_separator);
-    const double publication_rate = 1.0 / context.config.stack.world.odometry_period_s;
-    frame_stride_ = std::max<std::int64_t>(1, std::llround(publication_rate / dsht.detection_rate));
-    dsht.detection_rate = publication_rate / double(frame_stride_);
+    frames_.emplace(robot_, 1.0 / context.config.stack.world.odometry_period_s, dsht.detection_rate);
+    dsht.detection_rate = frames_->rate();
     dsht_.emplace(robot_, dsht, 0.0);
     spdlog::info("DSHT: separator {}, detection rate {:.1f} Hz (every {} world publications), capacity {} per "
                  "teammate, U {} s",
-                 planning::dsht::toString(dsht.separator), dsht.detection_rate, frame_stride_, dsht.capacity_per_teammate,
+                 planning::dsht::toString(dsht.separator), dsht.detection_rate, frames_->stride(),
+                 dsht.capacity_per_teammate,
                  dsht.max_success_interval);
   }
   spdlog::info("config loaded: planner {} {}", planner_->name(),
@@ -107,19 +107,9 @@ void PlannerService::receive() {
     }
   }
   std::vector<dds::TeammateShapeStateSample> samples = teammate_reader_.take();
-  if (dsht_) {
+  if (frames_) {
     for (const dds::TeammateShapeStateSample& s : samples) {
-      // Every frame_stride_-th publication is a detection frame, the same ones for every robot.
-      const std::int64_t publication = std::llround(s.header.stamp_s * dsht_->config().detection_rate *
-                                                    double(frame_stride_));
-      const std::int64_t frame = publication / frame_stride_;
-      if (publication % frame_stride_ == 0 && frame > last_frame_) {
-        planning::SensedRobot r;
-        r.id = s.header.robot_id;
-        r.position = s.position;
-        r.shape = s.shape.translated(s.position);
-        frames_[frame].push_back(r);
-      }
+      frames_->add(s.header.stamp_s, s.header.robot_id, s.position, s.shape.translated(s.position));
     }
   }
   service_kit::keepNewest(teammates_, std::move(samples), robot_);
@@ -133,7 +123,9 @@ void PlannerService::receive() {
       ++stats_.signals_received;
     }
   }
-  recordFrames();
+  if (dsht_) {
+    frames_->feed(*dsht_);
+  }
   monitor_.observe(odometry_reader_);
   monitor_.observe(teammate_reader_);
   monitor_.observe(signal_reader_);
@@ -152,26 +144,6 @@ std::vector<planning::SensedRobot> PlannerService::sensedTeammates(double at_s, 
     states.push_back({s.header.robot_id, s.header.stamp_s, s.shape, s.position, s.velocity});
   }
   return planning::inflateTeammates(states, at_s, ego, setup_.task.shape, inflation);
-}
-
-void PlannerService::recordFrames() {
-  if (!dsht_ || frames_.size() < 2) {
-    return;
-  }
-  // A frame is complete once a newer stamp has arrived (the world publishes every robot's state
-  // of one stamp together); a teammate missing from a complete frame is a gap the DSHT handles.
-  const double rate = dsht_->config().detection_rate;
-  while (frames_.size() > 1) {
-    auto it = frames_.begin();
-    const std::vector<planning::SensedRobot>& robots = it->second;
-    const auto self = std::find_if(robots.begin(), robots.end(),
-                                   [&](const planning::SensedRobot& r) { return r.id == robot_; });
-    if (self != robots.end()) {
-      (void)dsht_->addFrame(double(it->first) / rate, self->shape, robots);
-    }
-    last_frame_ = it->first;
-    frames_.erase(it);
-  }
 }
 
 void PlannerService::releaseSignals(double now_s) {

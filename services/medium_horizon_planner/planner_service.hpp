@@ -9,6 +9,7 @@
 #include "dds/clock.hpp"
 #include "dds/participant.hpp"
 #include "dds/reader.hpp"
+#include "planning/dsht/detection_frames.hpp"
 #include "planning/dsht/hyperplane_trajectories.hpp"
 #include "planning/plan_history.hpp"
 #include "planning/planner.hpp"
@@ -71,8 +72,6 @@ class PlannerService {
 
  private:
   void receive();
-  /// Feeds the DSHT one detection frame per world publication stamp that is complete.
-  void recordFrames();
   /// Publishes the success signals of plans that have taken effect by `now_s`.
   void releaseSignals(double now_s);
   void planOnce(double start_s);
@@ -107,12 +106,8 @@ class PlannerService {
   PlanningStatistics stats_;
   /// DSHT bookkeeping (Sec. 5.5) for planners registered with a separator; empty otherwise.
   std::optional<planning::dsht::HyperplaneTrajectories> dsht_;
-  /// Shapes of every robot (self included) by world publication stamp, until the frame is fed.
-  std::map<std::int64_t, std::vector<planning::SensedRobot>> frames_;
-  std::int64_t last_frame_{-1};
-  /// World publications per detection frame (the publication rate over simulation.dsht's
-  /// detection rate, rounded, >= 1).
-  std::int64_t frame_stride_{1};
+  /// Detection frames from the world's teammate-shape publications (with dsht_).
+  std::optional<planning::dsht::DetectionFrames> frames_;
   std::vector<PendingSignal> pending_signals_;
 };
 

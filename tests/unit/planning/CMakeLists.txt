@@ -18,5 +18,6 @@ mrnav_unit_test(NAME dsht
   SOURCES
     dsht_test.cpp
     dsht_property_test.cpp
+    dsht_detection_frames_test.cpp
   DEPS
     mrnav::dsht)
