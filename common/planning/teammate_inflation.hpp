@@ -26,16 +26,18 @@ struct TeammateState {
 /// Parameters of the inflation.
 struct InflationConfig {
   double planning_lag_s{0.1};      ///< the shortest horizon a teammate is grown for [s], >= 0
-  double teammate_timeout_s{2.0};  ///< states older than this are not sensed [s], > 0
+  /// States older than this are silent [s], > 0: kept at their last position, grown by half the
+  /// gap to the ego (the most the cap allows), never dropped.
+  double teammate_timeout_s{2.0};
   double max_speed{3.67};          ///< team speed limit gamma_1 [m/s], > 0 (infinity = none)
   double max_acceleration{4.88};   ///< team acceleration limit gamma_2 [m/s^2], > 0
 };
 
 /// The teammates as the planner at time `at_s` with its shape `ego_shape` at `ego` senses them:
-/// each state at most `teammate_timeout_s` old, its shape translated to its position and grown
-/// by its reach over max(planning_lag_s, age) — min(gamma_1, |v| + gamma_2 h) h — but by at most
+/// each shape translated to its position and grown by its reach over max(planning_lag_s, age) — min(gamma_1, |v| + gamma_2 h) h — but by at most
 /// half the gap to the ego shape, so that both robots of a pair keep disjoint room (as buffered
-/// Voronoi cells do) instead of failing to plan once they are close.
+/// Voronoi cells do) instead of failing to plan once they are close. A state older than
+/// `teammate_timeout_s` (a silent teammate: crashed, frozen or cut off) gets the whole half gap.
 [[nodiscard]] std::vector<SensedRobot> inflateTeammates(const std::vector<TeammateState>& teammates,
                                                         double at_s, const Vector3& ego,
                                                         const geometry::AlignedBox& ego_shape,

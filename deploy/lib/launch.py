@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """MRNAV stack launcher behind deploy/launch.sh (docs/deploy.md).
 
-Starts the recorder, the world (deploy/world.sh) and one process set per robot
-(deploy/robot.sh), each in its own process group, supervises them, stops everything on the
-world's end, a died process, the --duration limit or SIGINT/SIGTERM, cleans Fast DDS shared
-memory, and writes into --out: logs/, pids/, status/, qos/ (profiles used), recording.jsonl,
-processes.json (exit code, CPU, RSS per process), summary.json (tools/report) and launch.json
-(the outcome). Exit code: 0 clean run, 1 a process failed or the run could not complete,
-2 bad arguments, 130 interrupted.
+Starts the recorder, the world (deploy/world.sh) and every robot's modules (the process set
+deploy/robot.sh would start), each process in its own process group, supervises them with the
+scenario's restart policies (stack.restart, docs/faults.md), injects the --fault scripts, stops
+everything on the world's end, a died process that is not restarted, the --duration limit or
+SIGINT/SIGTERM, cleans Fast DDS shared memory, and writes into --out: logs/, pids/, status/,
+qos/ (profiles used), recording.jsonl, processes.json (exit code, CPU, RSS, restarts per
+process), summary.json (tools/report, plus the `faults` section) and launch.json (the outcome).
+Exit code: 0 clean run, 1 a process failed or the run could not complete, 2 bad arguments,
+130 interrupted.
 """
 
 import argparse
@@ -21,6 +23,7 @@ import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import faults as faultlib
 import security
 
 REPO = Path(__file__).resolve().parents[2]
@@ -77,6 +80,9 @@ def parse_args(argv):
                         "permissions (docs/security.md)")
     p.add_argument("--security-dir", default="",
                    help="with --secure: team of deploy/security/make-team.sh (default: a fresh one in OUT/security)")
+    p.add_argument("--fault", action="append", default=[], metavar="SPEC",
+                   help="scripted fault, repeatable: kill:planner:2@8s, stop:controller:0@5s+2s, "
+                        "partition:robot:2@8s+3s (docs/faults.md)")
     a = p.parse_args(argv)
     # --link names the inter-robot radio (the planning-success signals). Everything else is
     # on-board or a sensing mock (odometry, teammate shapes, trajectories to the vehicle) and uses
@@ -209,17 +215,44 @@ def sample_proc(pid):
 
 
 class Unit:
-    """One process group started by the launcher (recorder, world, or a robot's process set)."""
+    """One process group started by the launcher (the recorder, the world, or one module of a
+    robot: name robot_<id>.<module>), restartable: start() again after it ended."""
 
-    def __init__(self, name, cmd, log_path, env, netns):
+    def __init__(self, name, cmd, log_path, env, netns, pid_file=None):
         self.name = name
-        prefix = ["ip", "netns", "exec", netns] if netns else []
-        self.log = open(log_path, "wb")
-        self.proc = subprocess.Popen(prefix + cmd, stdout=self.log, stderr=subprocess.STDOUT,
-                                     stdin=subprocess.DEVNULL, env=env, start_new_session=True)
+        self.cmd = (["ip", "netns", "exec", netns] if netns else []) + cmd
+        self.netns = netns
+        self.env = env
+        self.log_path = log_path
+        self.pid_file = pid_file
+        self.log = None
+        self.restarts = 0
+        self.restart_at = None  # monotonic time of a scheduled restart
+        self.start()
+
+    def start(self):
+        if self.log is not None:
+            self.log.close()
+        self.log = open(self.log_path, "ab")
+        if self.restarts:
+            self.log.write(f"\n===== launch: restart {self.restarts} =====\n".encode())
+            self.log.flush()
+        self.proc = subprocess.Popen(self.cmd, stdout=self.log, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.DEVNULL, env=self.env, start_new_session=True)
+        if self.pid_file is not None:
+            self.pid_file.write_text(str(self.proc.pid))
         self.started = time.monotonic()
         self.rc = None
         self.terminated = False
+        self.restart_at = None
+
+    @property
+    def robot(self):
+        return self.name.partition(".")[0]
+
+    @property
+    def module(self):
+        return self.name.partition(".")[2]
 
     def poll(self):
         if self.rc is None:
@@ -242,6 +275,7 @@ class Unit:
         if self.poll() is not None:
             return True
         self.signal(signal.SIGTERM)
+        self.signal(signal.SIGCONT)  # a process frozen by a stop fault handles SIGTERM only when continued
         try:
             self.rc = self.proc.wait(timeout=timeout)
             clean = True
@@ -290,9 +324,29 @@ def main(argv):
     domain = a.domain if a.domain >= 0 else free_domain()
     robot_ns = [n for n in a.robot_netns.split(",") if n]
 
-    count = robot_count(bindir, scenario, profiles)
-    if count is None:
+    described = describe(bindir, scenario, profiles)
+    if described is None:
         return 2
+    count = int(described["robots"])
+    modules = list(described["robot_modules"])
+    policies = {m: faultlib.RestartPolicy(described.get("restart", {}).get(m, {})) for m in modules}
+    try:
+        scripted = [faultlib.parse(f, count, modules) for f in a.fault]
+    except faultlib.FaultError as e:
+        log(str(e))
+        return 2
+    if a.no_record and scripted:
+        log("--fault needs the recording (the world clock is read from it): drop --no-record")
+        return 2
+    for f in scripted:
+        if f.kind == "partition":
+            ns = robot_ns[f.robot % len(robot_ns)] if robot_ns else ""
+            sharing = [i for i in range(count) if i != f.robot and robot_ns and robot_ns[i % len(robot_ns)] == ns]
+            if not ns or ns == a.world_netns or sharing:
+                log(f"--fault {f.spec}: a partition needs robot {f.robot} alone in a network namespace "
+                    f"(--robot-netns; robots sharing it: {sharing})")
+                return 2
+            f.netns = ns
     team = None
     if a.secure or a.security_dir:
         try:
@@ -325,6 +379,7 @@ def main(argv):
     units = {}
     samples = {}
     failures = []
+    sup = Supervision(policies, scripted, out / "recording.jsonl")
     t0 = time.monotonic()
     try:
         if not a.no_record:
@@ -337,20 +392,30 @@ def main(argv):
         units["world"] = Unit("world", [str(DEPLOY / "world.sh"), str(scenario), "--expect-readers",
                                         "0" if a.no_record else "1"] + common + trace("world"),
                               out / "logs" / "world.log", env, a.world_netns)
+        # Every module of every robot on its own (deploy/robot.sh's process set), so that each can
+        # be restarted alone.
         for i in range(count):
             ns = robot_ns[i % len(robot_ns)] if robot_ns else ""
-            units[f"robot_{i}"] = Unit(f"robot_{i}", [str(DEPLOY / "robot.sh"), str(scenario), str(i)] + common
-                                       + (["--trace-dir", str(out / "traces")] if a.trace else []),
-                                       out / "logs" / f"robot_{i}.log", env, ns)
-        end_reason = supervise(a, units, samples, failures, out, interrupted, t0)
+            for module in modules:
+                name = f"robot_{i}.{module}"
+                units[name] = Unit(name, [str(bindir / ("mrnav-" + module.replace("_", "-"))), "--scenario",
+                                          str(scenario), "--robot", str(i)] + common + trace(name),
+                                   out / "logs" / f"{name}.log", env, ns, pid_file=out / "pids" / f"{name}.pid")
+        end_reason = supervise(a, units, samples, failures, out, interrupted, t0, sup)
     finally:
+        heal_partitions(scripted)
         clean = stop_all(units, samples, out)
     for name, u in units.items():
-        if u.rc not in (0, None) and not any(f["unit"] == name for f in failures):
-            failures.append({"unit": name, "exit_code": u.rc, "reason": "non-zero exit code after stop"})
+        if u.rc not in (0, None) and not any(f["unit"] == u.robot for f in failures):
+            failures.append({"unit": u.robot, "exit_code": exit_code(u.rc), "reason": "non-zero exit code after stop",
+                             "processes": {u.module: exit_code(u.rc)} if u.module else {}})
     for name, ok in clean.items():
         if not ok:
-            failures.append({"unit": name, "exit_code": units[name].rc, "reason": "did not stop on SIGTERM"})
+            failures.append({"unit": units[name].robot, "exit_code": exit_code(units[name].rc),
+                             "reason": "did not stop on SIGTERM"})
+    for name, u in units.items():
+        if u.module and u.rc is not None:
+            (out / "status" / f"{name}.exit").write_text(f"{exit_code(u.rc)}\n")
 
     shm = clean_shm(shm_before)
     processes = process_table(units, samples, out)
@@ -367,6 +432,12 @@ def main(argv):
             report_rc = subprocess.call(cmd, stdout=fh, stderr=subprocess.STDOUT)
         if report_rc != 0:
             failures.append({"unit": "report", "exit_code": report_rc, "reason": "mrnav-report failed"})
+    fault_summary = faultlib.analyse(scripted, sup.restarts, sup.unplanned,
+                                     out / "recording.jsonl" if (out / "recording.jsonl").is_file() else None)
+    if report_rc == 0 and (out / "summary.json").is_file():
+        summary = json.loads((out / "summary.json").read_text())
+        summary["faults"] = fault_summary
+        (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
     status = "ok"
     code = 0
@@ -378,7 +449,8 @@ def main(argv):
                "scenario": str(scenario), "robots": count, "profile": a.profile, "radio_profile": a.radio_profile, "link": a.link,
                "transport": a.transport, "domain": domain, "peers": peers, "world_netns": a.world_netns,
                "robot_netns": robot_ns, "secure": team is not None, "wall_time_s": time.monotonic() - t0,
-               "exit_codes": {n: u.rc for n, u in units.items()}, "shm": shm, "report_exit_code": report_rc}
+               "exit_codes": {n: exit_code(u.rc) for n, u in units.items()}, "shm": shm, "report_exit_code": report_rc,
+               "restart_policies": {m: vars(p) for m, p in policies.items()}, "faults": fault_summary}
     (out / "launch.json").write_text(json.dumps(outcome, indent=2) + "\n")
     for f in failures:
         log(f"FAILED: {f['unit']}: {f['reason']} (exit code {f['exit_code']})")
@@ -386,8 +458,9 @@ def main(argv):
     return code
 
 
-def robot_count(bindir, scenario, profiles):
-    """Validates the scenario with the world's own loader and returns its robot count."""
+def describe(bindir, scenario, profiles):
+    """Validates the scenario with the world's own loader; returns its --describe-config line
+    (robots, robot_modules, restart policies)."""
     cmd = [str(bindir / "mrnav-world"), "--scenario", str(scenario), "--describe-config", "--log-level", "warn"]
     for f in profiles:
         cmd += ["--profile-file", str(f)]
@@ -395,10 +468,105 @@ def robot_count(bindir, scenario, profiles):
     if proc.returncode != 0:
         log(f"{scenario}: invalid configuration:\n{proc.stderr.strip()}")
         return None
-    return int(json.loads(proc.stdout.strip().splitlines()[-1])["robots"])
+    return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def supervise(a, units, samples, failures, out, interrupted, t0):
+def exit_code(rc):
+    """A Popen return code as a shell reports it: 128 + N for a death by signal N."""
+    return 128 - rc if rc is not None and rc < 0 else rc
+
+
+class Supervision:
+    """Restart policies, scripted faults and what happened to them during one run."""
+
+    def __init__(self, policies, scripted, recording):
+        self.policies = policies
+        self.faults = scripted
+        self.clock = faultlib.SimClockTail(recording)
+        self.restarts = []   # one entry per restart
+        self.unplanned = []  # process ends no scripted kill caused
+        self.t0 = time.monotonic()
+
+    def wall(self):
+        return round(time.monotonic() - self.t0, 3)
+
+    def inject(self, units):
+        """Starts and ends the scripted faults that are due."""
+        if not self.faults:
+            return
+        sim = self.clock.read()
+        for f in self.faults:
+            if f.state == "pending" and sim >= f.at_s:
+                f.injected_sim_s, f.injected_wall_s = sim, self.wall()
+                if f.kind == "partition":
+                    f.links = set_links(f.netns, "down")
+                    f.detail = f"links {f.links} of {f.netns} down"
+                else:
+                    u = units[f"robot_{f.robot}.{f.module}"]
+                    f.pid = u.proc.pid
+                    u.signal(signal.SIGKILL if f.kind == "kill" else signal.SIGSTOP)
+                    f.detail = f"pid {f.pid}"
+                f.state = "done" if f.kind == "kill" else "active"
+                log(f"fault {f.spec}: injected at sim {sim:.2f} s ({f.detail})")
+            elif f.state == "active" and self.wall() - f.injected_wall_s >= f.for_s:
+                if f.kind == "partition":
+                    set_links(f.netns, "up", f.links)
+                else:
+                    units[f"robot_{f.robot}.{f.module}"].signal(signal.SIGCONT)
+                f.ended_sim_s, f.ended_wall_s = sim, self.wall()
+                f.state = "done"
+                log(f"fault {f.spec}: ended at sim {sim:.2f} s")
+
+    def handle_end(self, u):
+        """A module ended during the run: True when it is (or will be) restarted."""
+        rc = exit_code(u.rc)
+        killed = next((f for f in self.faults if f.kind == "kill" and getattr(f, "pid", None) == u.proc.pid), None)
+        if killed is None:
+            self.unplanned.append({"process": u.module, "robot": int(u.robot[len("robot_"):]), "exit_code": rc,
+                                   "sim_s": self.clock.read(), "wall_s": self.wall()})
+        policy = self.policies.get(u.module)
+        if policy is None or not policy.restarts(rc, u.restarts):
+            return False
+        u.restarts += 1
+        u.restart_at = time.monotonic() + policy.delay_before(u.restarts)
+        u.ended_by = killed
+        u.ended_rc = rc
+        log(f"{u.name} exited with code {rc}: restart {u.restarts} of {policy.max_restarts} "
+            f"in {policy.delay_before(u.restarts):.2f} s ({policy.policy})")
+        return True
+
+    def restart_due(self, u):
+        sim = self.clock.read()
+        u.start()
+        entry = {"unit": u.name, "process": u.module, "robot": int(u.robot[len("robot_"):]), "restart": u.restarts,
+                 "exit_code": u.ended_rc, "sim_s": sim, "wall_s": self.wall(), "pid": u.proc.pid,
+                 "fault": u.ended_by.spec if u.ended_by else None}
+        self.restarts.append(entry)
+        if u.ended_by is not None:
+            u.ended_by.ended_sim_s, u.ended_by.ended_wall_s = sim, self.wall()
+        log(f"{u.name}: restarted (pid {u.proc.pid}) at sim {sim:.2f} s")
+
+
+def set_links(netns, state, links=None):
+    """Sets every link but lo of `netns` up or down; returns the links it set."""
+    if links is None:
+        out = subprocess.run(["ip", "-n", netns, "-o", "link", "show"], stdout=subprocess.PIPE, text=True,
+                             check=False).stdout
+        links = sorted(line.split(":")[1].strip().split("@")[0] for line in out.splitlines() if ":" in line)
+        links = [l for l in links if l != "lo"]
+    for link in links:
+        subprocess.run(["ip", "-n", netns, "link", "set", "dev", link, state], check=False)
+    return links
+
+
+def heal_partitions(scripted):
+    for f in scripted:
+        if f.kind == "partition" and f.state == "active":
+            set_links(f.netns, "up", f.links)
+            f.state = "done"
+
+
+def supervise(a, units, samples, failures, out, interrupted, t0, sup):
     last_sample = 0.0
     while True:
         now = time.monotonic()
@@ -412,27 +580,30 @@ def supervise(a, units, samples, failures, out, interrupted, t0):
         if world is not None:
             if world == 0:
                 return "world_finished"
-            failures.append({"unit": "world", "exit_code": world, "reason": "world exited with an error"})
+            failures.append({"unit": "world", "exit_code": exit_code(world), "reason": "world exited with an error"})
             return "world_failed"
+        sup.inject(units)
         for name, u in units.items():
-            if name == "world" or u.poll() is None:
+            if name == "world":
                 continue
-            died = died_processes(out, name)
-            failures.append({"unit": name, "exit_code": u.rc, "reason": "exited during the run",
-                             "processes": died})
-            log(f"{name} exited during the run (exit code {u.rc}; {died})")
+            if u.restart_at is not None:
+                if now >= u.restart_at:
+                    sup.restart_due(u)
+                continue
+            if u.poll() is None:
+                continue
+            sample_all(units, samples, out)
+            if u.module and sup.handle_end(u):
+                continue
+            rc = exit_code(u.rc)
+            died = {u.module: rc} if u.module else {}
+            failures.append({"unit": u.robot, "exit_code": rc, "reason": "exited during the run", "processes": died})
+            log(f"{name} exited during the run (exit code {rc})")
             return "process_died"
         if a.duration > 0 and now - t0 >= a.duration:
             log(f"--duration {a.duration} s reached")
             return "duration_limit"
         time.sleep(0.1)
-
-
-def died_processes(out, unit):
-    result = {}
-    for f in (out / "status").glob(f"{unit}.*.exit"):
-        result[f.name[len(unit) + 1:-len(".exit")]] = int(f.read_text().strip() or -1)
-    return result
 
 
 def sample_all(units, samples, out):
@@ -445,7 +616,7 @@ def sample_all(units, samples, out):
         s = sample_proc(pid)
         if s is not None:
             s["pid"] = pid
-            samples[key] = s
+            samples.setdefault(key, {})[pid] = s  # one entry per incarnation of a restarted process
 
 
 def stop_all(units, samples, out):
@@ -454,6 +625,8 @@ def stop_all(units, samples, out):
     # Robots and world first, all at once; the recorder last, so that it records their final
     # lifecycle events.
     order = [n for n in units if n.startswith("robot_")] + ["world"]
+    for u in units.values():
+        u.restart_at = None  # a restart still pending is dropped
     for name in order:
         if name in units and units[name].poll() is None:
             units[name].signal(signal.SIGTERM)
@@ -498,15 +671,20 @@ def shutil_which(cmd):
 
 def process_table(units, samples, out):
     table = []
-    for key, s in sorted(samples.items()):
+    for key, by_pid in sorted(samples.items()):
         unit, _, process = key.partition(".")
         exit_file = out / "status" / f"{key}.exit"
         if exit_file.is_file():
             rc = int(exit_file.read_text().strip() or -1)
         else:
-            rc = units[unit].rc if unit in units else None
-        table.append({"unit": unit, "process": process, "pid": s["pid"], "exit_code": rc,
-                      "cpu_s": round(s["cpu_s"], 3), "rss_kb": s["rss_kb"], "rss_peak_kb": s["rss_peak_kb"]})
+            rc = exit_code(units[key].rc) if key in units else exit_code(units[unit].rc) if unit in units else None
+        u = units.get(key)
+        last = by_pid[u.proc.pid] if u is not None and u.proc.pid in by_pid else list(by_pid.values())[-1]
+        # CPU over every incarnation; memory figures of the largest one.
+        table.append({"unit": unit, "process": process, "pid": last["pid"], "exit_code": rc,
+                      "cpu_s": round(sum(s["cpu_s"] for s in by_pid.values()), 3), "rss_kb": last["rss_kb"],
+                      "rss_peak_kb": max(s["rss_peak_kb"] for s in by_pid.values()),
+                      "restarts": u.restarts if u is not None else 0, "pids": sorted(by_pid)})
     return table
 
 

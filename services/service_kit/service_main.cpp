@@ -64,6 +64,18 @@ std::unique_ptr<dds::Clock> ServiceContext::makeClock(const dds::Participant& pa
   return std::make_unique<dds::WallClock>();
 }
 
+namespace {
+
+/// stack.restart as deploy/lib/launch.py reads it: {"<module>": {policy, max_restarts, backoff_s}}.
+nlohmann::json restartPolicies(const RestartStackConfig& restart) {
+  auto one = [](const RestartPolicy& p) {
+    return nlohmann::json{{"policy", p.policy}, {"max_restarts", p.max_restarts}, {"backoff_s", p.backoff_s}};
+  };
+  return {{"medium_horizon_planner", one(restart.planner)}, {"safe_controller", one(restart.controller)}};
+}
+
+}  // namespace
+
 int exitCodeFor(const std::exception& e) {
   if (dynamic_cast<const UsageError*>(&e) != nullptr || dynamic_cast<const core::ConfigError*>(&e) != nullptr ||
       dynamic_cast<const dds::ProfileError*>(&e) != nullptr) {
@@ -98,6 +110,7 @@ int runService(int argc, char** argv, const ServiceSpec& spec,
                                      {"seed", options->seed.value_or(config.scenario.seed)},
                                      {"duration_s", config.scenario.duration},
                                      {"robot_modules", robotModules(config)},
+                                     {"restart", restartPolicies(config.stack.restart)},
                                      {"stack", oneLine(core::describeConfig(config.stack))}};
       std::cout << described.dump() << std::endl;
       return kExitOk;

@@ -1,5 +1,6 @@
 #include "service_kit/stack_config.hpp"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,14 @@ void ControllerStackConfig::validate(core::Violations& out, const std::string& p
   out.require(reference == "reference" || reference == "active" || reference == "desired",
               core::joinPath(path, "reference"), "reference, active or desired", reference);
   out.require(neighbour_timeout_s > 0.0, core::joinPath(path, "neighbour_timeout_s"), "> 0", neighbour_timeout_s);
+}
+
+void RestartPolicy::validate(core::Violations& out, const std::string& path) const {
+  out.require(policy == "never" || policy == "on_failure" || policy == "always", core::joinPath(path, "policy"),
+              "never, on_failure or always", policy);
+  out.require(max_restarts >= 0, core::joinPath(path, "max_restarts"), ">= 0", max_restarts);
+  out.require(backoff_s >= 0.0 && std::isfinite(backoff_s), core::joinPath(path, "backoff_s"), ">= 0 and finite",
+              backoff_s);
 }
 
 std::vector<std::string> robotModules(const StackScenario& config) {

@@ -67,14 +67,15 @@ struct PlannerStackConfig {
   /// Odometry within this distance of the own published plan means the world follows it
   /// (open-loop projection, App. C.5.1) [m], > 0.
   double projection_tolerance_m{0.05};
-  /// Teammate states older than this are dropped [s], > 0.
+  /// Teammate states older than this are silent [s], > 0: the teammate keeps its last position
+  /// and is grown by half the gap to the robot, never dropped (docs/faults.md, "Silent teammates").
   double teammate_timeout_s{2.0};
 
   template <class V>
   void visitFields(V& v) {
     v("planning_lag_s", planning_lag_s, "activation delay and inflation horizon [s], >= 0");
     v("projection_tolerance_m", projection_tolerance_m, "open-loop projection tolerance [m], > 0");
-    v("teammate_timeout_s", teammate_timeout_s, "teammate states older than this are dropped [s], > 0");
+    v("teammate_timeout_s", teammate_timeout_s, "teammate states older than this are silent (grown by half the gap) [s], > 0");
   }
   void validate(core::Violations& out, const std::string& path) const;
 };
@@ -104,17 +105,55 @@ struct ControllerStackConfig {
   void validate(core::Violations& out, const std::string& path) const;
 };
 
+/// How the launcher (deploy/launch.sh, which reads it from --describe-config) restarts one kind of per-robot process that ends during a
+/// run (docs/faults.md, "Restart policy").
+struct RestartPolicy {
+  /// `never`: an ended process stops the whole run (exit 1, end_reason process_died);
+  /// `on_failure`: restarted when it ended with a non-zero exit code or a signal; `always`:
+  /// restarted whatever its exit code.
+  std::string policy{"never"};
+  /// Restarts of one robot's process over the run, >= 0; one more end stops the run.
+  int max_restarts{3};
+  /// Wall time between a process's end and its restart [s], >= 0; doubled after every restart of
+  /// the same process (exponential backoff).
+  double backoff_s{0.5};
+
+  template <class V>
+  void visitFields(V& v) {
+    v("policy", policy, "never | on_failure | always");
+    v("max_restarts", max_restarts, "restarts per robot process over the run, >= 0");
+    v("backoff_s", backoff_s, "wall time before the first restart [s], >= 0; doubles per restart");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
+/// Restart policies per process kind. The world and the recorder are not restartable: the world
+/// holds the simulated state and the clock, the recorder the run's one recording; either ending
+/// stops the run.
+struct RestartStackConfig {
+  RestartPolicy planner;     ///< medium_horizon_planner processes
+  RestartPolicy controller;  ///< safe_controller processes
+
+  template <class V>
+  void visitFields(V& v) {
+    v("planner", planner, "medium_horizon_planner restart policy");
+    v("controller", controller, "safe_controller restart policy");
+  }
+};
+
 /// The `stack:` section.
 struct StackConfig {
   WorldStackConfig world;
   PlannerStackConfig planner;
   ControllerStackConfig controller;
+  RestartStackConfig restart;  ///< launcher supervision (docs/faults.md)
 
   template <class V>
   void visitFields(V& v) {
     v("world", world, "world process");
     v("planner", planner, "medium-horizon planner processes");
     v("controller", controller, "safe controller processes (rigid-body world)");
+    v("restart", restart, "restart policy per process kind (deploy/launch.sh)");
   }
 };
 

@@ -1,6 +1,8 @@
 # Process-level system tests (conventions, "Tests"): deploy/launch.sh runs the stack, the test
 # asserts on launch.json, processes.json, summary.json and the recording. The runs share the
-# machine's CPU, so they hold one resource lock and never overlap each other.
+# machine's CPU, so they hold one resource lock and never overlap each other. Every test runs
+# through clean_shutdown.py, which fails it when it leaves a process of the build's executables
+# or a stale Fast DDS shared-memory file behind (docs/faults.md, "Clean shutdown").
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(MRNAV_STACK_TARGETS mrnav-world mrnav-medium-horizon-planner mrnav-safe-controller mrnav-record mrnav-report)
 foreach(target IN LISTS MRNAV_STACK_TARGETS)
@@ -9,22 +11,24 @@ foreach(target IN LISTS MRNAV_STACK_TARGETS)
     return()
   endif()
 endforeach()
+set(MRNAV_CHECKED ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/clean_shutdown.py
+    --bin $<TARGET_FILE_DIR:mrnav-world> -- ${Python3_EXECUTABLE})
 foreach(case IN ITEMS exit_codes clean_udp lossy_udp planner_killed multihost)
   add_test(NAME system.stack_${case}
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stack_test.py ${case}
+    COMMAND ${MRNAV_CHECKED} ${CMAKE_CURRENT_SOURCE_DIR}/stack_test.py ${case}
             --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/stack_${case})
   set_tests_properties(system.stack_${case} PROPERTIES
     TIMEOUT 400 SKIP_RETURN_CODE 77 RESOURCE_LOCK mrnav_stack LABELS "system")
 endforeach()
 foreach(case IN ITEMS physics_1 physics_8)
   add_test(NAME system.stack_${case}
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/safe_controller_test.py --case ${case}
+    COMMAND ${MRNAV_CHECKED} ${CMAKE_CURRENT_SOURCE_DIR}/safe_controller_test.py --case ${case}
             --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/stack_${case})
   set_tests_properties(system.stack_${case} PROPERTIES
     TIMEOUT 600 RESOURCE_LOCK mrnav_stack LABELS "system")
 endforeach()
 add_test(NAME system.safe_controller_headon
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/safe_controller_test.py
+  COMMAND ${MRNAV_CHECKED} ${CMAKE_CURRENT_SOURCE_DIR}/safe_controller_test.py
           --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/safe_controller_headon)
 set_tests_properties(system.safe_controller_headon PROPERTIES
   TIMEOUT 700 RESOURCE_LOCK mrnav_stack LABELS "system")
@@ -33,9 +37,24 @@ set_tests_properties(system.safe_controller_headon PROPERTIES
 if(TARGET mrnav-dds-probe)
   foreach(case IN ITEMS unauthenticated foreign_trajectory tampered_credentials malformed_files secure_run)
     add_test(NAME security.${case}
-      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py ${case}
+      COMMAND ${MRNAV_CHECKED} ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py ${case}
               --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/security_${case})
     set_tests_properties(security.${case} PROPERTIES
       TIMEOUT 400 RESOURCE_LOCK mrnav_stack LABELS "security;system")
   endforeach()
 endif()
+
+# Process faults (docs/faults.md): label `faults`, and `system`. Domains 160-179 keep them apart
+# from the other system tests' free-domain picks.
+set(MRNAV_FAULT_DOMAIN 170)
+foreach(case IN ITEMS planner_kill controller_kill partition frozen)
+  add_test(NAME faults.${case}
+    COMMAND ${MRNAV_CHECKED} ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.py ${case} --domain ${MRNAV_FAULT_DOMAIN}
+            --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/faults_${case})
+  set_tests_properties(faults.${case} PROPERTIES
+    TIMEOUT 400 SKIP_RETURN_CODE 77 RESOURCE_LOCK mrnav_stack LABELS "faults;system")
+  math(EXPR MRNAV_FAULT_DOMAIN "${MRNAV_FAULT_DOMAIN} + 1")
+endforeach()
+add_test(NAME faults.spec_and_policy
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/faults_spec_test.py)
+set_tests_properties(faults.spec_and_policy PROPERTIES TIMEOUT 60 LABELS "unit")

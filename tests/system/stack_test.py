@@ -8,6 +8,7 @@ CASE: exit_codes | clean_udp | lossy_udp | planner_killed | multihost. Exit 0 pa
 """
 
 import argparse
+import contextlib
 import json
 import os
 import shutil
@@ -270,17 +271,24 @@ def udp_reachable(server_ns, server_addr, client_ns):
         return False
 
 
-def case_multihost(args):
+class NoNamespaces(Exception):
+    """Network namespaces cannot be made on this host (the test is skipped)."""
+
+
+@contextlib.contextmanager
+def network_hosts(count):
+    """`count` network namespaces ("hosts") on one bridged /24, each with one veth; yields
+    (names, subnet prefix), host i having address prefix.(i + 1). Raises NoNamespaces when they
+    cannot be made or UDP does not pass between them; deletes them on exit."""
     tag = f"mrnav{os.getpid() % 100000}"
     subnet = f"10.{180 + os.getpid() % 50}.{os.getpid() % 250}"
     hub = f"{tag}hub"
-    hosts = [f"{tag}w", f"{tag}r0", f"{tag}r1"]
+    hosts = [f"{tag}h{i}" for i in range(count)]
     created = []
     try:
         r = sh(["ip", "netns", "add", hub])
         if r.returncode != 0:
-            print(f"SKIP: cannot create network namespaces here: {r.stderr.strip()}", flush=True)
-            return SKIP
+            raise NoNamespaces(f"cannot create network namespaces here: {r.stderr.strip()}")
         created.append(hub)
         steps = [["ip", "-n", hub, "link", "add", "br0", "type", "bridge"],
                  ["ip", "-n", hub, "link", "set", "br0", "up"], ["ip", "-n", hub, "link", "set", "lo", "up"]]
@@ -297,22 +305,29 @@ def case_multihost(args):
         for step in steps:
             r = sh(step)
             if r.returncode != 0:
-                print(f"SKIP: network namespace setup failed ({' '.join(step)}): {r.stderr.strip()}", flush=True)
-                return SKIP
+                raise NoNamespaces(f"network namespace setup failed ({' '.join(step)}): {r.stderr.strip()}")
         if not udp_reachable(hosts[0], f"{subnet}.1", hosts[1]):
-            print("SKIP: the namespaces were created but UDP does not pass between them", flush=True)
-            return SKIP
+            raise NoNamespaces("the namespaces were created but UDP does not pass between them")
         print(f"info: hosts {hosts} on {subnet}.0/24 bridged in {hub}", flush=True)
-        peers = ",".join(f"{subnet}.{i + 1}" for i in range(len(hosts)))
-        case_run(args, "clean", False, ["--world-netns", hosts[0], "--robot-netns", ",".join(hosts[1:]),
-                                        "--peers", peers])
-        outcome = json.loads((Path(args.work) / "launch.json").read_text())
-        check(outcome["world_netns"] == hosts[0] and outcome["robot_netns"] == hosts[1:],
-              "world and robots ran in separate network namespaces")
-        return 0
+        yield hosts, subnet
     finally:
         for ns in reversed(created):
             sh(["ip", "netns", "del", ns])
+
+
+def case_multihost(args):
+    try:
+        with network_hosts(3) as (hosts, subnet):
+            peers = ",".join(f"{subnet}.{i + 1}" for i in range(len(hosts)))
+            case_run(args, "clean", False, ["--world-netns", hosts[0], "--robot-netns", ",".join(hosts[1:]),
+                                            "--peers", peers])
+            outcome = json.loads((Path(args.work) / "launch.json").read_text())
+            check(outcome["world_netns"] == hosts[0] and outcome["robot_netns"] == hosts[1:],
+                  "world and robots ran in separate network namespaces")
+            return 0
+    except NoNamespaces as e:
+        print(f"SKIP: {e}", flush=True)
+        return SKIP
 
 
 def main():

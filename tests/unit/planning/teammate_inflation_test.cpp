@@ -49,14 +49,20 @@ TEST(TeammateInflation, NeverTakesMoreThanHalfTheGap) {
   EXPECT_GE(sensed[0].shape.distance(kCube.translated(Vector3(0, 0, 1))), 0.4 - 1e-12);
 }
 
-TEST(TeammateInflation, DropsStatesOlderThanTheTimeout) {
+TEST(TeammateInflation, KeepsSilentTeammatesWithTheWholeHalfGap) {
   InflationConfig config;
   config.teammate_timeout_s = 2.0;
+  config.planning_lag_s = 0.0;
+  config.max_speed = 2.0;
+  // Robot 1 has been silent for 3 s (past the timeout), robot 2 reported 1 s ago, both at rest.
   const auto sensed = inflateTeammates({teammate(1, 7.0, Vector3(5, 0, 1), Vector3::Zero()),
                                         teammate(2, 9.0, Vector3(-5, 0, 1), Vector3::Zero())},
                                        10.0, Vector3(0, 0, 1), kCube, config);
-  ASSERT_EQ(sensed.size(), 1U);
-  EXPECT_EQ(sensed[0].id, RobotId{2});
+  ASSERT_EQ(sensed.size(), 2U);
+  EXPECT_EQ(sensed[0].id, RobotId{1});
+  // Gap 4.8 m: the silent teammate takes half of it, the fresh one its reach min(2.0, 4.88 * 1) * 1.
+  EXPECT_NEAR(sensed[0].shape.min().x(), 4.9 - 2.4, 1e-12);
+  EXPECT_NEAR(sensed[1].shape.max().x(), -4.9 + 2.0 * 1.0, 1e-12);
 }
 
 }  // namespace

@@ -1,0 +1,156 @@
+#!/usr/bin/env python3
+"""Process-fault system tests (docs/faults.md): a stack run with a scripted fault
+(deploy/launch.sh --fault) and the scenario's restart policy (stack.restart); asserts on
+launch.json, processes.json and summary.json (its `faults` section), never on output.
+
+  faults_test.py CASE --bin DIR --work DIR [--domain N]
+
+CASE: planner_kill | controller_kill | partition | frozen. Exit 0 pass, 1 fail, 77 skipped.
+Each case asserts: the run ends with the world's all-at-goal (or every robot landed and
+accounted for), no teammate collision, the fault injected and recovered from, the restart
+counted, and no process or Fast DDS shared-memory file left behind.
+"""
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import stack_test  # noqa: E402  (the stack harness: launch, checks, network namespaces)
+from stack_test import Failure, check  # noqa: E402
+
+REPO = stack_test.REPO
+SCENARIOS = REPO / "deploy" / "scenarios" / "stack"
+PLANNER = "medium_horizon_planner"
+CONTROLLER = "safe_controller"
+RESTART = ("  restart:\n"
+           "    planner: {policy: on_failure, max_restarts: 2, backoff_s: 0.2}\n"
+           "    controller: {policy: on_failure, max_restarts: 2, backoff_s: 0.2}\n")
+
+
+def scenario_with_restarts(source, work, robots=None):
+    """`source` with stack.restart set (and the circle's robot count changed when given)."""
+    text = source.read_text()
+    if "\nstack:\n" not in text:
+        raise Failure(f"{source} has no stack: section")
+    text = text.replace("\nstack:\n", "\nstack:\n" + RESTART, 1)
+    if robots is not None:
+        text = text.replace("circle: {count: 8,", f"circle: {{count: {robots},", 1)
+    work.mkdir(parents=True, exist_ok=True)
+    target = work.parent / f"{work.name}.scenario.yaml"
+    target.write_text(text)
+    return target
+
+
+def fault_run(args, scenario, faults, extra=(), robots=8):
+    work = Path(args.work)
+    before = stack_test.shm_files()
+    args.scenario = str(scenario)
+    launch_args = ["--transport", "udp", "--domain", str(args.domain)] + list(extra)
+    for f in faults:
+        launch_args += ["--fault", f]
+    rc = stack_test.launch(args, work, launch_args)
+    outcome = stack_test.common_checks(work, before)
+    check(rc == 0, f"launcher exit code 0 despite the fault (got {rc}; {outcome['failures']})")
+    check(outcome["status"] == "ok" and outcome["end_reason"] == "world_finished",
+          f"launch.json: ok, world finished ({outcome['status']}, {outcome['end_reason']})")
+    summary = json.loads((work / "summary.json").read_text())
+    stack = summary["stack"]
+    check(stack["world"]["end_reason"] == "all_at_goal",
+          f"every robot reached its goal: world ended with {stack['world']['end_reason']}")
+    check(summary["deadlocked_robots"] == 0, f"no robot short of its goal ({summary['deadlocked_robots']})")
+    check(summary["colliding_robots"] == 0, f"no teammate collision ({summary['colliding_robots']} colliding)")
+    f = summary["faults"]
+    check(f["scripted"] == len(faults) and f["injected"] == len(faults),
+          f"summary.json counts {len(faults)} injected fault(s) ({f['injected']} of {f['scripted']})")
+    check(f["recovered"] == len(faults), f"every faulted process produced output again ({f['events']})")
+    print(f"info: faults {json.dumps(f['events'])}", flush=True)
+    processes = json.loads((work / "processes.json").read_text())
+    bad = [p for p in processes if p["exit_code"] != 0]
+    check(not bad, f"every process, restarted ones included, exited with code 0 at the end ({bad})")
+    return summary, processes
+
+
+def restarted(summary, processes, process, robot):
+    f = summary["faults"]
+    check(f["restarts"] == 1 and f["restarts_by_process"] == {process: 1},
+          f"summary.json counts one restart of a {process} ({f['restarts_by_process']})")
+    check(f["unplanned_process_ends"] == 0, f"no process ended but the killed one ({f['unplanned']})")
+    row = [p for p in processes if p["unit"] == f"robot_{robot}" and p["process"] == process]
+    check(row and row[0]["restarts"] == 1 and len(row[0]["pids"]) == 2,
+          f"processes.json: robot {robot}'s {process} ran twice ({row})")
+    event = f["events"][0]
+    check(event["recovery_s"] is not None and event["recovery_s"] >= 0.0,
+          f"recovery time measured: {event['recovery_s']} s after the restart, outage {event['outage_s']} s")
+
+
+def case_planner_kill(args):
+    scenario = scenario_with_restarts(SCENARIOS / "kinematic_8.yaml", Path(args.work))
+    summary, processes = fault_run(args, scenario, ["kill:planner:2@2.5s"])
+    restarted(summary, processes, PLANNER, 2)
+    check(summary["stack"]["planners_reported"] == 8, "every planner (the restarted one too) reported its statistics")
+
+
+def case_controller_kill(args):
+    # physics_8 with 4 robots (the machine's two cores run 9 processes instead of 17); robot 1's
+    # controller dies: its motors ramp down to the safe descent until the restarted one resumes.
+    scenario = scenario_with_restarts(SCENARIOS / "physics_8.yaml", Path(args.work), robots=4)
+    summary, processes = fault_run(args, scenario, ["kill:controller:1@2s"], robots=4)
+    restarted(summary, processes, CONTROLLER, 1)
+
+
+def case_frozen(args):
+    scenario = scenario_with_restarts(SCENARIOS / "kinematic_8.yaml", Path(args.work))
+    summary, _ = fault_run(args, scenario, ["stop:planner:2@2.5s+2s"])
+    f = summary["faults"]
+    check(f["restarts"] == 0 and f["unplanned_process_ends"] == 0,
+          "the frozen planner was continued, not restarted, and nothing else ended")
+    event = f["events"][0]
+    check(event["ended_sim_s"] > event["injected_sim_s"], f"SIGCONT after SIGSTOP ({event})")
+
+
+def case_partition(args):
+    # Robot 2 alone in one namespace, the other robots in a second, the world and recorder in a
+    # third (stack_test's multi-host set-up); robot 2's links go down for 3 s.
+    try:
+        with stack_test.network_hosts(3) as (hosts, subnet):
+            peers = ",".join(f"{subnet}.{i + 1}" for i in range(len(hosts)))
+            robot_ns = ",".join(hosts[1] if i == 2 else hosts[2] for i in range(8))
+            scenario = scenario_with_restarts(SCENARIOS / "kinematic_8.yaml", Path(args.work))
+            summary, _ = fault_run(args, scenario, ["partition:robot:2@2.5s+3s"],
+                                   ["--world-netns", hosts[0], "--robot-netns", robot_ns, "--peers", peers])
+            f = summary["faults"]
+            check(f["unplanned_process_ends"] == 0 and f["restarts"] == 0,
+                  "no process ended during the partition")
+            event = f["events"][0]
+            check(event["detail"].startswith("links") and hosts[1] in event["detail"],
+                  f"robot 2's namespace was cut off ({event['detail']})")
+            return 0
+    except stack_test.NoNamespaces as e:
+        print(f"SKIP: {e}", flush=True)
+        return stack_test.SKIP
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("case", choices=["planner_kill", "controller_kill", "partition", "frozen"])
+    p.add_argument("--bin", required=True)
+    p.add_argument("--work", required=True)
+    p.add_argument("--domain", type=int, default=170, help="DDS domain id of the run")
+    p.add_argument("--timeout", type=float, default=300.0)
+    args = p.parse_args()
+    try:
+        rc = {"planner_kill": case_planner_kill, "controller_kill": case_controller_kill,
+              "partition": case_partition, "frozen": case_frozen}[args.case](args)
+    except Failure as e:
+        print(f"FAIL: {e}", flush=True)
+        return 1
+    if rc:
+        return rc
+    print("PASS", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

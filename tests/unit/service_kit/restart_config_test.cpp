@@ -1,0 +1,54 @@
+#include "service_kit/stack_config.hpp"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+namespace mrnav::service_kit {
+namespace {
+
+std::string violations(const std::string& yaml) {
+  try {
+    (void)core::loadConfig<StackConfig>(YAML::Load(yaml), "stack");
+  } catch (const core::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RestartConfig, DefaultsNeverRestart) {
+  const StackConfig config = core::loadConfig<StackConfig>(YAML::Load("{}"), "stack");
+  for (const RestartPolicy* p : {&config.restart.planner, &config.restart.controller}) {
+    EXPECT_EQ(p->policy, "never");
+    EXPECT_EQ(p->max_restarts, 3);
+    EXPECT_DOUBLE_EQ(p->backoff_s, 0.5);
+  }
+}
+
+TEST(RestartConfig, ParsesPerProcessKind) {
+  const StackConfig config = core::loadConfig<StackConfig>(
+      YAML::Load("restart: {planner: {policy: on_failure, max_restarts: 2, backoff_s: 0.25},"
+                 " controller: {policy: always}}"),
+      "stack");
+  EXPECT_EQ(config.restart.planner.policy, "on_failure");
+  EXPECT_EQ(config.restart.planner.max_restarts, 2);
+  EXPECT_DOUBLE_EQ(config.restart.planner.backoff_s, 0.25);
+  EXPECT_EQ(config.restart.controller.policy, "always");
+  EXPECT_EQ(config.restart.controller.max_restarts, 3);
+}
+
+TEST(RestartConfig, RejectsBadValuesAndUnknownKeysWithTheirPath) {
+  EXPECT_NE(violations("restart: {planner: {policy: sometimes}}").find("stack.restart.planner.policy"),
+            std::string::npos);
+  EXPECT_NE(violations("restart: {controller: {max_restarts: -1}}").find("stack.restart.controller.max_restarts"),
+            std::string::npos);
+  EXPECT_NE(violations("restart: {planner: {backoff_s: -0.1}}").find("stack.restart.planner.backoff_s"),
+            std::string::npos);
+  // The world and the recorder are not restartable: no key for them.
+  EXPECT_NE(violations("restart: {world: {policy: always}}").find("stack.restart.world"), std::string::npos);
+  EXPECT_EQ(violations("restart: {planner: {policy: always, max_restarts: 0, backoff_s: 0}}"), "");
+}
+
+}  // namespace
+}  // namespace mrnav::service_kit
