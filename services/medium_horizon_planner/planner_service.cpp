@@ -4,6 +4,7 @@
 #include "dds/topics.hpp"
 #include "planning/teammate_inflation.hpp"
 #include "scenario/planner_setup.hpp"
+#include "service_kit/dsht_guard.hpp"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -182,8 +183,9 @@ void PlannerService::planOnce(double start_s) {
   double information_time = 0.0;
   if (dsht_) {
     planning::dsht::ActiveSet active = dsht_->activeSet(start_s);
-    if (!active.ready()) {
-      // Sec. 5.5 / docs/dsht.md "Holding": keep executing the current plan.
+    if (!service_kit::mayPlanWith(active, *dsht_, scenario_.robotCount())) {
+      // Sec. 5.5 / docs/dsht.md "Holding": keep executing the current plan (and, restarted
+      // mid-run, until every teammate is sensed: docs/faults.md).
       ++stats_.dsht_holds;
       return;
     }

@@ -12,6 +12,7 @@ mrnav_library(NAME service
     lifecycle.cpp
     trace.cpp
     teammates.cpp
+    dsht_guard.cpp
     service_main.cpp
-  PUBLIC_DEPS mrnav::dds mrnav::scenario mrnav::dynamics mrnav::control mrnav::core spdlog::spdlog
+  PUBLIC_DEPS mrnav::dsht mrnav::dds mrnav::scenario mrnav::dynamics mrnav::control mrnav::core spdlog::spdlog
   PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -3,6 +3,7 @@
 // HyperplaneTrajectories starting at t = 0 as the service does, and first senses its teammates
 // mid-run; the teammates keep theirs, in which the crashed robot went silent.
 #include "planning/dsht/hyperplane_trajectories.hpp"
+#include "service_kit/dsht_guard.hpp"
 
 #include <gtest/gtest.h>
 
@@ -47,6 +48,31 @@ TEST(RestartedPlanner, HoldsUntilEveryTeammateSignalsAfterTheRestart) {
   ASSERT_TRUE(ready.ready());
   EXPECT_NEAR(ready.information_time, 8.5, 1e-9);
   EXPECT_EQ(ready.constraints.size(), 4U);  // frames 8.2, 8.3, 8.4, 8.5
+}
+
+TEST(RestartedPlanner, DoesNotPlanBeforeItHasSensedEveryTeammate) {
+  HyperplaneTrajectories restarted(kRestarted, config(), 0.0);
+  // Before the first frame the set is "ready" with no constraint at all.
+  const ActiveSet empty = restarted.activeSet(2.9);
+  EXPECT_TRUE(empty.ready());
+  EXPECT_TRUE(empty.constraints.empty());
+  EXPECT_FALSE(service_kit::mayPlanWith(empty, restarted, 3));
+  EXPECT_TRUE(service_kit::mayPlanWith(empty, restarted, 1));  // alone: nothing to wait for
+  // Two teammates sensed from t = 3 s and both signalled after it: plan.
+  const RobotId other{7};
+  for (int k = 30; k <= 33; ++k) {
+    restarted.addSample(k / kRate, kMate, restartedAt(k), mateAt(k));
+    if (k == 30) {
+      EXPECT_FALSE(service_kit::mayPlanWith(restarted.activeSet(3.01), restarted, 3));
+    }
+    restarted.addSample(k / kRate, other, restartedAt(k), cubeAt(-0.5, -3.0 + 0.1 * k));
+  }
+  EXPECT_EQ(restarted.onSuccessSignal({kMate, 3.1}), SignalOutcome::kApplied);
+  EXPECT_FALSE(service_kit::mayPlanWith(restarted.activeSet(3.35), restarted, 3));
+  EXPECT_EQ(restarted.onSuccessSignal({other, 3.2}), SignalOutcome::kApplied);
+  const ActiveSet ready = restarted.activeSet(3.36);
+  EXPECT_TRUE(service_kit::mayPlanWith(ready, restarted, 3));
+  EXPECT_EQ(ready.constraints.size(), 3U + 2U);  // kMate 3.1-3.3, other 3.2-3.3
 }
 
 TEST(RestartedPlanner, TeammatesKeepEveryPlaneSinceTheSilentRobotsLastSignal) {
