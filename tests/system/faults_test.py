@@ -29,9 +29,15 @@ RESTART = ("  restart:\n"
            "    controller: {policy: on_failure, max_restarts: 2, backoff_s: 0.2}\n")
 
 
-def scenario_with_restarts(source, work, robots=None):
-    """`source` with stack.restart set (and the circle's robot count changed when given)."""
+def scenario_with_restarts(source, work, robots=None, real_time_factor=0.25):
+    """`source` with stack.restart set, the world slowed to `real_time_factor` (the planners of
+    8 robots share two cores with the other tests' processes: at the shipped 0.5 a loaded
+    machine makes plans late, and DSHT planners hold on the frames they miss), and the circle's
+    robot count changed when given."""
     text = source.read_text()
+    if "real_time_factor: 0.5\n" not in text:
+        raise Failure(f"{source}: expected stack.world.real_time_factor 0.5")
+    text = text.replace("real_time_factor: 0.5\n", f"real_time_factor: {real_time_factor}\n", 1)
     if "\nstack:\n" not in text:
         raise Failure(f"{source} has no stack: section")
     text = text.replace("\nstack:\n", "\nstack:\n" + RESTART, 1)
