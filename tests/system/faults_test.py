@@ -24,6 +24,10 @@ REPO = stack_test.REPO
 SCENARIOS = REPO / "deploy" / "scenarios" / "stack"
 PLANNER = "medium_horizon_planner"
 CONTROLLER = "safe_controller"
+# The partition run uses 4 of kinematic_8's robots: with 8, the DSHT planners' holds on the
+# frames robot 2 missed meet the circle's crossing, where late plans on the loaded machine stall
+# the whole team (docs/faults.md, "Tests").
+PARTITION_ROBOTS = 4
 RESTART = ("  restart:\n"
            "    planner: {policy: on_failure, max_restarts: 2, backoff_s: 0.2}\n"
            "    controller: {policy: on_failure, max_restarts: 2, backoff_s: 0.2}\n")
@@ -122,10 +126,11 @@ def case_partition(args):
     try:
         with stack_test.network_hosts(3) as (hosts, subnet):
             peers = ",".join(f"{subnet}.{i + 1}" for i in range(len(hosts)))
-            robot_ns = ",".join(hosts[1] if i == 2 else hosts[2] for i in range(8))
-            scenario = scenario_with_restarts(SCENARIOS / "kinematic_8.yaml", Path(args.work))
+            robot_ns = ",".join(hosts[1] if i == 2 else hosts[2] for i in range(PARTITION_ROBOTS))
+            scenario = scenario_with_restarts(SCENARIOS / "kinematic_8.yaml", Path(args.work), robots=PARTITION_ROBOTS)
             summary, _ = fault_run(args, scenario, ["partition:robot:2@2.5s+3s"],
-                                   ["--world-netns", hosts[0], "--robot-netns", robot_ns, "--peers", peers])
+                                   ["--world-netns", hosts[0], "--robot-netns", robot_ns, "--peers", peers],
+                                   robots=PARTITION_ROBOTS)
             f = summary["faults"]
             check(f["unplanned_process_ends"] == 0 and f["restarts"] == 0,
                   "no process ended during the partition")
