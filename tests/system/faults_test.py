@@ -33,11 +33,11 @@ RESTART = ("  restart:\n"
            "    controller: {policy: on_failure, max_restarts: 2, backoff_s: 0.2}\n")
 
 
-def scenario_with_restarts(source, work, robots=None, real_time_factor=0.25):
+def scenario_with_restarts(source, work, robots=None, real_time_factor=0.25, replace=None):
     """`source` with stack.restart set, the world slowed to `real_time_factor` (the planners of
     8 robots share two cores with the other tests' processes: at the shipped 0.5 a loaded
     machine makes plans late, and DSHT planners hold on the frames they miss), and the circle's
-    robot count changed when given."""
+    robot count changed when given; then the `replace` pairs (old text: new text)."""
     text = source.read_text()
     if "real_time_factor: 0.5\n" not in text:
         raise Failure(f"{source}: expected stack.world.real_time_factor 0.5")
@@ -47,6 +47,10 @@ def scenario_with_restarts(source, work, robots=None, real_time_factor=0.25):
     text = text.replace("\nstack:\n", "\nstack:\n" + RESTART, 1)
     if robots is not None:
         text = text.replace("circle: {count: 8,", f"circle: {{count: {robots},", 1)
+    for old, new in (replace or {}).items():
+        if old not in text:
+            raise Failure(f"{source}: expected {old!r}")
+        text = text.replace(old, new, 1)
     work.mkdir(parents=True, exist_ok=True)
     target = work.parent / f"{work.name}.scenario.yaml"
     target.write_text(text)
@@ -103,11 +107,20 @@ def case_planner_kill(args):
 
 
 def case_controller_kill(args):
-    # physics_8 with 4 robots (the machine's two cores run 9 processes instead of 17); robot 1's
-    # controller dies: its motors ramp down to the safe descent until the restarted one resumes.
-    scenario = scenario_with_restarts(SCENARIOS / "physics_8.yaml", Path(args.work), robots=4)
+    # physics_8 with 4 robots (the machine's two cores run 9 processes instead of 17) and without
+    # lock-step (which would pause the world's clock while the controller is away); robot 1's
+    # controller dies, is restarted 1 s (wall) later: meanwhile the world's command timeout
+    # (0.1 s sim) ramps its motors down to the safe descent, until the new controller resumes.
+    scenario = scenario_with_restarts(SCENARIOS / "physics_8.yaml", Path(args.work), robots=4,
+                                      replace={"lock_step: true\n": "lock_step: false\n",
+                                               "controller: {policy: on_failure, max_restarts: 2, backoff_s: 0.2}":
+                                               "controller: {policy: on_failure, max_restarts: 2, backoff_s: 1.0}"})
     summary, processes = fault_run(args, scenario, ["kill:controller:1@2s"], robots=4)
     restarted(summary, processes, CONTROLLER, 1)
+    world = summary["stack"]["world"]
+    check(world["command_timeouts"] >= 1 and world["command_resumes"] >= 1,
+          f"the world ramped robot 1's motors down and its commands resumed ({world['command_timeouts']} timeouts, "
+          f"{world['command_resumes']} resumes)")
 
 
 def case_frozen(args):
