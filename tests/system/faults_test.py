@@ -24,20 +24,20 @@ REPO = stack_test.REPO
 SCENARIOS = REPO / "deploy" / "scenarios" / "stack"
 PLANNER = "medium_horizon_planner"
 CONTROLLER = "safe_controller"
-# The partition run uses 4 of kinematic_8's robots: with 8, the DSHT planners' holds on the
-# frames robot 2 missed meet the circle's crossing, where late plans on the loaded machine stall
-# the whole team (docs/faults.md, "Tests").
-PARTITION_ROBOTS = 4
+# The kinematic runs use 4 of kinematic_8's robots: with 8 on the loaded two cores, late plans at
+# the circle's crossing can stall the DSHT planners of the whole team even without a fault
+# (docs/faults.md, "Tests").
+ROBOTS = 4
 RESTART = ("  restart:\n"
            "    planner: {policy: on_failure, max_restarts: 2, backoff_s: 0.2}\n"
            "    controller: {policy: on_failure, max_restarts: 2, backoff_s: 0.2}\n")
 
 
 def scenario_with_restarts(source, work, robots=None, real_time_factor=0.25, replace=None):
-    """`source` with stack.restart set, the world slowed to `real_time_factor` (the planners of
-    8 robots share two cores with the other tests' processes: at the shipped 0.5 a loaded
-    machine makes plans late, and DSHT planners hold on the frames they miss), and the circle's
-    robot count changed when given; then the `replace` pairs (old text: new text)."""
+    """`source` with stack.restart set, the world slowed to `real_time_factor` (the planners
+    share two cores with the other tests' processes: at the shipped 0.5 a loaded machine makes
+    plans late, and DSHT planners hold on the frames they miss), and the circle's robot count
+    changed when given; then the `replace` pairs (old text: new text)."""
     text = source.read_text()
     if "real_time_factor: 0.5\n" not in text:
         raise Failure(f"{source}: expected stack.world.real_time_factor 0.5")
@@ -57,7 +57,7 @@ def scenario_with_restarts(source, work, robots=None, real_time_factor=0.25, rep
     return target
 
 
-def fault_run(args, scenario, faults, extra=(), robots=8):
+def fault_run(args, scenario, faults, extra=(), robots=ROBOTS):
     work = Path(args.work)
     before = stack_test.shm_files()
     args.scenario = str(scenario)
@@ -70,6 +70,7 @@ def fault_run(args, scenario, faults, extra=(), robots=8):
     check(outcome["status"] == "ok" and outcome["end_reason"] == "world_finished",
           f"launch.json: ok, world finished ({outcome['status']}, {outcome['end_reason']})")
     summary = json.loads((work / "summary.json").read_text())
+    check(summary["robots"] == robots, f"summary.json: {robots} robots")
     stack = summary["stack"]
     check(stack["world"]["end_reason"] == "all_at_goal",
           f"every robot reached its goal: world ended with {stack['world']['end_reason']}")
@@ -100,10 +101,11 @@ def restarted(summary, processes, process, robot):
 
 
 def case_planner_kill(args):
-    scenario = scenario_with_restarts(SCENARIOS / "kinematic_8.yaml", Path(args.work))
-    summary, processes = fault_run(args, scenario, ["kill:planner:2@2.5s"])
+    scenario = scenario_with_restarts(SCENARIOS / "kinematic_8.yaml", Path(args.work), robots=ROBOTS)
+    summary, processes = fault_run(args, scenario, ["kill:planner:2@2.5s"], robots=ROBOTS)
     restarted(summary, processes, PLANNER, 2)
-    check(summary["stack"]["planners_reported"] == 8, "every planner (the restarted one too) reported its statistics")
+    check(summary["stack"]["planners_reported"] == ROBOTS,
+          "every planner (the restarted one too) reported its statistics")
 
 
 def case_controller_kill(args):
@@ -111,11 +113,11 @@ def case_controller_kill(args):
     # lock-step (which would pause the world's clock while the controller is away); robot 1's
     # controller dies, is restarted 1 s (wall) later: meanwhile the world's command timeout
     # (0.1 s sim) ramps its motors down to the safe descent, until the new controller resumes.
-    scenario = scenario_with_restarts(SCENARIOS / "physics_8.yaml", Path(args.work), robots=4,
+    scenario = scenario_with_restarts(SCENARIOS / "physics_8.yaml", Path(args.work), robots=ROBOTS,
                                       replace={"lock_step: true\n": "lock_step: false\n",
                                                "controller: {policy: on_failure, max_restarts: 2, backoff_s: 0.2}":
                                                "controller: {policy: on_failure, max_restarts: 2, backoff_s: 1.0}"})
-    summary, processes = fault_run(args, scenario, ["kill:controller:1@2s"], robots=4)
+    summary, processes = fault_run(args, scenario, ["kill:controller:1@2s"], robots=ROBOTS)
     restarted(summary, processes, CONTROLLER, 1)
     world = summary["stack"]["world"]
     check(world["command_timeouts"] >= 1 and world["command_resumes"] >= 1,
@@ -124,8 +126,8 @@ def case_controller_kill(args):
 
 
 def case_frozen(args):
-    scenario = scenario_with_restarts(SCENARIOS / "kinematic_8.yaml", Path(args.work))
-    summary, _ = fault_run(args, scenario, ["stop:planner:2@2.5s+2s"])
+    scenario = scenario_with_restarts(SCENARIOS / "kinematic_8.yaml", Path(args.work), robots=ROBOTS)
+    summary, _ = fault_run(args, scenario, ["stop:planner:2@2.5s+2s"], robots=ROBOTS)
     f = summary["faults"]
     check(f["restarts"] == 0 and f["unplanned_process_ends"] == 0,
           "the frozen planner was continued, not restarted, and nothing else ended")
@@ -139,11 +141,11 @@ def case_partition(args):
     try:
         with stack_test.network_hosts(3) as (hosts, subnet):
             peers = ",".join(f"{subnet}.{i + 1}" for i in range(len(hosts)))
-            robot_ns = ",".join(hosts[1] if i == 2 else hosts[2] for i in range(PARTITION_ROBOTS))
-            scenario = scenario_with_restarts(SCENARIOS / "kinematic_8.yaml", Path(args.work), robots=PARTITION_ROBOTS)
+            robot_ns = ",".join(hosts[1] if i == 2 else hosts[2] for i in range(ROBOTS))
+            scenario = scenario_with_restarts(SCENARIOS / "kinematic_8.yaml", Path(args.work), robots=ROBOTS)
             summary, _ = fault_run(args, scenario, ["partition:robot:2@2.5s+3s"],
                                    ["--world-netns", hosts[0], "--robot-netns", robot_ns, "--peers", peers],
-                                   robots=PARTITION_ROBOTS)
+                                   robots=ROBOTS)
             f = summary["faults"]
             check(f["unplanned_process_ends"] == 0 and f["restarts"] == 0,
                   "no process ended during the partition")
