@@ -193,6 +193,12 @@ struct RlssConfig {
   /// order and its last plane), and every teammate running the same setting, so that both
   /// robots of a pair compute the same plane.
   bool velocity_aware_robot_planes{false};
+  /// Async RLSS (not in the text; docs/dsht.md "Pruning in async RLSS"): box the control points
+  /// of each piece in its reach region (the segment's box grown by gamma_1 times the piece's
+  /// duration) and drop the DSHT planes that cannot bind there (the region lies in the plane's
+  /// half-space, or another kept plane implies it on the region). The QP's feasible set within
+  /// the boxes is unchanged, and every solution is still verified against every plane.
+  bool prune_teammate_planes{true};
   /// Share of gamma_2 in (0, 1] the teammate-plane choice lets either robot brake at.
   double robot_plane_braking_fraction{0.5};
   /// Also apply the braking reserve to the obstacle planes of the first piece (those of R(p)).
@@ -328,6 +334,9 @@ void RlssConfig::visitFields(V& v) {
   v("velocity_aware_robot_planes", velocity_aware_robot_planes,
     "turn a teammate plane from the pair's last one towards the SVM only as far as both robots "
     "can brake (not in the text; needs teammate velocities and identities)");
+  v("prune_teammate_planes", prune_teammate_planes,
+    "async RLSS: box each piece in its reach region and drop the DSHT planes that cannot bind "
+    "there (not in the text; docs/dsht.md)");
   v("robot_plane_braking_fraction", robot_plane_braking_fraction,
     "share of gamma_2 the velocity-aware teammate plane lets a robot brake at, in (0, 1]");
   v("braking_reserve", braking_reserve,

@@ -85,6 +85,7 @@ RlssConfig effectiveConfig(const RlssConfig& config) {
   c.braking_reserve = false;
   c.braking_reserve_obstacles = false;
   c.velocity_aware_robot_planes = false;
+  c.prune_teammate_planes = false;
   c.velocity_aware_obstacle_planes = false;
   c.rescaling_mode = RescalingMode::kAllPieces;
   c.rescaling_warm_start = false;
@@ -712,6 +713,7 @@ OptimizationInput RlssPlanner::optimizationInput(const Snapshot& snapshot,
   input.workspace = task().workspace;
   if (dsht_teammates_) {
     input.teammate_constraints = &snapshot.teammate_constraints;
+    input.max_speed = task().max_derivative.front();
   }
   if (config_.velocity_aware_robot_planes) {
     input.robot_separations = &impl_->diagnostics.teammate_planes;

@@ -155,6 +155,7 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
     return report;
   }
   endpoints_ = input.path->endpoints;
+  path_durations_ = input.path->durations;
   state_ = input.state;
   end_at_rest_ = input.end_at_rest;
   const double eps = config_.constraint_tightening;
@@ -175,14 +176,10 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
 
   // Robot-robot BSVMs on the first piece (Alg. 3 lines 5-7).
   const geometry::AlignedBox body = input.shape.translated(p);
+  piece_bounds_.assign(pieces, bounds_);
+  pruned_.assign(pieces, {});
   if (input.teammate_constraints != nullptr) {
-    // DSHT constraints hold over the whole plan (Sec. 5.5.3), so on every piece.
-    for (std::size_t i = 0; i < pieces; ++i) {
-      for (const TeammateConstraint& c : *input.teammate_constraints) {
-        planes_[i].push_back({collision::shiftByShape(c.plane, input.shape), 0.0, true});
-      }
-    }
-    report.robot_planes = static_cast<int>(input.teammate_constraints->size());
+    addTeammatePlanes(*input.teammate_constraints, input.max_speed, report);
   } else if (input.robots != nullptr) {
     for (std::size_t k = 0; k < input.robots->size(); ++k) {
       const SensedRobot& robot = (*input.robots)[k];
@@ -259,6 +256,55 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
   report.status = ConstraintStatus::kReady;
   ready_ = true;
   return report;
+}
+
+void TrajectoryOptimizer::addTeammatePlanes(const std::vector<TeammateConstraint>& constraints,
+                                            double max_speed, ConstraintReport& report) {
+  // DSHT constraints hold over the whole plan (Sec. 5.5.3), so on every piece.
+  shifted_.clear();
+  for (const TeammateConstraint& c : constraints) {
+    shifted_.push_back(collision::shiftByShape(c.plane, shape_));
+  }
+  report.robot_planes = static_cast<int>(constraints.size());
+  const bool prune = config_.prune_teammate_planes && max_speed > 0.0 && std::isfinite(max_speed);
+  // A free control point passes verification within constraint_tightening + the feasibility
+  // tolerance of its box; the planes are tested on the box grown by that much, so that every
+  // control point that passes verification satisfies the dropped planes as well as the kept
+  // ones do (docs/dsht.md "Pruning in async RLSS").
+  const double slack = config_.constraint_tightening + config_.qp.feasibility_tolerance;
+  for (std::size_t i = 0; i < planes_.size(); ++i) {
+    std::vector<PieceConstraint>& piece = planes_[i];
+    if (!prune || shifted_.empty()) {
+      for (const geometry::Hyperplane& h : shifted_) {
+        piece.push_back({h, 0.0, true});
+      }
+      continue;
+    }
+    // The reach region: the segment's box grown by the distance the robot covers at gamma_1
+    // over the piece's duration, within the workspace bounds.
+    const double reach = max_speed * path_durations_[i];
+    const geometry::AlignedBox segment =
+        geometry::AlignedBox::around(Points{endpoints_[i], endpoints_[i + 1]}).inflated(reach);
+    const Vector3 lo = segment.min().cwiseMax(bounds_.min());
+    const Vector3 hi = segment.max().cwiseMin(bounds_.max());
+    if ((lo.array() > hi.array()).any()) {  // a segment outside the bounds: keep everything
+      for (const geometry::Hyperplane& h : shifted_) {
+        piece.push_back({h, 0.0, true});
+      }
+      continue;
+    }
+    prunePlanes(shifted_, geometry::AlignedBox(lo, hi).inflated(slack), pruning_);
+    for (const std::size_t k : pruning_.kept) {
+      piece.push_back({shifted_[k], 0.0, true});
+    }
+    if (!pruning_.dropped.empty()) {
+      piece_bounds_[i] = geometry::AlignedBox(lo, hi);
+      for (const std::size_t k : pruning_.dropped) {
+        pruned_[i].push_back({shifted_[k], 0.0, true});
+      }
+      report.pruned_robot_planes += static_cast<int>(pruning_.dropped.size());
+    }
+  }
 }
 
 OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& durations,
@@ -379,7 +425,7 @@ bool TrajectoryOptimizer::stateFixed(std::size_t piece, int j) const {
 
 geometry::AlignedBox TrajectoryOptimizer::controlPointBounds(const Qp& q, std::size_t piece,
                                                              int j) const {
-  geometry::AlignedBox box = bounds_;
+  geometry::AlignedBox box = piece_bounds_[piece];
   if (stateFixed(piece, j)) {
     const Vector3& fixed = q.start[static_cast<std::size_t>(j)];
     box = geometry::AlignedBox(box.min().cwiseMin(fixed), box.max().cwiseMax(fixed));
@@ -783,13 +829,17 @@ void TrajectoryOptimizer::extractAndVerify(const Qp& q, const VectorX& solution,
   for (std::size_t i = 0; i < q.pieces; ++i) {
     for (int j = 0; j < q.ncp; ++j) {
       const Vector3& point = control[i][static_cast<std::size_t>(j)];
-      for (const PieceConstraint& c : planes_[i]) {
-        if (soft_robot_planes_ && c.robot) {
-          result.robot_plane_intrusion =
-              std::max(result.robot_plane_intrusion, c.signedDistance(point));
-          continue;
+      // The pruned DSHT planes too: they hold by construction on the verified box, except
+      // possibly at a state-fixed point outside it (docs/dsht.md "Pruning in async RLSS").
+      for (const std::vector<PieceConstraint>* list : {&planes_[i], &pruned_[i]}) {
+        for (const PieceConstraint& c : *list) {
+          if (soft_robot_planes_ && c.robot) {
+            result.robot_plane_intrusion =
+                std::max(result.robot_plane_intrusion, c.signedDistance(point));
+            continue;
+          }
+          worst = std::max(worst, c.signedDistance(point));
         }
-        worst = std::max(worst, c.signedDistance(point));
       }
       const geometry::AlignedBox box = controlPointBounds(q, i, j);
       worst = std::max({worst, (box.min() - tol_box - point).maxCoeff(),

@@ -13,6 +13,7 @@
 #include "planning/planner.hpp"
 #include "planning/rlss/discrete_search.hpp"
 #include "planning/rlss/rlss_config.hpp"
+#include "planning/rlss/teammate_plane_pruning.hpp"
 #include "qp/qp.hpp"
 #include "splines/piecewise_bezier.hpp"
 
@@ -41,6 +42,10 @@ struct OptimizationInput {
   /// piece must satisfy, buffered by the shape, in place of the robot BSVMs of piece 1
   /// (`robots` then only serve the other stages); null = Alg. 3's robot BSVMs.
   const std::vector<TeammateConstraint>* teammate_constraints{nullptr};
+  /// The task's speed limit gamma_1 [m/s]: with teammate_constraints and prune_teammate_planes,
+  /// piece i's control points are boxed in its reach region (docs/dsht.md "Pruning in async
+  /// RLSS") and the DSHT planes that cannot bind there are dropped; 0 = no pruning.
+  double max_speed{0.0};
 };
 
 /// One buffered constraint n.x + a <= -tightening on a piece: n.P_ij + a <= -tightening on
@@ -63,7 +68,9 @@ enum class ConstraintStatus {
 /// Outcome of constraint generation (Alg. 3 lines 2-13).
 struct ConstraintReport {
   ConstraintStatus status{ConstraintStatus::kInvalidInput};
-  int robot_planes{0};     ///< robots within r~ (piece 1)
+  int robot_planes{0};     ///< robots within r~ (piece 1), or DSHT planes (every piece)
+  /// DSHT planes dropped over all pieces because they cannot bind (prune_teammate_planes).
+  int pruned_robot_planes{0};
   int obstacle_planes{0};  ///< obstacle planes over all pieces
   int candidate_boxes{0};  ///< map boxes returned by the broadphase
   int merged_boxes{0};     ///< boxes after merging, i.e. SVMs computed
@@ -185,6 +192,16 @@ class TrajectoryOptimizer {
   }
   /// Control-point position bounds from the buffered workspace (world frame).
   [[nodiscard]] const geometry::AlignedBox& positionBounds() const { return bounds_; }
+  /// Position bounds of the free control points of each piece: positionBounds(), or the
+  /// smaller reach region on the pieces where DSHT planes were pruned.
+  [[nodiscard]] const std::vector<geometry::AlignedBox>& pieceBounds() const {
+    return piece_bounds_;
+  }
+  /// DSHT planes (buffered) dropped per piece of the last setConstraints(); solutions are
+  /// still verified against them.
+  [[nodiscard]] const std::vector<std::vector<PieceConstraint>>& prunedConstraints() const {
+    return pruned_;
+  }
   [[nodiscard]] std::size_t pieces() const { return planes_.size(); }
   /// Planes the cover check added since the last setConstraints() (over all solves).
   [[nodiscard]] int coverPlanes() const { return cover_planes_; }
@@ -216,7 +233,11 @@ class TrajectoryOptimizer {
   void extractAndVerify(const Qp& q, const VectorX& solution, OptimizationResult& result) const;
   /// Control point j of piece i is one of the c + 1 the state fixes.
   [[nodiscard]] bool stateFixed(std::size_t piece, int j) const;
-  /// Buffered workspace bounds of a control point, widened to contain a state-fixed one.
+  /// Async RLSS: piece i's DSHT planes (buffered), pruned on its reach region when
+  /// prune_teammate_planes is set and `max_speed` > 0 (docs/dsht.md "Pruning in async RLSS").
+  void addTeammatePlanes(const std::vector<TeammateConstraint>& constraints, double max_speed,
+                         ConstraintReport& report);
+  /// Piece bounds of a control point (pieceBounds()), widened to contain a state-fixed one.
   [[nodiscard]] geometry::AlignedBox controlPointBounds(const Qp& q, std::size_t piece,
                                                         int j) const;
   /// Planes of piece 1: the teammate ones, and the obstacle ones too when `with_obstacles`.
@@ -254,9 +275,12 @@ class TrajectoryOptimizer {
   double soft_acceleration_box_{0.0};
   double first_piece_bound_{0.0};
   Points endpoints_;
+  std::vector<double> path_durations_;
   std::vector<Vector3> state_;
   geometry::AlignedBox bounds_;
+  std::vector<geometry::AlignedBox> piece_bounds_;
   std::vector<std::vector<PieceConstraint>> planes_;
+  std::vector<std::vector<PieceConstraint>> pruned_;
   /// Obstacle boxes (after merging) that have a plane on piece i, for the cover check.
   std::vector<std::vector<geometry::AlignedBox>> covered_;
   const map::ObstacleMap* obstacles_{nullptr};
@@ -265,6 +289,8 @@ class TrajectoryOptimizer {
   // Scratch reused between calls.
   std::vector<geometry::AlignedBox> boxes_;
   std::vector<map::ObstacleBox> query_;
+  std::vector<geometry::Hyperplane> shifted_;
+  PlanePruning pruning_;
   std::vector<int> row_index_;
   std::vector<double> row_coeff_;
 };

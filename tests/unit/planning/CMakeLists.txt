@@ -6,6 +6,7 @@ mrnav_unit_test(NAME planning
     rlss_trajectory_optimization_test.cpp
     rlss_temporal_rescaling_test.cpp
     rlss_teammate_planes_test.cpp
+    rlss_teammate_plane_pruning_test.cpp
     ebvc_test.cpp
     planner_conformance_test.cpp
     plan_history_test.cpp
