@@ -2,7 +2,10 @@
 """System test of the DSHT issue (Ch. 5) in the stack: 4 robots, AsyncBVC, every planner in its
 own process, the planning-success signals over UDP with 50 % drops (deploy/qos/link_drop50.xml).
 Asserts no collision and every robot at its goal, on launch.json, processes.json, summary.json
-and the recording, with the checks of stack_test.py.
+and the recording, with the checks of stack_test.py. Half of the radio's datagrams are dropped;
+the signal QoS class is RELIABLE (deploy/qos/qos_classes.xml), so DDS repairs most losses and the
+signals arrive late and re-ordered (repairs cross the same lossy link); signals lost for good are
+exercised in the lab (Table 5.2) and by the DSHT property test.
 
   dsht_stack_test.py --bin DIR --work DIR [--scenario FILE] [--domain N]
 
