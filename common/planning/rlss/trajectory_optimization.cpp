@@ -272,6 +272,7 @@ void TrajectoryOptimizer::addTeammatePlanes(const std::vector<TeammateConstraint
   // control point that passes verification satisfies the dropped planes as well as the kept
   // ones do (docs/dsht.md "Pruning in async RLSS").
   const double slack = config_.constraint_tightening + config_.qp.feasibility_tolerance;
+  geometry::AlignedBox path_box = geometry::AlignedBox::around(Points{endpoints_.front()});
   for (std::size_t i = 0; i < planes_.size(); ++i) {
     std::vector<PieceConstraint>& piece = planes_[i];
     if (!prune || shifted_.empty()) {
@@ -280,11 +281,11 @@ void TrajectoryOptimizer::addTeammatePlanes(const std::vector<TeammateConstraint
       }
       continue;
     }
-    // The reach region: the segment's box grown by the distance the robot covers at gamma_1
-    // over the piece's duration, within the workspace bounds.
-    const double reach = max_speed * path_durations_[i];
-    const geometry::AlignedBox segment =
-        geometry::AlignedBox::around(Points{endpoints_[i], endpoints_[i + 1]}).inflated(reach);
+    // The reach region: the box of the path up to the piece's end (e_0 .. e_i+1: a plan that
+    // falls behind the path stops somewhere along it) grown by the distance the robot covers
+    // at gamma_1 over the piece's duration, within the workspace bounds.
+    path_box = path_box.merged(geometry::AlignedBox::around(Points{endpoints_[i + 1]}));
+    const geometry::AlignedBox segment = path_box.inflated(max_speed * path_durations_[i]);
     const Vector3 lo = segment.min().cwiseMax(bounds_.min());
     const Vector3 hi = segment.max().cwiseMin(bounds_.max());
     if ((lo.array() > hi.array()).any()) {  // a segment outside the bounds: keep everything

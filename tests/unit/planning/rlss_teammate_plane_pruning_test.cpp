@@ -215,9 +215,9 @@ TEST(RlssTeammatePlanePruning, OptimizerBoxesPrunedPiecesAndVerifiesEveryPlane) 
   ASSERT_TRUE(report.ok()) << report.message;
   EXPECT_EQ(report.robot_planes, 33);
   ASSERT_EQ(pruned.pieces(), 2u);
-  // Piece 1 reaches x <= 2 (its segment ends at x = 1, plus 1 m/s * 1 s): every plane
-  // contains it. Piece 2 reaches x <= 3: the far planes contain it, x <= 2.6 (2.5 buffered)
-  // cuts it and implies the duplicate and x <= 2.7.
+  // Piece 1 reaches x in [-1, 2] (the path from p to its end at x = 1, plus 1 m/s * 1 s):
+  // every plane contains it. Piece 2 reaches x in [-1, 3]: the far planes contain it, x <= 2.6
+  // (2.5 buffered) cuts it and implies the duplicate and x <= 2.7.
   EXPECT_TRUE(pruned.constraints()[0].empty());
   EXPECT_EQ(pruned.prunedConstraints()[0].size(), 33u);
   ASSERT_EQ(pruned.constraints()[1].size(), 1u);
@@ -226,7 +226,7 @@ TEST(RlssTeammatePlanePruning, OptimizerBoxesPrunedPiecesAndVerifiesEveryPlane) 
   EXPECT_EQ(pruned.prunedConstraints()[1].size(), 32u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_LE(pruned.pieceBounds()[i].max().x(), static_cast<double>(i) + 2.0 + 1e-12);
-    EXPECT_GE(pruned.pieceBounds()[i].min().x(), static_cast<double>(i) - 1.0 - 1e-12);
+    EXPECT_GE(pruned.pieceBounds()[i].min().x(), -1.0 - 1e-12);  // the path box from p
   }
   EXPECT_EQ(report.pruned_robot_planes, 65);
   const OptimizationResult solved = pruned.solve(w.path.durations);
