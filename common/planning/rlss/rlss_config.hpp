@@ -194,8 +194,8 @@ struct RlssConfig {
   /// robots of a pair compute the same plane.
   bool velocity_aware_robot_planes{false};
   /// Async RLSS (not in the text; docs/dsht.md "Pruning in async RLSS"): box the control points
-  /// of each piece in its reach region (the segment's box grown by gamma_1 times the piece's
-  /// duration) and drop the DSHT planes that cannot bind there (the region lies in the plane's
+  /// of each piece in its reach region (the box of the path from p to the piece's end grown by
+  /// gamma_1 times the piece's duration) and drop the DSHT planes that cannot bind there (the region lies in the plane's
   /// half-space, or another kept plane implies it on the region). The QP's feasible set within
   /// the boxes is unchanged, and every solution is still verified against every plane.
   bool prune_teammate_planes{true};

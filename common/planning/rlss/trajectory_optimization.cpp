@@ -178,6 +178,8 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
   const geometry::AlignedBox body = input.shape.translated(p);
   piece_bounds_.assign(pieces, bounds_);
   pruned_.assign(pieces, {});
+  pruning_region_ = PruningRegion::kNone;
+  widenings_ = 0;
   if (input.teammate_constraints != nullptr) {
     addTeammatePlanes(*input.teammate_constraints, input.max_speed, report);
   } else if (input.robots != nullptr) {
@@ -266,50 +268,111 @@ void TrajectoryOptimizer::addTeammatePlanes(const std::vector<TeammateConstraint
     shifted_.push_back(collision::shiftByShape(c.plane, shape_));
   }
   report.robot_planes = static_cast<int>(constraints.size());
-  const bool prune = config_.prune_teammate_planes && max_speed > 0.0 && std::isfinite(max_speed);
+  max_speed_ = max_speed;
+  const bool prune = config_.prune_teammate_planes && max_speed > 0.0 && std::isfinite(max_speed) &&
+                     !shifted_.empty();
+  report.pruned_robot_planes =
+      applyTeammatePlanes(prune ? PruningRegion::kSegment : PruningRegion::kNone);
+}
+
+int TrajectoryOptimizer::applyTeammatePlanes(PruningRegion region) {
+  pruning_region_ = region;
+  // Obstacle planes (the cover check may have added some) stay, after the teammate planes.
+  for (std::size_t i = 0; i < planes_.size(); ++i) {
+    std::vector<PieceConstraint>& piece = planes_[i];
+    piece.erase(std::remove_if(piece.begin(), piece.end(),
+                               [](const PieceConstraint& c) { return c.robot; }),
+                piece.end());
+    pruned_[i].clear();
+    piece_bounds_[i] = bounds_;
+  }
   // A free control point passes verification within constraint_tightening + the feasibility
   // tolerance of its box; the planes are tested on the box grown by that much, so that every
   // control point that passes verification satisfies the dropped planes as well as the kept
   // ones do (docs/dsht.md "Pruning in async RLSS").
   const double slack = config_.constraint_tightening + config_.qp.feasibility_tolerance;
   geometry::AlignedBox path_box = geometry::AlignedBox::around(Points{endpoints_.front()});
+  int dropped = 0;
+  std::vector<PieceConstraint> robot;
   for (std::size_t i = 0; i < planes_.size(); ++i) {
-    std::vector<PieceConstraint>& piece = planes_[i];
-    if (!prune || shifted_.empty()) {
-      for (const geometry::Hyperplane& h : shifted_) {
-        piece.push_back({h, 0.0, true});
-      }
-      continue;
-    }
-    // The reach region: the box of the path up to the piece's end (e_0 .. e_i+1: a plan that
-    // falls behind the path stops somewhere along it) grown by the distance the robot covers
-    // at gamma_1 over the piece's duration, within the workspace bounds.
+    robot.clear();
     path_box = path_box.merged(geometry::AlignedBox::around(Points{endpoints_[i + 1]}));
-    const geometry::AlignedBox segment = path_box.inflated(max_speed * path_durations_[i]);
-    const Vector3 lo = segment.min().cwiseMax(bounds_.min());
-    const Vector3 hi = segment.max().cwiseMin(bounds_.max());
-    if ((lo.array() > hi.array()).any()) {  // a segment outside the bounds: keep everything
+    // The reach region: the box of the segment (kSegment) or of the path from p to the
+    // piece's end (kPath: a plan held back by teammate planes parks its last pieces along
+    // it), grown by the distance the robot covers at gamma_1 over the piece's duration,
+    // within the workspace bounds.
+    bool pruned = false;
+    if (region != PruningRegion::kNone) {
+      const geometry::AlignedBox base =
+          region == PruningRegion::kSegment
+              ? geometry::AlignedBox::around(Points{endpoints_[i], endpoints_[i + 1]})
+              : path_box;
+      const geometry::AlignedBox reach = base.inflated(max_speed_ * path_durations_[i]);
+      const Vector3 lo = reach.min().cwiseMax(bounds_.min());
+      const Vector3 hi = reach.max().cwiseMin(bounds_.max());
+      if (!(lo.array() > hi.array()).any()) {  // else a segment outside the bounds: keep all
+        prunePlanes(shifted_, geometry::AlignedBox(lo, hi).inflated(slack), pruning_);
+        for (const std::size_t k : pruning_.kept) {
+          robot.push_back({shifted_[k], 0.0, true});
+        }
+        if (!pruning_.dropped.empty()) {
+          piece_bounds_[i] = geometry::AlignedBox(lo, hi);
+          for (const std::size_t k : pruning_.dropped) {
+            pruned_[i].push_back({shifted_[k], 0.0, true});
+          }
+          dropped += static_cast<int>(pruning_.dropped.size());
+        }
+        pruned = true;
+      }
+    }
+    if (!pruned) {
       for (const geometry::Hyperplane& h : shifted_) {
-        piece.push_back({h, 0.0, true});
+        robot.push_back({h, 0.0, true});
       }
-      continue;
     }
-    prunePlanes(shifted_, geometry::AlignedBox(lo, hi).inflated(slack), pruning_);
-    for (const std::size_t k : pruning_.kept) {
-      piece.push_back({shifted_[k], 0.0, true});
-    }
-    if (!pruning_.dropped.empty()) {
-      piece_bounds_[i] = geometry::AlignedBox(lo, hi);
-      for (const std::size_t k : pruning_.dropped) {
-        pruned_[i].push_back({shifted_[k], 0.0, true});
+    planes_[i].insert(planes_[i].begin(), robot.begin(), robot.end());
+  }
+  return dropped;
+}
+
+bool TrajectoryOptimizer::fixedPointsViolatePlanes(const std::vector<double>& durations) const {
+  const Points start = startControlPoints(durations.front());
+  const double feasibility = config_.qp.feasibility_tolerance;
+  for (const std::vector<PieceConstraint>* list : {&planes_[0], &pruned_[0]}) {
+    for (const PieceConstraint& c : *list) {
+      if (!c.robot) {
+        continue;
       }
-      report.pruned_robot_planes += static_cast<int>(pruning_.dropped.size());
+      for (const Vector3& x : start) {
+        if (c.signedDistance(x) > feasibility) {
+          return true;
+        }
+      }
     }
   }
+  return false;
 }
 
 OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& durations,
                                               const core::StopCondition& stop) {
+  // Pruned teammate planes: a failed solve is repeated on the larger reach region and then
+  // without pruning (the boxes may be what made it fail), unless the state-fixed control
+  // points already violate a teammate plane, which no region changes (docs/dsht.md).
+  for (;;) {
+    OptimizationResult result = solveWithCover(durations, stop);
+    const bool failed = result.status == OptimizationStatus::kSolverFailed ||
+                        result.status == OptimizationStatus::kVerificationFailed;
+    if (!failed || pruning_region_ == PruningRegion::kNone || fixedPointsViolatePlanes(durations)) {
+      return result;
+    }
+    ++widenings_;
+    applyTeammatePlanes(pruning_region_ == PruningRegion::kSegment ? PruningRegion::kPath
+                                                                   : PruningRegion::kNone);
+  }
+}
+
+OptimizationResult TrajectoryOptimizer::solveWithCover(const std::vector<double>& durations,
+                                                       const core::StopCondition& stop) {
   int added = 0;
   for (int round = 0;; ++round) {
     OptimizationResult result = solveOnce(durations, stop);

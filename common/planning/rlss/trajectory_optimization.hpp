@@ -48,6 +48,14 @@ struct OptimizationInput {
   double max_speed{0.0};
 };
 
+/// Reach region on which async RLSS prunes its DSHT planes (docs/dsht.md "Pruning in async
+/// RLSS"), from the smallest.
+enum class PruningRegion {
+  kSegment,  ///< the segment's box grown by gamma_1 T_i
+  kPath,     ///< the box of the path from p to the segment's end grown by gamma_1 T_i
+  kNone,     ///< no pruning: every plane on every piece, workspace bounds
+};
+
 /// One buffered constraint n.x + a <= -tightening on a piece: n.P_ij + a <= -tightening on
 /// every control point j of piece i.
 struct PieceConstraint {
@@ -197,6 +205,11 @@ class TrajectoryOptimizer {
   [[nodiscard]] const std::vector<geometry::AlignedBox>& pieceBounds() const {
     return piece_bounds_;
   }
+  /// Region the teammate planes are pruned on now: kSegment after setConstraints() (kNone
+  /// without pruning); a failed solve() widens it (kPath, then kNone) for the later solves.
+  [[nodiscard]] PruningRegion pruningRegion() const { return pruning_region_; }
+  /// Widenings of the reach region since the last setConstraints().
+  [[nodiscard]] int pruningWidenings() const { return widenings_; }
   /// DSHT planes (buffered) dropped per piece of the last setConstraints(); solutions are
   /// still verified against them.
   [[nodiscard]] const std::vector<std::vector<PieceConstraint>>& prunedConstraints() const {
@@ -233,10 +246,20 @@ class TrajectoryOptimizer {
   void extractAndVerify(const Qp& q, const VectorX& solution, OptimizationResult& result) const;
   /// Control point j of piece i is one of the c + 1 the state fixes.
   [[nodiscard]] bool stateFixed(std::size_t piece, int j) const;
-  /// Async RLSS: piece i's DSHT planes (buffered), pruned on its reach region when
-  /// prune_teammate_planes is set and `max_speed` > 0 (docs/dsht.md "Pruning in async RLSS").
+  /// Async RLSS: every piece's DSHT planes (buffered), pruned on the kSegment reach regions
+  /// when prune_teammate_planes is set and `max_speed` > 0 (docs/dsht.md "Pruning in async
+  /// RLSS").
   void addTeammatePlanes(const std::vector<TeammateConstraint>& constraints, double max_speed,
                          ConstraintReport& report);
+  /// Replaces the teammate planes, pruned planes and piece bounds of every piece by those of
+  /// `region`; returns the planes dropped over all pieces.
+  int applyTeammatePlanes(PruningRegion region);
+  /// A state-fixed control point of piece 1 for these durations violates a teammate plane
+  /// (kept or pruned) beyond the feasibility tolerance: no reach region makes the QP feasible.
+  [[nodiscard]] bool fixedPointsViolatePlanes(const std::vector<double>& durations) const;
+  /// solve() without the widening of the reach regions: the QP and the cover check rounds.
+  OptimizationResult solveWithCover(const std::vector<double>& durations,
+                                    const core::StopCondition& stop);
   /// Piece bounds of a control point (pieceBounds()), widened to contain a state-fixed one.
   [[nodiscard]] geometry::AlignedBox controlPointBounds(const Qp& q, std::size_t piece,
                                                         int j) const;
@@ -290,6 +313,9 @@ class TrajectoryOptimizer {
   std::vector<geometry::AlignedBox> boxes_;
   std::vector<map::ObstacleBox> query_;
   std::vector<geometry::Hyperplane> shifted_;
+  double max_speed_{0.0};
+  PruningRegion pruning_region_{PruningRegion::kNone};
+  int widenings_{0};
   PlanePruning pruning_;
   std::vector<int> row_index_;
   std::vector<double> row_coeff_;

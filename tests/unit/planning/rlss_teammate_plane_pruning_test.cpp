@@ -250,6 +250,37 @@ TEST(RlssTeammatePlanePruning, OptimizerBoxesPrunedPiecesAndVerifiesEveryPlane) 
   }
 }
 
+TEST(RlssTeammatePlanePruning, AFailedSolveWidensTheRegionUntilThePlanFits) {
+  // A teammate plane at x <= 0.5 holds the plan back: the second piece must park near x = 0.4,
+  // outside its segment's region (x in [0.8, 2.2] at 0.2 m/s * 1 s), but inside the path's.
+  PruningWorld w;
+  w.state[1] = Vector3(0.1, 0, 0);
+  w.planes.push_back({RobotId{3}, Hyperplane(Vector3::UnitX(), -0.5)});
+  TrajectoryOptimizer opt(RlssConfig{}, 1, 4.0);
+  const ConstraintReport report = opt.setConstraints(w.input(0.2));
+  ASSERT_TRUE(report.ok()) << report.message;
+  EXPECT_EQ(opt.pruningRegion(), PruningRegion::kSegment);
+  EXPECT_GT(report.pruned_robot_planes, 0);
+  const OptimizationResult solved = opt.solve(w.path.durations);
+  ASSERT_TRUE(solved.ok()) << solved.message;
+  EXPECT_EQ(opt.pruningRegion(), PruningRegion::kPath);
+  EXPECT_EQ(opt.pruningWidenings(), 1);
+  for (std::size_t i = 0; i < solved.trajectory.size(); ++i) {
+    for (const Vector3& cp : solved.trajectory.piece(i).controlPoints()) {
+      for (const TeammateConstraint& c : w.planes) {
+        EXPECT_LE(collision::shiftByShape(c.plane, w.shape).signedDistance(cp), 1e-6);
+      }
+    }
+  }
+  // A start beyond a plane is infeasible on every region: no widening.
+  PruningWorld beyond;
+  beyond.planes.push_back({RobotId{3}, Hyperplane(Vector3::UnitX(), 0.5)});  // x <= -0.5
+  TrajectoryOptimizer blocked(RlssConfig{}, 1, 4.0);
+  ASSERT_TRUE(blocked.setConstraints(beyond.input(0.2)).ok());
+  EXPECT_FALSE(blocked.solve(beyond.path.durations).ok());
+  EXPECT_EQ(blocked.pruningWidenings(), 0);
+}
+
 TEST(RlssTeammatePlanePruning, PruningIsOffWhenConfiguredOff) {
   const PruningWorld w;
   RlssConfig config;
