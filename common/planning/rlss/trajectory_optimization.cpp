@@ -355,19 +355,19 @@ bool TrajectoryOptimizer::fixedPointsViolatePlanes(const std::vector<double>& du
 
 OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& durations,
                                               const core::StopCondition& stop) {
-  // Pruned teammate planes: a failed solve is repeated on the larger reach region and then
-  // without pruning (the boxes may be what made it fail), unless the state-fixed control
-  // points already violate a teammate plane, which no region changes (docs/dsht.md).
+  // Pruned teammate planes: a failed solve is repeated once on the larger reach region (the
+  // segment boxes may be what made it fail), unless the state-fixed control points already
+  // violate a teammate plane, which no region changes (docs/dsht.md).
   for (;;) {
     OptimizationResult result = solveWithCover(durations, stop);
     const bool failed = result.status == OptimizationStatus::kSolverFailed ||
                         result.status == OptimizationStatus::kVerificationFailed;
-    if (!failed || pruning_region_ == PruningRegion::kNone || fixedPointsViolatePlanes(durations)) {
+    if (!failed || pruning_region_ != PruningRegion::kSegment ||
+        fixedPointsViolatePlanes(durations)) {
       return result;
     }
     ++widenings_;
-    applyTeammatePlanes(pruning_region_ == PruningRegion::kSegment ? PruningRegion::kPath
-                                                                   : PruningRegion::kNone);
+    applyTeammatePlanes(PruningRegion::kPath);
   }
 }
 

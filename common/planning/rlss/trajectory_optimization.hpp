@@ -53,7 +53,7 @@ struct OptimizationInput {
 enum class PruningRegion {
   kSegment,  ///< the segment's box grown by gamma_1 T_i
   kPath,     ///< the box of the path from p to the segment's end grown by gamma_1 T_i
-  kNone,     ///< no pruning: every plane on every piece, workspace bounds
+  kNone,     ///< no pruning (prune_teammate_planes off): every plane, workspace bounds
 };
 
 /// One buffered constraint n.x + a <= -tightening on a piece: n.P_ij + a <= -tightening on
@@ -206,7 +206,7 @@ class TrajectoryOptimizer {
     return piece_bounds_;
   }
   /// Region the teammate planes are pruned on now: kSegment after setConstraints() (kNone
-  /// without pruning); a failed solve() widens it (kPath, then kNone) for the later solves.
+  /// without pruning); a failed solve() widens it to kPath for the later solves.
   [[nodiscard]] PruningRegion pruningRegion() const { return pruning_region_; }
   /// Widenings of the reach region since the last setConstraints().
   [[nodiscard]] int pruningWidenings() const { return widenings_; }
