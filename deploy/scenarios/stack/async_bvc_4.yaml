@@ -27,6 +27,10 @@ planner:
   # 0.17 m enclosing sphere of the cube leave a tracking margin; the right-hand rule and the
   # buffer relaxation as in the Table 5.2 scenarios (docs/results/dsht.md).
   async_bvc: {robot_radius: 0.25, right_hand_offset: 1.5, relax_violated_buffers: true}
+  # For comparison runs with planner.name rlss or async_rlss (RLSS needs safety_duration >=
+  # replanning_period).
+  rlss: {safety_duration: 0.2}
+  async_rlss: {safety_duration: 0.2}
 simulation:
   dsht: {detection_rate: 10.0}
 metrics:
