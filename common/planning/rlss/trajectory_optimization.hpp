@@ -13,6 +13,7 @@
 #include "planning/planner.hpp"
 #include "planning/rlss/discrete_search.hpp"
 #include "planning/rlss/rlss_config.hpp"
+#include "planning/rlss/teammate_plane_pruning.hpp"
 #include "qp/qp.hpp"
 #include "splines/piecewise_bezier.hpp"
 
@@ -41,6 +42,18 @@ struct OptimizationInput {
   /// piece must satisfy, buffered by the shape, in place of the robot BSVMs of piece 1
   /// (`robots` then only serve the other stages); null = Alg. 3's robot BSVMs.
   const std::vector<TeammateConstraint>* teammate_constraints{nullptr};
+  /// The task's speed limit gamma_1 [m/s]: with teammate_constraints and prune_teammate_planes,
+  /// piece i's control points are boxed in its reach region (docs/dsht.md "Pruning in async
+  /// RLSS") and the DSHT planes that cannot bind there are dropped; 0 = no pruning.
+  double max_speed{0.0};
+};
+
+/// Reach region on which async RLSS prunes its DSHT planes (docs/dsht.md "Pruning in async
+/// RLSS"), from the smallest.
+enum class PruningRegion {
+  kSegment,  ///< the segment's box grown by gamma_1 T_i
+  kPath,     ///< the box of the path from p to the segment's end grown by gamma_1 T_i
+  kNone,     ///< no pruning (prune_teammate_planes off): every plane, workspace bounds
 };
 
 /// One buffered constraint n.x + a <= -tightening on a piece: n.P_ij + a <= -tightening on
@@ -63,7 +76,9 @@ enum class ConstraintStatus {
 /// Outcome of constraint generation (Alg. 3 lines 2-13).
 struct ConstraintReport {
   ConstraintStatus status{ConstraintStatus::kInvalidInput};
-  int robot_planes{0};     ///< robots within r~ (piece 1)
+  int robot_planes{0};     ///< robots within r~ (piece 1), or DSHT planes (every piece)
+  /// DSHT planes dropped over all pieces because they cannot bind (prune_teammate_planes).
+  int pruned_robot_planes{0};
   int obstacle_planes{0};  ///< obstacle planes over all pieces
   int candidate_boxes{0};  ///< map boxes returned by the broadphase
   int merged_boxes{0};     ///< boxes after merging, i.e. SVMs computed
@@ -185,6 +200,21 @@ class TrajectoryOptimizer {
   }
   /// Control-point position bounds from the buffered workspace (world frame).
   [[nodiscard]] const geometry::AlignedBox& positionBounds() const { return bounds_; }
+  /// Position bounds of the free control points of each piece: positionBounds(), or the
+  /// smaller reach region on the pieces where DSHT planes were pruned.
+  [[nodiscard]] const std::vector<geometry::AlignedBox>& pieceBounds() const {
+    return piece_bounds_;
+  }
+  /// Region the teammate planes are pruned on now: kSegment after setConstraints() (kNone
+  /// without pruning); a failed solve() widens it to kPath for the later solves.
+  [[nodiscard]] PruningRegion pruningRegion() const { return pruning_region_; }
+  /// Widenings of the reach region since the last setConstraints().
+  [[nodiscard]] int pruningWidenings() const { return widenings_; }
+  /// DSHT planes (buffered) dropped per piece of the last setConstraints(); solutions are
+  /// still verified against them.
+  [[nodiscard]] const std::vector<std::vector<PieceConstraint>>& prunedConstraints() const {
+    return pruned_;
+  }
   [[nodiscard]] std::size_t pieces() const { return planes_.size(); }
   /// Planes the cover check added since the last setConstraints() (over all solves).
   [[nodiscard]] int coverPlanes() const { return cover_planes_; }
@@ -216,7 +246,21 @@ class TrajectoryOptimizer {
   void extractAndVerify(const Qp& q, const VectorX& solution, OptimizationResult& result) const;
   /// Control point j of piece i is one of the c + 1 the state fixes.
   [[nodiscard]] bool stateFixed(std::size_t piece, int j) const;
-  /// Buffered workspace bounds of a control point, widened to contain a state-fixed one.
+  /// Async RLSS: every piece's DSHT planes (buffered), pruned on the kSegment reach regions
+  /// when prune_teammate_planes is set and `max_speed` > 0 (docs/dsht.md "Pruning in async
+  /// RLSS").
+  void addTeammatePlanes(const std::vector<TeammateConstraint>& constraints, double max_speed,
+                         ConstraintReport& report);
+  /// Replaces the teammate planes, pruned planes and piece bounds of every piece by those of
+  /// `region`; returns the planes dropped over all pieces.
+  int applyTeammatePlanes(PruningRegion region);
+  /// A state-fixed control point of piece 1 for these durations violates a teammate plane
+  /// (kept or pruned) beyond the feasibility tolerance: no reach region makes the QP feasible.
+  [[nodiscard]] bool fixedPointsViolatePlanes(const std::vector<double>& durations) const;
+  /// solve() without the widening of the reach regions: the QP and the cover check rounds.
+  OptimizationResult solveWithCover(const std::vector<double>& durations,
+                                    const core::StopCondition& stop);
+  /// Piece bounds of a control point (pieceBounds()), widened to contain a state-fixed one.
   [[nodiscard]] geometry::AlignedBox controlPointBounds(const Qp& q, std::size_t piece,
                                                         int j) const;
   /// Planes of piece 1: the teammate ones, and the obstacle ones too when `with_obstacles`.
@@ -254,9 +298,12 @@ class TrajectoryOptimizer {
   double soft_acceleration_box_{0.0};
   double first_piece_bound_{0.0};
   Points endpoints_;
+  std::vector<double> path_durations_;
   std::vector<Vector3> state_;
   geometry::AlignedBox bounds_;
+  std::vector<geometry::AlignedBox> piece_bounds_;
   std::vector<std::vector<PieceConstraint>> planes_;
+  std::vector<std::vector<PieceConstraint>> pruned_;
   /// Obstacle boxes (after merging) that have a plane on piece i, for the cover check.
   std::vector<std::vector<geometry::AlignedBox>> covered_;
   const map::ObstacleMap* obstacles_{nullptr};
@@ -265,6 +312,11 @@ class TrajectoryOptimizer {
   // Scratch reused between calls.
   std::vector<geometry::AlignedBox> boxes_;
   std::vector<map::ObstacleBox> query_;
+  std::vector<geometry::Hyperplane> shifted_;
+  double max_speed_{0.0};
+  PruningRegion pruning_region_{PruningRegion::kNone};
+  int widenings_{0};
+  PlanePruning pruning_;
   std::vector<int> row_index_;
   std::vector<double> row_coeff_;
 };
