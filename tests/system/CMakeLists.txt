@@ -22,7 +22,7 @@ foreach(case IN ITEMS exit_codes clean_udp lossy_udp planner_killed multihost)
 endforeach()
 # DSHT (Ch. 5): 4 robots, AsyncBVC, signals over UDP with 50 % drops; no collision, all at goal.
 add_test(NAME system.stack_async_bvc_drop50
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dsht_stack_test.py
+  COMMAND ${MRNAV_CHECKED} ${CMAKE_CURRENT_SOURCE_DIR}/dsht_stack_test.py
           --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/stack_async_bvc_drop50)
 set_tests_properties(system.stack_async_bvc_drop50 PROPERTIES
   TIMEOUT 400 RESOURCE_LOCK mrnav_stack LABELS "system")
