@@ -139,6 +139,7 @@ void MetricsRecorder::detectCollisions(const Points& positions,
     tracks_[i].now = CollisionState{};
   }
   contacts_.clear();
+  dynamic_contacts_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       if (overlapOpen(boxes[i], boxes[j])) {
@@ -150,10 +151,10 @@ void MetricsRecorder::detectCollisions(const Points& positions,
     if (obstacles_ != nullptr && obstacles_->anyIntersecting(boxes[i].inflated(-kTouchTolerance))) {
       tracks_[i].now.static_obstacle = true;
     }
-    for (const geometry::AlignedBox& obstacle : dynamic_obstacles) {
-      if (overlapOpen(boxes[i], obstacle)) {
+    for (std::size_t k = 0; k < dynamic_obstacles.size(); ++k) {
+      if (overlapOpen(boxes[i], dynamic_obstacles[k])) {
         tracks_[i].now.dynamic_obstacle = true;
-        break;
+        dynamic_contacts_.emplace_back(i, k);
       }
     }
   }
@@ -171,18 +172,25 @@ void MetricsRecorder::updateEvents(double t) {
       return;
     }
     still_open.emplace(key, events_.size());
-    events_.push_back(CollisionEvent{kind, static_cast<std::uint32_t>(i),
-                                     static_cast<std::uint32_t>(j == n ? i : j), t, t});
+    std::uint32_t other = static_cast<std::uint32_t>(j == n ? i : j);
+    if (kind == CollisionKind::kDynamicObstacle) {
+      other = static_cast<std::uint32_t>(j - n - 1);
+    }
+    events_.push_back(CollisionEvent{kind, static_cast<std::uint32_t>(i), other, t, t});
   };
   // Pairs come in (i, j) order and static contacts after robot i's pairs: events that start at
   // the same sample are ordered by robot, then other.
   std::size_t c = 0;
+  std::size_t d = 0;
   for (std::size_t i = 0; i < n; ++i) {
     for (; c < contacts_.size() && contacts_[c].first == i; ++c) {
       touch(i, contacts_[c].second, CollisionKind::kTeammate);
     }
     if (tracks_[i].now.static_obstacle) {
       touch(i, n, CollisionKind::kStaticObstacle);
+    }
+    for (; d < dynamic_contacts_.size() && dynamic_contacts_[d].first == i; ++d) {
+      touch(i, n + 1 + dynamic_contacts_[d].second, CollisionKind::kDynamicObstacle);
     }
   }
   open_ = std::move(still_open);

@@ -47,14 +47,16 @@ struct CollisionEpisode {
   [[nodiscard]] bool ongoing() const { return std::isnan(end_s); }
 };
 
-/// One contact between a robot pair (kTeammate) or a robot and the static map (kStaticObstacle):
+/// One contact between a robot pair (kTeammate), a robot and the static map (kStaticObstacle) or
+/// a robot and one dynamic obstacle (kDynamicObstacle, `other` = the obstacle's index):
 /// a maximal run of consecutive samples in contact, with the times of its first and last sample
 /// (start_s == end_s for one sample). Unlike CollisionEpisode it names both robots of a pair;
 /// summary.json's `collision_events` and the replay page list these.
 struct CollisionEvent {
   CollisionKind kind{CollisionKind::kTeammate};
   std::uint32_t robot{0};  ///< the robot (the lower id of a teammate pair)
-  std::uint32_t other{0};  ///< the teammate (the higher id); unused for kStaticObstacle
+  /// The teammate (the higher id), the dynamic obstacle's index; unused for kStaticObstacle.
+  std::uint32_t other{0};
   double start_s{0.0};     ///< first sample in contact [s]
   double end_s{0.0};       ///< last sample in contact [s]
 };
@@ -169,8 +171,10 @@ class MetricsRecorder {
   double time_{0.0};
   bool started_{false};
   std::vector<std::pair<std::size_t, std::size_t>> contacts_;  // teammate pairs now, i < j
+  std::vector<std::pair<std::size_t, std::size_t>> dynamic_contacts_;  // (robot, obstacle index) now
   std::vector<CollisionEvent> events_;
-  std::map<std::pair<std::size_t, std::size_t>, std::size_t> open_;  // contact -> event; j = n: static
+  /// contact -> event; j = n: static map, j = n + 1 + k: dynamic obstacle k.
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> open_;
 };
 
 /// Evaluates hand-made executed trajectories: robot i follows `executed[i]` (absolute time from

@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -37,6 +38,21 @@ class LoadedPlanner {
   [[nodiscard]] virtual YAML::Node describe() const = 0;
 };
 
+/// How a planner senses dynamic obstacles (Sec. 6.4.3: each baseline gets them its own way).
+enum class DynamicObstacleInput {
+  /// Snapshot::dynamic_obstacles with the behaviour predictions (DREAM, Sec. 6.4.1.2).
+  kPredicted,
+  /// Snapshot::dynamic_obstacles with current positions and velocities only, no behaviours
+  /// (SBC, Sec. 6.4.3.3).
+  kCurrentState,
+  /// Appended to Snapshot::robots as robots at their current positions, with ids from
+  /// kDynamicObstacleRobotIdBase (RLSS, Sec. 6.4.3.2).
+  kAsRobots,
+};
+
+/// Robot id of dynamic obstacle j when it is passed as a robot (DynamicObstacleInput::kAsRobots).
+inline constexpr std::uint32_t kDynamicObstacleRobotIdBase = 1000000;
+
 /// One registered planner kind.
 struct PlannerEntry {
   std::string name;         ///< key in scenario files (`planner.name`, section `planner.<name>`)
@@ -54,6 +70,8 @@ struct PlannerEntry {
   /// (the lab, a planner service) keeps one dsht::HyperplaneTrajectories per robot with this
   /// separator and exchanges the success signals.
   std::optional<dsht::SeparatorKind> dsht_separator;
+  /// How whoever runs the planner hands it the sensed dynamic obstacles.
+  DynamicObstacleInput dynamic_obstacles{DynamicObstacleInput::kAsRobots};
   /// Loads `params` (a map, or null for defaults) strictly into the planner's config; violations
   /// are reported under `path` (e.g. "planner.rlss") in one core::ConfigError.
   std::function<std::shared_ptr<const LoadedPlanner>(const YAML::Node& params,

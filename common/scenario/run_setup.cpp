@@ -1,6 +1,8 @@
 #include "scenario/run_setup.hpp"
 
 #include <random>
+
+#include <Eigen/Geometry>
 #include <stdexcept>
 
 #include "map/generators.hpp"
@@ -56,6 +58,18 @@ map::ObstacleMap buildMap(const MapSource& source, std::uint64_t seed, const std
 
 RunSetup drawRun(const Scenario& scenario, std::uint64_t seed) {
   std::vector<RobotEndpoints> ends = scenario.endpoints();
+  if (scenario.robots.formation == FormationKind::kCircle && scenario.robots.circle.random_phase) {
+    // Rotate the whole formation about the circle's vertical axis (Sec. 6.4.1.4).
+    std::mt19937_64 rng(seed ^ 0xbb67ae8584caa73bULL);
+    const double angle = 2.0 * 3.14159265358979323846 * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    const CircleFormation& c = scenario.robots.circle;
+    const Vector3 center(c.center_xy[0], c.center_xy[1], c.height);
+    const Eigen::AngleAxisd rotation(angle, Vector3::UnitZ());
+    for (RobotEndpoints& e : ends) {
+      e.start = center + rotation * (e.start - center);
+      e.goal = center + rotation * (e.goal - center);
+    }
+  }
   if (scenario.robots.formation == FormationKind::kCircle &&
       scenario.robots.circle.start_jitter > 0.0) {
     // Own uniform mapping of the 64-bit engine so the offsets are the same on every platform.
@@ -86,10 +100,22 @@ RunSetup drawRun(const Scenario& scenario, std::uint64_t seed) {
                           buildMap(scenario.prior_map, seed, scenario.base_dir, keep_free));
 
   const geometry::AlignedBox workspace(scenario.workspace.min, scenario.workspace.max);
-  const geometry::AlignedBox shape = scenario.shapeAtOrigin();
+  const geometry::AlignedBox base_shape = scenario.shapeAtOrigin();
   const double speed = scenario.desiredSpeed();
+  std::mt19937_64 shape_rng(seed ^ 0x3c6ef372fe94f82bULL);
   world.robots.reserve(ends.size());
   for (std::size_t i = 0; i < ends.size(); ++i) {
+    geometry::AlignedBox shape = base_shape;
+    if (scenario.robots.shape.randomized()) {
+      // Sec. 6.4.1.4: every edge uniform in [size, size_max], one draw per robot and axis.
+      Vector3 size;
+      for (int a = 0; a < 3; ++a) {
+        const double u = static_cast<double>(shape_rng() >> 11) * 0x1.0p-53;
+        size[a] = scenario.robots.shape.size[a] +
+                  u * (scenario.robots.shape.size_max[a] - scenario.robots.shape.size[a]);
+      }
+      shape = geometry::AlignedBox::fromCenterSize(scenario.robots.shape.offset, size);
+    }
     const DesiredPath desired = desiredPath(*world.prior, ends[i].start, ends[i].goal, shape,
                                             workspace, scenario.desired, speed);
     RobotSetup robot;

@@ -172,6 +172,11 @@ void ShapeSpec::validate(core::Violations& out, const std::string& path) const {
   if (!(size.array() > 0.0).all()) {
     out.add(core::joinPath(path, "size"), "must be > 0 per axis, got " + formatPoint(size));
   }
+  const bool all_zero = (size_max.array() == 0.0).all();
+  if (!all_zero && !(size_max.array() >= size.array()).all()) {
+    out.add(core::joinPath(path, "size_max"),
+            "must be 0 or >= size per axis, got " + formatPoint(size_max));
+  }
 }
 
 void RobotsConfig::validate(core::Violations& out, const std::string& path) const {

@@ -14,6 +14,7 @@
 #include "core/types.hpp"
 #include "map/generators.hpp"
 #include "planning/dsht/dsht_config.hpp"
+#include "scenario/world_config.hpp"
 
 namespace mrnav::scenario {
 
@@ -44,19 +45,6 @@ enum class DesiredKind {
 };
 [[nodiscard]] const char* toString(DesiredKind kind);
 [[nodiscard]] bool parseEnum(const std::string& text, DesiredKind& kind);
-
-/// Axis-aligned box given by its corners [m, world frame].
-struct BoxSpec {
-  Vector3 min{Vector3::Zero()};  ///< minimum corner [m]
-  Vector3 max{Vector3::Zero()};  ///< maximum corner [m], >= min per axis
-
-  template <class V>
-  void visitFields(V& v) {
-    v("min", min, "minimum corner [m]");
-    v("max", max, "maximum corner [m], >= min per axis");
-  }
-  void validate(core::Violations& out, const std::string& path) const;
-};
 
 /// One obstacle map: the real one (`obstacles`) or the prior one (`prior_map`).
 struct MapSource {
@@ -105,6 +93,9 @@ struct CircleFormation {
   /// (goals stay antipodal to the exact circle) [m], in [0, 0.05]; 0 = the exact circle. Breaks
   /// the perfect symmetry that deadlocks BVC-style planners (docs/results/rlss.md).
   double start_jitter{0.0};
+  /// Robot 0's angle is phase_deg plus a uniform draw from [0, 360) deg with the run seed, the
+  /// others keep their equal spacing (Sec. 6.4.1.4: "selected randomly around the forest").
+  bool random_phase{false};
 
   template <class V>
   void visitFields(V& v) {
@@ -114,6 +105,7 @@ struct CircleFormation {
     v("center_xy", center_xy, "circle centre [x, y] [m]");
     v("phase_deg", phase_deg, "angle of robot 0 from +x [deg]");
     v("start_jitter", start_jitter, "uniform start offset on x, y per robot [m], in [0, 0.05]");
+    v("random_phase", random_phase, "add a uniform [0, 360) deg draw to robot 0's angle per run");
   }
   void validate(core::Violations& out, const std::string& path) const;
 };
@@ -134,12 +126,18 @@ struct RobotEndpoints {
 struct ShapeSpec {
   Vector3 size{Vector3::Constant(0.2)};  ///< edge lengths [m], > 0 (Sec. 4.6: 0.2 m cube)
   Vector3 offset{Vector3::Zero()};       ///< centre relative to the robot position [m]
+  /// With every component > 0: each robot's edge lengths are drawn per axis uniformly in
+  /// [size, size_max] with the run seed (Sec. 6.4.1.4: [0.2, 0.3] m) [m]; zero = every robot `size`.
+  Vector3 size_max{Vector3::Zero()};
 
   template <class V>
   void visitFields(V& v) {
     v("size", size, "box edge lengths [m], > 0");
     v("offset", offset, "box centre relative to the robot position [m]");
+    v("size_max", size_max, "per-robot edge lengths uniform in [size, size_max] [m]; 0 = fixed size");
   }
+  /// Whether robot sizes are drawn per run (size_max given).
+  [[nodiscard]] bool randomized() const { return (size_max.array() > 0.0).all(); }
   void validate(core::Violations& out, const std::string& path) const;
 };
 
@@ -354,6 +352,9 @@ struct Scenario {
   PlannerChoice planner;        ///< planner and its parameters
   MetricsConfig metrics;        ///< metric thresholds
   SimulationConfig simulation;  ///< simulator numerics
+  /// Dynamic obstacles of every run (Sec. 6.4.1.4); none by default.
+  DynamicObstaclesConfig dynamic_obstacles;
+  SensingConfig sensing;        ///< sensing imperfections (Sec. 6.4.1.1); perfect by default
 
   std::string base_dir{"."};
   /// Top-level sections owned by other tools (see loadScenario), kept verbatim by key.
@@ -376,6 +377,8 @@ struct Scenario {
     v("planner", planner, "planner choice and parameters");
     v("metrics", metrics, "metric thresholds");
     v("simulation", simulation, "simulation numerics");
+    v("dynamic_obstacles", dynamic_obstacles, "dynamic obstacles of every run (Sec. 6.4.1.4)");
+    v("sensing", sensing, "sensing noise and static-map imperfections (Sec. 6.4.1.1)");
   }
   void validate(core::Violations& out, const std::string& path) const;
 

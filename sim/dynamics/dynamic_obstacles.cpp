@@ -10,7 +10,6 @@ namespace mrnav::sim {
 namespace {
 
 constexpr double kTimeEpsilon = 1e-9;
-constexpr const char* kMovementNames[] = {"goal_attractive", "constant_velocity", "rotating"};
 
 Vector3 uniformIn(std::mt19937_64& rng, const Vector3& lo, const Vector3& hi) {
   Vector3 v;
@@ -32,30 +31,11 @@ Vector3 unitDirection(std::mt19937_64& rng) {
 
 }  // namespace
 
-void DynamicObstaclesConfig::validate(core::Violations& out, const std::string& path) const {
-  out.require(count >= 0, core::joinPath(path, "count"), ">= 0", count);
-  for (int a = 0; a < 3; ++a) {
-    out.require(size_min[a] > 0.0, core::joinPath(path, "size_min"), "> 0 per axis", size_min[a]);
-    out.require(size_max[a] >= size_min[a], core::joinPath(path, "size_max"), ">= size_min per axis", size_max[a]);
-  }
-  out.require(!movements.empty(), core::joinPath(path, "movements"), "non-empty", movements.size());
-  for (const std::string& m : movements) {
-    const bool known = std::find(std::begin(kMovementNames), std::end(kMovementNames), m) != std::end(kMovementNames);
-    out.require(known, core::joinPath(path, "movements"), "goal_attractive | constant_velocity | rotating", m);
-  }
-  out.require(desired_speed >= 0.0, core::joinPath(path, "desired_speed"), ">= 0", desired_speed);
-  out.require(repulsion_strength >= 0.0, core::joinPath(path, "repulsion_strength"), ">= 0", repulsion_strength);
-  out.require(decision_period_min > 0.0, core::joinPath(path, "decision_period_min"), "> 0", decision_period_min);
-  out.require(decision_period_max >= decision_period_min, core::joinPath(path, "decision_period_max"),
-              ">= decision_period_min", decision_period_max);
-  out.require(max_speed > 0.0, core::joinPath(path, "max_speed"), "> 0", max_speed);
-}
-
 ObstacleSwarm::ObstacleSwarm(const DynamicObstaclesConfig& config, std::uint64_t seed, const Points& robot_positions)
     : config_(config), rng_(seed + static_cast<std::uint64_t>(static_cast<std::int64_t>(config.seed_offset))) {
   core::validateConfig(config_, "dynamic_obstacles");
   const Points at_rest(robot_positions.size(), Vector3::Zero());
-  const std::shared_ptr<const planning::InteractionModel> interaction =
+  const std::shared_ptr<const planning::InteractionModel> shared_interaction =
       config_.repulsion_strength > 0.0 ? std::make_shared<prediction::RepulsiveInteraction>(config_.repulsion_strength)
                                        : nullptr;
   for (int i = 0; i < config_.count; ++i) {
@@ -66,18 +46,28 @@ ObstacleSwarm::ObstacleSwarm(const DynamicObstaclesConfig& config, std::uint64_t
     s.position = uniformIn(rng_, config_.spawn.min, config_.spawn.max);
     const std::string& kind = config_.movements[std::uniform_int_distribution<std::size_t>(
         0, config_.movements.size() - 1)(rng_)];
+    // Per-obstacle speed and strength ranges draw only when configured, so the stream (and the
+    // obstacles of a seed) stay the same for fixed values.
+    const double speed = config_.desired_speed_max > config_.desired_speed
+                             ? std::uniform_real_distribution<double>(config_.desired_speed,
+                                                                      config_.desired_speed_max)(rng_)
+                             : config_.desired_speed;
     Agent agent;
     if (kind == "goal_attractive") {
       agent.movement = std::make_shared<prediction::GoalAttractiveMovement>(
-          uniformIn(rng_, config_.goals.min, config_.goals.max), config_.desired_speed);
+          uniformIn(rng_, config_.goals.min, config_.goals.max), speed);
     } else if (kind == "constant_velocity") {
-      agent.movement = std::make_shared<prediction::ConstantVelocityMovement>(unitDirection(rng_) *
-                                                                              config_.desired_speed);
+      agent.movement = std::make_shared<prediction::ConstantVelocityMovement>(unitDirection(rng_) * speed);
     } else {
       agent.movement = std::make_shared<prediction::RotatingMovement>(
-          uniformIn(rng_, config_.rotation_centers.min, config_.rotation_centers.max), config_.desired_speed);
+          uniformIn(rng_, config_.rotation_centers.min, config_.rotation_centers.max), speed);
     }
-    agent.interaction = interaction;
+    agent.interaction = shared_interaction;
+    if (config_.repulsion_strength_max > config_.repulsion_strength) {
+      agent.interaction = std::make_shared<prediction::RepulsiveInteraction>(
+          std::uniform_real_distribution<double>(config_.repulsion_strength,
+                                                 config_.repulsion_strength_max)(rng_));
+    }
     states_.push_back(s);
     agents_.push_back(std::move(agent));
   }

@@ -38,7 +38,8 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
                                   const scenario::RunSetup& world,
                                   const scenario::PlannerFactory& factory,
                                   const RunOptions& options,
-                                  const std::optional<planning::dsht::SeparatorKind>& separator) {
+                                  const std::optional<planning::dsht::SeparatorKind>& separator,
+                                  planning::DynamicObstacleInput obstacle_input) {
   namespace dsht = planning::dsht;
   const core::Stopwatch wall;
   const std::size_t n = world.robots.size();
@@ -95,6 +96,11 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
 
   metrics::MetricsRecorder recorder(bodies, world.obstacles.get(), scenario.metrics);
   detail::PlanBook plan_book(n);
+  detail::ObstacleWorld obstacle_world(scenario, world, obstacle_input, predictorConfig(scenario));
+  result.dynamic_obstacles = obstacle_world.swarm().size();
+  const std::function<const Points&(double)> velocitiesAt = [&team](double t) -> const Points& {
+    return team.velocitiesAt(t);
+  };
   const std::function<const Points&(double)> positionsAt = [&team](double t) -> const Points& {
     return team.positionsAt(t);
   };
@@ -125,7 +131,8 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
   if (observer != nullptr) {
     observer->started(world);
   }
-  recorder.record(0.0, positionsAt(0.0));
+  obstacle_world.advanceTo(0.0, positionsAt(0.0), velocitiesAt(0.0));
+  recorder.record(0.0, positionsAt(0.0), obstacle_world.trueBoxes());
   if (observer != nullptr) {
     observer->sampled(0.0, positionsAt(0.0), recorder);
   }
@@ -147,7 +154,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
         v_max = std::max(v_max, m.speedBound());
       }
       detail::sampleInterval(recorder, scenario.simulation, t, next - t, next, v_max, positionsAt,
-                             observer);
+                             observer, &obstacle_world, velocitiesAt);
       t = next;
       if (options.progress) {
         options.progress(t);
@@ -230,7 +237,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
       const double t_plan = t + duration_d;
       snapshot.time = t_plan;
       snapshot.state = motions[i].state(t_plan, continuity);
-      snapshot.obstacles = world.obstacles.get();
+      snapshot.obstacles = obstacle_world.plannerMap();
       snapshot.previous = motions[i].previous(t_plan);
       snapshot.robots.reserve(n - 1);
       for (std::size_t j = 0; j < n; ++j) {
@@ -240,6 +247,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
               world.robots[j].task.id, world.robots[j].task.shape.translated(p), p});
         }
       }
+      obstacle_world.sense(i, snapshot);
       const core::StopCondition stop =
           core::StopCondition::afterSeconds(scenario.simulation.planning_time_limit);
       planning::PlanResult plan = planners[i]->plan(snapshot, stop);
@@ -274,6 +282,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
     result.dsht.signals_stale += b.stats().signals_stale;
   }
   result.collision_events = recorder.collisionEvents();
+  result.predictor_observations = obstacle_world.observations();
   result.wall_time_s = wall.elapsedS();
   if (observer != nullptr) {
     observer->finished(result);

@@ -294,11 +294,15 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
     for (const metrics::CollisionEvent& e : run.collision_events) {
       json robots_of = e.kind == metrics::CollisionKind::kTeammate ? json::array({e.robot, e.other})
                                                           : json::array({e.robot});
-      events.push_back(json{{"run", run.index},
-                            {"kind", toString(e.kind)},
-                            {"robots", robots_of},
-                            {"start_s", e.start_s},
-                            {"end_s", e.end_s}});
+      json event{{"run", run.index},
+                 {"kind", toString(e.kind)},
+                 {"robots", robots_of},
+                 {"start_s", e.start_s},
+                 {"end_s", e.end_s}};
+      if (e.kind == metrics::CollisionKind::kDynamicObstacle) {
+        event["obstacle"] = e.other;
+      }
+      events.push_back(std::move(event));
     }
   }
   j["per_run"] = runs;

@@ -143,10 +143,23 @@ void recordWorld(const scenario::RunSetup& world, const RunOptions& options, Run
   }
 }
 
+const Points& Team::velocitiesAt(double t) {
+  velocities_.resize(motions.size());
+  for (std::size_t i = 0; i < motions.size(); ++i) {
+    velocities_[i] = motions[i].state(t, 1)[1];
+  }
+  return velocities_;
+}
+
 void sampleInterval(metrics::MetricsRecorder& recorder, const scenario::SimulationConfig& sim,
                     double t, double length, double t_end, double v_max,
                     const std::function<const Points&(double)>& positions_at,
-                    RunObserver* observer) {
+                    RunObserver* observer, ObstacleWorld* obstacles,
+                    const std::function<const Points&(double)>& velocities_at) {
+  const bool dynamic = obstacles != nullptr && obstacles->active();
+  if (dynamic) {
+    v_max += obstacles->speedCap();
+  }
   const double wanted = std::ceil(v_max * length / sim.collision_sample_distance);
   const auto substeps = static_cast<std::size_t>(
       std::clamp(std::isfinite(wanted) ? wanted : 1e18, 1.0,
@@ -156,7 +169,12 @@ void sampleInterval(metrics::MetricsRecorder& recorder, const scenario::Simulati
                           ? t_end
                           : t + length * static_cast<double>(j) / static_cast<double>(substeps);
     const Points& positions = positions_at(tj);
-    recorder.record(tj, positions);
+    if (dynamic) {
+      obstacles->advanceTo(tj, positions, velocities_at(tj));
+      recorder.record(tj, positions, obstacles->trueBoxes());
+    } else {
+      recorder.record(tj, positions);
+    }
     if (observer != nullptr) {
       observer->sampled(tj, positions, recorder);
     }

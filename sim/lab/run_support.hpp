@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "lab/obstacle_world.hpp"
 #include "lab/simulation.hpp"
 #include "metrics/metrics.hpp"
 #include "planning/planner.hpp"
@@ -77,9 +78,12 @@ struct Team {
   std::vector<metrics::RobotBody> bodies;
   /// Every robot's executed position at time t (one buffer, overwritten by the next call).
   [[nodiscard]] const Points& positionsAt(double t);
+  /// Every robot's executed velocity at time t (a buffer of its own, overwritten by the next call).
+  [[nodiscard]] const Points& velocitiesAt(double t);
 
  private:
   Points positions_;
+  Points velocities_;
 };
 
 /// Records the map boxes and the desired-trajectory waypoints of `world` into `result`.
@@ -87,11 +91,14 @@ void recordWorld(const scenario::RunSetup& world, const RunOptions& options, Run
 
 /// Collision samples over (t, t + length]: n = ceil(v_max * length / collision_sample_distance)
 /// equal substeps (1 <= n <= max_samples_per_period), the last one exactly at `t_end`; each
-/// sample is also handed to `observer` when one is given.
+/// sample is also handed to `observer` when one is given. With `obstacles`, the dynamic
+/// obstacles are advanced to every sample (with the robots' positions and `velocities_at`),
+/// their true boxes are recorded and v_max grows by their speed cap (relative motion).
 void sampleInterval(metrics::MetricsRecorder& recorder, const scenario::SimulationConfig& sim,
                     double t, double length, double t_end, double v_max,
                     const std::function<const Points&(double)>& positions_at,
-                    RunObserver* observer = nullptr);
+                    RunObserver* observer = nullptr, ObstacleWorld* obstacles = nullptr,
+                    const std::function<const Points&(double)>& velocities_at = {});
 
 /// The executed positions every output period.
 class TrajectoryOutput {

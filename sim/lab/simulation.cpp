@@ -7,6 +7,7 @@
 
 #include "core/stop_condition.hpp"
 #include "lab/async_simulation.hpp"
+#include "lab/obstacle_world.hpp"
 #include "lab/run_support.hpp"
 #include "map/obstacle_map.hpp"
 #include "planning/registry.hpp"
@@ -21,7 +22,8 @@ using detail::Motion;
 RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
                                   const scenario::RunSetup& world,
                                   const scenario::PlannerFactory& factory,
-                                  const RunOptions& options) {
+                                  const RunOptions& options,
+                                  planning::DynamicObstacleInput obstacle_input) {
   const core::Stopwatch wall;
   const std::size_t n = world.robots.size();
   const int continuity = scenario.robots.continuity;
@@ -45,13 +47,19 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
     observer->started(world);
   }
   detail::PlanBook book(n);
+  detail::ObstacleWorld obstacle_world(scenario, world, obstacle_input, detail::predictorConfig(scenario));
+  result.dynamic_obstacles = obstacle_world.swarm().size();
 
   const std::function<const Points&(double)> positionsAt = [&team](double t) -> const Points& {
     return team.positionsAt(t);
   };
   detail::TrajectoryOutput output(options.record_trajectories, output_period, n);
 
-  recorder.record(0.0, positionsAt(0.0));
+  const std::function<const Points&(double)> velocitiesAt = [&team](double t) -> const Points& {
+    return team.velocitiesAt(t);
+  };
+  obstacle_world.advanceTo(0.0, positionsAt(0.0), velocitiesAt(0.0));
+  recorder.record(0.0, positionsAt(0.0), obstacle_world.trueBoxes());
   if (observer != nullptr) {
     observer->sampled(0.0, positionsAt(0.0), recorder);
   }
@@ -86,7 +94,7 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
       planning::Snapshot snapshot;
       snapshot.time = t;
       snapshot.state = states[i];
-      snapshot.obstacles = world.obstacles.get();
+      snapshot.obstacles = obstacle_world.plannerMap();
       snapshot.previous = motions[i].previous(t);
       snapshot.robots.reserve(n - 1);
       for (std::size_t j = 0; j < n; ++j) {
@@ -94,6 +102,7 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
           snapshot.robots.push_back(sensed[j]);
         }
       }
+      obstacle_world.sense(i, snapshot);
       const core::StopCondition stop =
           core::StopCondition::afterSeconds(scenario.simulation.planning_time_limit);
       planning::PlanResult plan = planners[i]->plan(snapshot, stop);
@@ -113,7 +122,8 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
     for (const Motion& m : motions) {
       v_max = std::max(v_max, m.speedBound());
     }
-    detail::sampleInterval(recorder, scenario.simulation, t, period, t_next, v_max, positionsAt, observer);
+    detail::sampleInterval(recorder, scenario.simulation, t, period, t_next, v_max, positionsAt, observer,
+                           &obstacle_world, velocitiesAt);
     ++k;
     if (options.progress) {
       options.progress(t_next);
@@ -126,6 +136,7 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
   result.robots = recorder.outcomes();
   book.finish(result, world);
   result.collision_events = recorder.collisionEvents();
+  result.predictor_observations = obstacle_world.observations();
   result.wall_time_s = wall.elapsedS();
   if (observer != nullptr) {
     observer->finished(result);
@@ -140,10 +151,12 @@ RunResult simulateRun(const scenario::Scenario& scenario, const scenario::RunSet
   const planning::PlannerEntry* entry = planning::findPlanner(scenario.planner.name);
   const std::optional<planning::dsht::SeparatorKind> separator =
       entry != nullptr ? entry->dsht_separator : std::nullopt;
+  const planning::DynamicObstacleInput obstacle_input =
+      entry != nullptr ? entry->dynamic_obstacles : planning::DynamicObstacleInput::kAsRobots;
   if (scenario.simulation.asynchrony.enabled || separator) {
-    return detail::simulateAsynchronousRun(scenario, world, factory, options, separator);
+    return detail::simulateAsynchronousRun(scenario, world, factory, options, separator, obstacle_input);
   }
-  return simulateSynchronizedRun(scenario, world, factory, options);
+  return simulateSynchronizedRun(scenario, world, factory, options, obstacle_input);
 }
 
 RunResult simulateRun(const scenario::Scenario& scenario, std::uint64_t seed,

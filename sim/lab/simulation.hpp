@@ -82,6 +82,9 @@ struct RunResult {
   /// Synchronized planning iterations; asynchronous runs: planning instants of all robots.
   std::size_t iterations{0};
   DshtRunStats dsht;                 ///< DSHT bookkeeping (asynchronous DSHT runs)
+  std::size_t dynamic_obstacles{0};  ///< dynamic obstacles simulated (scenario dynamic_obstacles.count)
+  /// Observations the robots fed their behaviour predictors (planners that read predictions).
+  std::uint64_t predictor_observations{0};
   std::vector<metrics::RobotOutcome> robots;  ///< outcomes with planning counters, by robot id
   PlanningStats planning;
   std::vector<PlanFailure> failures;       ///< every failed call, in call order
