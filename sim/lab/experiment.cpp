@@ -216,6 +216,7 @@ Summary summarize(const ExperimentResult& result) {
     s.planning_failures += m.planning_failures;
     s.planning_fallbacks += m.planning_fallbacks;
     s.simulated_time_s += run.end_time_s;
+    s.predictor_observations += run.predictor_observations;
     s.dsht.used = s.dsht.used || run.dsht.used;
     s.dsht.signals_broadcast += run.dsht.signals_broadcast;
     s.dsht.signals_dropped += run.dsht.signals_dropped;

@@ -115,6 +115,8 @@ struct Summary {
   MeanStd navigation_duration_per_run;  ///< per-run mean over non-deadlocked robots
   MeanStd collision_duration_per_run;   ///< per-run mean over colliding non-deadlocked robots
   MeanStd planning_ms_per_run;          ///< per-run mean planning time
+  /// Observations fed to behaviour predictors, summed over robots and runs.
+  std::uint64_t predictor_observations{0};
   double simulated_time_s{0.0};         ///< summed over runs
   double wall_time_s{0.0};              ///< of the whole experiment
 };

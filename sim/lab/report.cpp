@@ -149,6 +149,29 @@ std::string continuityLabel(int continuity) {
   }
 }
 
+/// Forest density rho of the real map (0 for other kinds), Table 6.16's column.
+double forestDensity(const scenario::Scenario& s) {
+  return s.obstacles.kind == scenario::MapKind::kForest ? s.obstacles.forest.density : 0.0;
+}
+
+/// The nine metrics of Sec. 6.4.1.3 in the column order of Tables 6.1-6.17, with the row keys.
+json table6(const scenario::Scenario& scenario, const Summary& s) {
+  return json{{"experiment", scenario.name},
+              {"rho", forestDensity(scenario)},
+              {"dynamic_obstacles", scenario.dynamic_obstacles.count},
+              {"robots", s.robots},
+              {"algorithm", algorithmLabel(scenario.planner.name)},
+              {"succ_rate", number(s.success_rate)},
+              {"coll_rate", number(s.collision_rate)},
+              {"deadl_rate", number(s.deadlock_rate)},
+              {"s_coll_rate", number(s.static_collision_rate)},
+              {"d_coll_rate", number(s.dynamic_collision_rate)},
+              {"t_coll_rate", number(s.teammate_collision_rate)},
+              {"avg_nav_dur_s", number(s.avg_navigation_duration_s)},
+              {"pl_fail_rate", number(s.planning_fail_rate)},
+              {"avg_pl_dur_ms", number(s.avg_planning_ms)}};
+}
+
 std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResult& result,
                         const Summary& s, const ReportContext& context) {
   json j;
@@ -230,6 +253,10 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
            {"avg_collision_duration_not_deadlocked_s", meanStdJson(s.collision_duration_per_run)},
            {"avg_planning_ms", meanStdJson(s.planning_ms_per_run)}};
   j["table4_3"] = table43(scenario, s);
+  j["table6"] = table6(scenario, s);
+  j["dynamic_obstacles"] = scenario.dynamic_obstacles.count;
+  j["predictor_observations"] = s.predictor_observations;
+  j["sensing_perfect"] = scenario.sensing.perfect();
   // Tables 5.1 / 5.2 (Sec. 5.6.4): robots in at least one collision, deadlocked robots (did
   // not reach the goal; Table 5.1 counts the synchronization-induced ones), goal reaching,
   // makespan; means over runs.
@@ -500,6 +527,18 @@ std::string formatTable(const scenario::Scenario& scenario, const Summary& s) {
                      : 1e3 * st.total_s / static_cast<double>(s.planning_iterations),
                  2)
         << " ms";
+  }
+  if (scenario.dynamic_obstacles.count > 0 || !scenario.sensing.perfect()) {
+    // Tables 6.1-6.17: Exp., rho, #D, #R, Alg. and the nine metrics of Sec. 6.4.1.3.
+    out << "\nTable 6 row: " << scenario.name << " | rho " << fixed(forestDensity(scenario), 1)
+        << " | #D " << scenario.dynamic_obstacles.count << " | #R " << s.robots << " | "
+        << algorithmLabel(scenario.planner.name) << " | " << fixed(s.success_rate, 3) << " "
+        << fixed(s.collision_rate, 3) << " " << fixed(s.deadlock_rate, 3) << " "
+        << fixed(s.static_collision_rate, 3) << " " << fixed(s.dynamic_collision_rate, 3) << " "
+        << fixed(s.teammate_collision_rate, 3) << " " << fixed(s.avg_navigation_duration_s, 2)
+        << " " << fixed(s.planning_fail_rate, 3) << " " << fixed(s.avg_planning_ms, 2)
+        << "  (succ., coll., deadl., s./d./t. coll. rates, avg. nav. dur. [s], pl. fail rate, "
+           "avg. pl. dur. [ms])";
   }
   if (s.dsht.used) {
     out << "\nDSHT: " << s.dsht.signals_broadcast << " success signals, "
