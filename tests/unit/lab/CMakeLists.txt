@@ -43,8 +43,34 @@ if(MRNAV_BUILD_TESTS AND TARGET mrnav-experiment)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/dsht_table_claim.cmake)
   set_tests_properties(lab.dsht_table5_1_05hz_bvc_mismatch lab.dsht_table5_2_exp8_async_bvc_safe
     PROPERTIES TIMEOUT 900)
-  # The reproduction table script reads what the two smoke runs wrote (as exp1 and exp1_ebvc).
+  # Short CI versions of Tables 6.16 / 6.17 (docs/results/dream.md): exp. 94 for 60 s, exp. 99
+  # with 4 of its 16 robots for 20 s, RLSS rows.
   find_package(Python3 COMPONENTS Interpreter)
+  set(dream_python "")
+  if(Python3_Interpreter_FOUND)
+    set(dream_python ${Python3_EXECUTABLE})
+  endif()
+  add_test(NAME lab.dream_table6_16_exp94_ci
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE=$<TARGET_FILE:mrnav-experiment>
+      -DSCENARIO=${PROJECT_SOURCE_DIR}/deploy/scenarios/dream/table6_16_exp94.yaml
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dream_exp94_ci
+      -DPLANNER=rlss -DEXPERIMENT=94 -DDURATION=60 -DROBOTS=1 -DOBSTACLES=15
+      -DPYTHON=${dream_python}
+      -DSCRIPT=${PROJECT_SOURCE_DIR}/tools/experiment/dream_tables.py
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/dream_table_ci.cmake)
+  add_test(NAME lab.dream_table6_17_exp99_ci
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE=$<TARGET_FILE:mrnav-experiment>
+      -DSCENARIO=${PROJECT_SOURCE_DIR}/deploy/scenarios/dream/table6_17_exp99.yaml
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dream_exp99_ci
+      -DPLANNER=rlss -DEXPERIMENT=99 -DDURATION=20 -DROBOTS=4 -DOBSTACLES=25
+      "-DEXTRA=robots.circle.count=4"
+      -DPYTHON=${dream_python}
+      -DSCRIPT=${PROJECT_SOURCE_DIR}/tools/experiment/dream_tables.py
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/dream_table_ci.cmake)
+  set_tests_properties(lab.dream_table6_16_exp94_ci lab.dream_table6_17_exp99_ci PROPERTIES TIMEOUT 600)
+  # The reproduction table script reads what the two smoke runs wrote (as exp1 and exp1_ebvc).
   if(Python3_Interpreter_FOUND)
     add_test(NAME lab.rlss_tables_script
       COMMAND ${CMAKE_COMMAND}
