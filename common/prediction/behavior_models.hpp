@@ -30,6 +30,7 @@ class ConstantVelocityMovement final : public planning::MovementModel {
   /// Throws std::invalid_argument for a non-finite velocity.
   explicit ConstantVelocityMovement(const Vector3& velocity);
   [[nodiscard]] Vector3 desiredVelocity(const Vector3& position) const override;
+  [[nodiscard]] const Vector3& velocity() const { return velocity_; }
 
  private:
   Vector3 velocity_;
@@ -44,6 +45,8 @@ class RotatingMovement final : public planning::MovementModel {
   /// `speed` [m/s] >= 0 (throws std::invalid_argument otherwise or for non-finite input).
   RotatingMovement(const Vector3& center, double speed);
   [[nodiscard]] Vector3 desiredVelocity(const Vector3& position) const override;
+  [[nodiscard]] const Vector3& center() const { return center_; }
+  [[nodiscard]] double speed() const { return speed_; }
 
  private:
   Vector3 center_;
