@@ -63,7 +63,7 @@ struct PredictorConfig {
   /// repeats the goal (centre) estimation on the velocities with the fitted repulsion removed,
   /// v_k - f^ u_k, refits s^, f^, and the fit with the smallest velocity error is kept. 0 is the
   /// text's two-step estimation (docs/prediction.md "Refinement").
-  int refinement_rounds{2};
+  int refinement_rounds{0};
 
   template <class V>
   void visitFields(V& v) {

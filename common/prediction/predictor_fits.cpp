@@ -27,9 +27,9 @@ ceres::Solver::Options solverOptions(const PredictorConfig& config) {
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
-  options.function_tolerance = 1e-12;
+  options.function_tolerance = 1e-10;
   options.gradient_tolerance = 1e-14;
-  options.parameter_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-10;
   return options;
 }
 

@@ -127,14 +127,25 @@ TEST(PredictorFits, GoalAttractiveRecoversAGoalReachedWithinTheHistory) {
   EXPECT_LT((noisy.goal - Vector3(1.2, 0.9, 2.2)).norm(), 0.1);
 }
 
-TEST(PredictorFits, GoalAttractiveWithRepulsionFitsSpeedAndRepulsion) {
+TEST(PredictorFits, GoalAttractiveRefinementRemovesTheRepulsionBias) {
+  // With the robot pushing, the sensed rays fan out near the bend of the path and the text's
+  // two-step goal is biased; re-estimating on v_k - f^ u_k fits the history far better.
   const FitInput in = makeFitInput(goalHistory());
-  const GoalAttractiveFit fit = fitGoalAttractiveRepulsive(in, PredictorConfig{});
+  const auto error = [&](const GoalAttractiveFit& fit) {
+    const planning::BehaviorHypothesis h{std::make_shared<GoalAttractiveMovement>(fit.goal, fit.speed),
+                                         std::make_shared<RepulsiveInteraction>(fit.repulsion), 1.0};
+    return averageVelocityError(h, in);
+  };
+  PredictorConfig text;
+  text.refinement_rounds = 0;
+  PredictorConfig refined;
+  refined.refinement_rounds = 2;
+  const GoalAttractiveFit two_step = fitGoalAttractiveRepulsive(in, text);
+  const GoalAttractiveFit fit = fitGoalAttractiveRepulsive(in, refined);
   EXPECT_NEAR(fit.speed, 1.0, 0.05);
   EXPECT_NEAR(fit.repulsion, 0.4, 0.15);
-  const planning::BehaviorHypothesis h{std::make_shared<GoalAttractiveMovement>(fit.goal, fit.speed),
-                                       std::make_shared<RepulsiveInteraction>(fit.repulsion), 1.0};
-  EXPECT_LT(averageVelocityError(h, in), 0.02);
+  EXPECT_LT(error(fit), 0.02);
+  EXPECT_GT(error(two_step), 5.0 * error(fit));
 }
 
 TEST(PredictorFits, GoalEstimateStaysInTheGoalBox) {
