@@ -34,6 +34,7 @@ desired:
   speed: 1.6667                  # a third of the search's maximum speed 5 m/s
   grid_step: 0.5
   shortcut: true
+  clearance: 0.3                 # margin around the robot shape: paths hugging trees stall the planners
 dynamic_obstacles:
   count: 50
   size_min: [1.0, 1.0, 1.0]      # edges uniform in [1, 4] m (Sec. 6.4.1.4)

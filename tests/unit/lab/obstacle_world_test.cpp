@@ -160,6 +160,33 @@ TEST(ObstacleWorld, DeletingCertainObstaclesKeepsThemAndUncertainOnesMayGo) {
   EXPECT_LT(thinned.size(), uncertain.size());
 }
 
+TEST(ObstacleWorld, PredictingPlannersGetHypothesesFromTheObservationHistory) {
+  const scenario::Scenario s = hoverScenario(std::string(kOneObstacle) + "\nsensing: {rate: 10.0}");
+  const scenario::RunSetup world = scenario::drawRun(s, 4);
+  ObstacleWorld w(s, world, DynamicObstacleInput::kPredicted);
+  const Points robot{Vector3(0, 0, 1)};
+  const Points still{Vector3::Zero()};
+  planning::Snapshot before;
+  w.advanceTo(0.0, robot, still);
+  w.sense(0, before);
+  ASSERT_EQ(before.dynamic_obstacles.size(), 1u);
+  EXPECT_TRUE(before.dynamic_obstacles[0].behaviors.empty());  // one observation: nothing to fit
+  for (int k = 1; k <= 10; ++k) {
+    w.advanceTo(0.1 * k, robot, still);
+  }
+  EXPECT_EQ(w.observations(), 11u);  // t = 0, 0.1, ..., 1.0
+  planning::Snapshot after;
+  w.sense(0, after);
+  const std::vector<planning::BehaviorHypothesis>& behaviors = after.dynamic_obstacles.at(0).behaviors;
+  ASSERT_FALSE(behaviors.empty());
+  double total = 0.0;
+  for (const planning::BehaviorHypothesis& b : behaviors) {
+    ASSERT_NE(b.movement, nullptr);
+    total += b.probability;
+  }
+  EXPECT_NEAR(total, 1.0, 1e-6);
+}
+
 TEST(ObstacleWorld, ALabRunCountsDynamicCollisionsAndPlannersSeeTheObstacle) {
   const scenario::Scenario s = hoverScenario(kOneObstacle);
   const auto log = std::make_shared<testing::SnapshotLog>();
