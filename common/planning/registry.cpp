@@ -96,12 +96,20 @@ PlannerEntry withDsht(PlannerEntry e, dsht::SeparatorKind separator) {
   return e;
 }
 
+/// `e` for a planner that gets dynamic obstacles as `input` says (PlannerEntry::dynamic_obstacles).
+PlannerEntry withDynamicObstacles(PlannerEntry e, DynamicObstacleInput input) {
+  e.dynamic_obstacles = input;
+  return e;
+}
+
 }  // namespace
 
 const std::vector<PlannerEntry>& plannerRegistry() {
   static const std::vector<PlannerEntry> entries = {
-      entry<rlss::RlssConfig, rlss::RlssPlanner>(
-          "rlss", "RLSS", "buffered-SVM planning without communication (Ch. 4)"),
+      // RLSS avoids dynamic obstacles as robots at their current positions (Sec. 6.4.3.2).
+      withDynamicObstacles(entry<rlss::RlssConfig, rlss::RlssPlanner>(
+                               "rlss", "RLSS", "buffered-SVM planning without communication (Ch. 4)"),
+                           DynamicObstacleInput::kAsRobots),
       entry<bvc::EbvcConfig, bvc::EbvcPlanner>(
           "ebvc", "eBVC", "extended buffered Voronoi cell MPC baseline (Sec. 4.6.3.1)", 0.1),
       withoutObstacles(entry<bvc::BvcConfig, bvc::BvcPlanner>(
