@@ -63,6 +63,7 @@ planner:
     bezier_degree: 12
     safety_duration: 0.44          # >= the longest planning period 0.4 s
     max_search_expansions: 20000
+  async_rlss: {safety_duration: 0.44}   # not a row of these tables; loadable with the same period
 metrics:
   goal_reach_distance: 0.25
   deadlock_window: 1.0
