@@ -24,7 +24,7 @@ COPY sim sim
 COPY services services
 COPY tools tools
 RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DMRNAV_BUILD_TESTS=OFF -DMRNAV_BUILD_BENCHMARKS=OFF \
-    && cmake --build build -j"${JOBS}" --target mrnav-world mrnav-medium-horizon-planner mrnav-safe-controller mrnav-record mrnav-report \
+    && cmake --build build -j"${JOBS}" --target mrnav-world mrnav-medium-horizon-planner mrnav-safe-controller mrnav-behavior-predictor mrnav-record mrnav-report \
     && find build -name '*.o' -delete
 COPY deploy deploy
 

@@ -21,3 +21,8 @@ mrnav_library(NAME dds
   PUBLIC_DEPS mrnav::core mrnav::comm mrnav::geometry mrnav::splines mrnav::idl fastrtps fastcdr
     Threads::Threads
   PRIVATE_DEPS tinyxml2::tinyxml2 OpenSSL::Crypto)
+
+# Behaviour predictions <-> BehaviorPredictions samples (behavior_predictor, DREAM planner).
+mrnav_library(NAME dds_prediction
+  SOURCES behavior_conversions.cpp
+  PUBLIC_DEPS mrnav::dds mrnav::prediction)

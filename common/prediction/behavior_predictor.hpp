@@ -64,6 +64,11 @@ struct PredictorConfig {
   /// v_k - f^ u_k, refits s^, f^, and the fit with the smallest velocity error is kept. 0 is the
   /// text's two-step estimation (docs/prediction.md "Refinement").
   int refinement_rounds{0};
+  /// Also try, for the goal attractive predictor, the goal where the mean direction of travel
+  /// leaves the goal box, and keep whichever goal gives the smaller velocity error. Under
+  /// velocity noise the text's ray fit pulls the goal of a straight-moving obstacle onto its path
+  /// (docs/prediction.md "Heading candidate"). false is the text's estimator.
+  bool heading_goal_candidate{false};
 
   template <class V>
   void visitFields(V& v) {
@@ -83,6 +88,8 @@ struct PredictorConfig {
     v("fit_max_iterations", fit_max_iterations, "iteration limit of each Ceres fit, in [1, 1000]");
     v("refinement_rounds", refinement_rounds,
       "goal / centre re-estimations with the fitted repulsion removed, in [0, 10]; 0 = the text's two steps");
+    v("heading_goal_candidate", heading_goal_candidate,
+      "also try the goal straight ahead (box exit of the mean heading); false = the text's estimator");
   }
   void validate(core::Violations& out, const std::string& path) const;
 };

@@ -142,10 +142,10 @@ Eigen::Matrix3Xd unitDirections(const Eigen::Matrix3Xd& vectors) {
 // the latest ray ahead of all samples is a minimiser; the fit then keeps this one, which predicts
 // that the obstacle goes on (docs/prediction.md "Goal estimation"). Otherwise the problem has a
 // unique minimiser (convex) and the start only affects the iteration count.
-Vector3 goalStart(const Eigen::Matrix3Xd& positions, const Eigen::Matrix3Xd& directions, const PredictorConfig& config) {
-  const Eigen::Index last = positions.cols() - 1;
-  const Vector3 p = clampToBox(positions.col(last), config.goal_box_min, config.goal_box_max);
-  const Vector3 u = directions.col(last);
+// Where the ray from `p` along the unit (or zero) direction `u` leaves the goal box; `p` clamped
+// into the box for a zero direction.
+Vector3 boxExit(const Vector3& from, const Vector3& u, const PredictorConfig& config) {
+  const Vector3 p = clampToBox(from, config.goal_box_min, config.goal_box_max);
   double exit = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i) {
     if (u[i] > kDegenerate) {
@@ -155,6 +155,20 @@ Vector3 goalStart(const Eigen::Matrix3Xd& positions, const Eigen::Matrix3Xd& dir
     }
   }
   return std::isfinite(exit) ? clampToBox(p + exit * u, config.goal_box_min, config.goal_box_max) : p;
+}
+
+Vector3 goalStart(const Eigen::Matrix3Xd& positions, const Eigen::Matrix3Xd& directions, const PredictorConfig& config) {
+  const Eigen::Index last = positions.cols() - 1;
+  return boxExit(positions.col(last), directions.col(last), config);
+}
+
+// The heading candidate: where the mean direction of travel, from the latest position, leaves the
+// goal box (docs/prediction.md "Heading candidate").
+Vector3 headingGoal(const Eigen::Matrix3Xd& positions, const Eigen::Matrix3Xd& velocities,
+                    const PredictorConfig& config) {
+  const Vector3 mean = unitDirections(velocities).rowwise().mean();
+  const double n = mean.norm();
+  return boxExit(positions.col(positions.cols() - 1), n < kDegenerate ? Vector3::Zero() : Vector3(mean / n), config);
 }
 
 // The text's goal estimation (Sec. 6.4.1.2) for the rays p_k + t v_k, t >= 0, with v_k the given
@@ -252,11 +266,10 @@ BoxedLeastSquares2 solveBoxedLeastSquares2(double aa, double ab, double bb, doub
 GoalAttractiveFit fitGoalAttractiveRepulsive(const FitInput& input, const PredictorConfig& config) {
   GoalAttractiveFit best;
   double best_cost = std::numeric_limits<double>::infinity();
-  Eigen::Matrix3Xd desired = input.obstacle_velocities;
-  for (int round = 0; round <= config.refinement_rounds; ++round) {
+  const auto consider = [&](const Vector3& goal) {
     GoalAttractiveFit fit;
-    fit.goal = estimateGoal(input.obstacle_positions, desired, config);
-    const Eigen::Matrix3Xd to_goal = unitDirections((-input.obstacle_positions).colwise() + fit.goal);
+    fit.goal = goal;
+    const Eigen::Matrix3Xd to_goal = unitDirections((-input.obstacle_positions).colwise() + goal);
     const BoxedLeastSquares2 sf = fitSpeedAndRepulsion(to_goal, input, config);
     fit.speed = sf.x;
     fit.repulsion = sf.y;
@@ -264,6 +277,14 @@ GoalAttractiveFit fitGoalAttractiveRepulsive(const FitInput& input, const Predic
     if (cost < best_cost) {
       best_cost = cost;
       best = fit;
+    }
+    return fit;
+  };
+  Eigen::Matrix3Xd desired = input.obstacle_velocities;
+  for (int round = 0; round <= config.refinement_rounds; ++round) {
+    const GoalAttractiveFit fit = consider(estimateGoal(input.obstacle_positions, desired, config));
+    if (config.heading_goal_candidate) {
+      consider(headingGoal(input.obstacle_positions, desired, config));
     }
     desired = input.obstacle_velocities - fit.repulsion * input.repulsion;
   }

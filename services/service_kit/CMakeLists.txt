@@ -13,5 +13,5 @@ mrnav_library(NAME service
     trace.cpp
     teammates.cpp
     service_main.cpp
-  PUBLIC_DEPS mrnav::dds mrnav::scenario mrnav::dynamics mrnav::control mrnav::core spdlog::spdlog
+  PUBLIC_DEPS mrnav::dds mrnav::scenario mrnav::dynamics mrnav::control mrnav::prediction mrnav::core spdlog::spdlog
   PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json)

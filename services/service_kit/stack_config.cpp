@@ -41,14 +41,21 @@ void ControllerStackConfig::validate(core::Violations& out, const std::string& p
 }
 
 std::vector<std::string> robotModules(const StackScenario& config) {
+  std::vector<std::string> modules;
+  // Behaviour predictions only where there are dynamic obstacles to predict (Sec. 6.4.1.2).
+  if (config.stack.world.dynamic_obstacles.count > 0) {
+    modules.push_back("behavior_predictor");
+  }
   // The kinematic world follows the planner's trajectories itself: no controller.
   if (config.stack.world.dynamics != sim::DynamicsKind::kRigidBody) {
-    return {"medium_horizon_planner"};
+    modules.push_back("medium_horizon_planner");
+  } else if (config.stack.controller.reference == "desired") {
+    modules.push_back("safe_controller");
+  } else {
+    modules.push_back("medium_horizon_planner");
+    modules.push_back("safe_controller");
   }
-  if (config.stack.controller.reference == "desired") {
-    return {"safe_controller"};
-  }
-  return {"medium_horizon_planner", "safe_controller"};
+  return modules;
 }
 
 StackScenario loadStackScenario(const std::string& file) {

@@ -7,6 +7,7 @@
 #include "control/sbc.hpp"
 #include "core/config.hpp"
 #include "dynamics/make_dynamics.hpp"
+#include "prediction/behavior_predictor.hpp"
 #include "scenario/scenario.hpp"
 
 #include <string>
@@ -109,12 +110,14 @@ struct StackConfig {
   WorldStackConfig world;
   PlannerStackConfig planner;
   ControllerStackConfig controller;
+  prediction::PredictorConfig predictor;  ///< behavior_predictor processes (Sec. 6.4.1.2)
 
   template <class V>
   void visitFields(V& v) {
     v("world", world, "world process");
     v("planner", planner, "medium-horizon planner processes");
     v("controller", controller, "safe controller processes (rigid-body world)");
+    v("predictor", predictor, "behaviour predictor processes (dynamic obstacles)");
   }
 };
 
@@ -126,8 +129,9 @@ struct StackScenario {
 };
 
 /// The processes deploy/robot.sh starts for every robot of `config`, in start order:
-/// medium_horizon_planner unless the controller tracks the desired trajectory, and
-/// safe_controller when the world takes motor commands.
+/// behavior_predictor when the world simulates dynamic obstacles, medium_horizon_planner unless
+/// the controller tracks the desired trajectory, and safe_controller when the world takes motor
+/// commands.
 [[nodiscard]] std::vector<std::string> robotModules(const StackScenario& config);
 
 /// Loads `file` strictly: everything but `stack:` through scenario::loadScenarioFile (which keeps

@@ -5,7 +5,8 @@ mrnav_unit_test(NAME integration
     roundtrip_test.cpp
     malformed_samples_test.cpp
     impaired_link_test.cpp
-  DEPS mrnav::dds)
+    prediction_conversion_test.cpp
+  DEPS mrnav::dds mrnav::dds_prediction)
 if(MRNAV_BUILD_TESTS)
   target_compile_definitions(mrnav-test-integration PRIVATE
     MRNAV_QOS_DIR="${PROJECT_SOURCE_DIR}/deploy/qos")

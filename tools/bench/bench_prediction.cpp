@@ -26,13 +26,14 @@ constexpr int kObstacles = 25;
 constexpr double kSensingPeriod = 0.1;  // [s]
 
 struct Scene {
-  pred::BehaviorPredictor predictor;
-  std::vector<pred::FitInput> inputs;  // one per obstacle, the predictor's current histories
+  std::vector<std::vector<pred::Observation>> histories;  // one per obstacle
+  std::vector<std::size_t> true_model;  // index of the generating model in Prediction::behaviors
+  std::vector<pred::FitInput> inputs;   // the histories laid out for the fits
 };
 
 const Scene& scene() {
   static const Scene s = [] {
-    Scene out{pred::BehaviorPredictor(pred::PredictorConfig{}), {}};
+    Scene out;
     std::mt19937_64 rng(17);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::normal_distribution<double> gauss(0.0, 1.0);
@@ -42,12 +43,13 @@ const Scene& scene() {
     };
     const Vector3 a_min(-12, -12, -2);
     const Vector3 a_max(12, 12, 6);
-    const int samples = out.predictor.config().history_length;
+    const int samples = pred::PredictorConfig{}.history_length;
     for (std::uint32_t id = 0; id < kObstacles; ++id) {
       const double speed = 0.5 + 0.5 * unit(rng);
       const double strength = 0.2 + 0.3 * unit(rng);
       std::unique_ptr<mrnav::planning::MovementModel> movement;
       const double pick = unit(rng);
+      out.true_model.push_back(pick < 1.0 / 3.0 ? 0 : pick < 2.0 / 3.0 ? 1 : 2);
       if (pick < 1.0 / 3.0) {
         movement = std::make_unique<pred::GoalAttractiveMovement>(in_box(a_min, a_max), speed);
       } else if (pick < 2.0 / 3.0) {
@@ -59,7 +61,7 @@ const Scene& scene() {
       const pred::RepulsiveInteraction interaction(strength);
       Vector3 p = in_box(a_min, a_max);
       std::vector<pred::Observation> history;
-      Vector3 robot(-21.5, 0, 2.5);
+      Vector3 robot(-4.0, 0, 2.5);
       const Vector3 robot_velocity(2.0, 0, 0);
       for (int k = 0; k < samples; ++k) {
         const Vector3 v = interaction.velocity(p, movement->desiredVelocity(p), robot, robot_velocity);
@@ -69,42 +71,74 @@ const Scene& scene() {
         o.obstacle_velocity = v + 0.1 * Vector3(gauss(rng), gauss(rng), gauss(rng));
         o.robot_position = robot;
         o.robot_velocity = robot_velocity;
-        out.predictor.observe(id, o);
         history.push_back(o);
         p += v * kSensingPeriod;
         robot += robot_velocity * kSensingPeriod;
       }
       out.inputs.push_back(pred::makeFitInput(history));
+      out.histories.push_back(std::move(history));
     }
     return out;
   }();
   return s;
 }
 
+// A predictor holding the scene's histories, with the benchmark's arguments: refinement_rounds
+// and heading_goal_candidate (0 / 1). {0, 0} is the text's estimators.
+pred::BehaviorPredictor predictorFor(const Scene& s, const benchmark::State& state) {
+  pred::PredictorConfig config;
+  config.refinement_rounds = static_cast<int>(state.range(0));
+  config.heading_goal_candidate = state.range(1) != 0;
+  pred::BehaviorPredictor predictor(config);
+  for (std::uint32_t id = 0; id < s.histories.size(); ++id) {
+    for (const pred::Observation& o : s.histories[id]) {
+      predictor.observe(id, o);
+    }
+  }
+  return predictor;
+}
+
 // All three fits and the probabilities for one obstacle (cycling through the 25).
 void BM_PredictOneObstacle(benchmark::State& state) {
   const Scene& s = scene();
+  const pred::BehaviorPredictor predictor = predictorFor(s, state);
   std::uint32_t id = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(s.predictor.predict(id));
+    benchmark::DoNotOptimize(predictor.predict(id));
     id = (id + 1) % kObstacles;
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_PredictOneObstacle)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PredictOneObstacle)->ArgNames({"rounds", "heading"})->Args({0, 0})->Args({0, 1})->Args({2, 1})->Unit(benchmark::kMicrosecond);
 
-// Every obstacle of the scene, as a robot does once per sensing period.
+// Every obstacle of the scene, as a robot does once per sensing period. Counters (not timed):
+// `true_most_likely`, the fraction of obstacles whose generating model has the highest
+// probability, and `true_error`, the mean E_j of the generating model's hypothesis [m/s].
 void BM_PredictAllObstacles(benchmark::State& state) {
   const Scene& s = scene();
+  const pred::BehaviorPredictor predictor = predictorFor(s, state);
   for (auto _ : state) {
     for (std::uint32_t id = 0; id < kObstacles; ++id) {
-      benchmark::DoNotOptimize(s.predictor.predict(id));
+      benchmark::DoNotOptimize(predictor.predict(id));
     }
   }
   state.SetItemsProcessed(state.iterations() * kObstacles);
+  int correct = 0;
+  double error = 0.0;
+  for (std::uint32_t id = 0; id < kObstacles; ++id) {
+    const pred::Prediction p = predictor.predict(id);
+    std::size_t best = 0;
+    for (std::size_t j = 1; j < p.behaviors.size(); ++j) {
+      best = p.behaviors[j].probability > p.behaviors[best].probability ? j : best;
+    }
+    correct += best == s.true_model[id] ? 1 : 0;
+    error += p.errors.at(s.true_model[id]);
+  }
   state.counters["obstacles"] = kObstacles;
+  state.counters["true_most_likely"] = static_cast<double>(correct) / kObstacles;
+  state.counters["true_error"] = error / kObstacles;
 }
-BENCHMARK(BM_PredictAllObstacles)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PredictAllObstacles)->ArgNames({"rounds", "heading"})->Args({0, 0})->Args({0, 1})->Args({2, 1})->Unit(benchmark::kMicrosecond);
 
 // One predictor each, cycling through the 25 obstacles' laid-out histories.
 template <class Fit>

@@ -148,6 +148,33 @@ TEST(PredictorFits, GoalAttractiveRefinementRemovesTheRepulsionBias) {
   EXPECT_GT(error(two_step), 5.0 * error(fit));
 }
 
+TEST(PredictorFits, HeadingCandidateKeepsNoisyStraightGoalsAhead) {
+  // Velocity noise spreads the rays of a straight-moving obstacle; the text's ray fit then puts
+  // the goal next to the path. The heading candidate keeps a goal ahead and the error near the
+  // noise level (the constant velocity fit's).
+  PredictorConfig heading;
+  heading.heading_goal_candidate = true;
+  int text_worse = 0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const std::vector<Observation> history = goalHistory({0.02, 0.1, seed}, 0.0);
+    const FitInput in = makeFitInput(history);
+    const auto error = [&](const GoalAttractiveFit& fit) {
+      const planning::BehaviorHypothesis h{std::make_shared<GoalAttractiveMovement>(fit.goal, fit.speed),
+                                           std::make_shared<RepulsiveInteraction>(fit.repulsion), 1.0};
+      return averageVelocityError(h, in);
+    };
+    const ConstantVelocityFit cv = fitConstantVelocityRepulsive(in, heading);
+    const planning::BehaviorHypothesis cv_h{std::make_shared<ConstantVelocityMovement>(cv.velocity),
+                                            std::make_shared<RepulsiveInteraction>(cv.repulsion), 1.0};
+    const double text_error = error(fitGoalAttractiveRepulsive(in, PredictorConfig{}));
+    const double heading_error = error(fitGoalAttractiveRepulsive(in, heading));
+    EXPECT_LE(heading_error, text_error + 1e-12) << "seed " << seed;
+    EXPECT_LT(heading_error, 1.2 * averageVelocityError(cv_h, in)) << "seed " << seed;
+    text_worse += text_error > 1.2 * averageVelocityError(cv_h, in) ? 1 : 0;
+  }
+  EXPECT_GE(text_worse, 3);  // the text's estimator alone misses in most seeds
+}
+
 TEST(PredictorFits, GoalEstimateStaysInTheGoalBox) {
   PredictorConfig config;
   config.goal_box_min = Vector3(-2, -2, -2);
