@@ -7,6 +7,7 @@
 #include "control/sbc.hpp"
 #include "core/config.hpp"
 #include "dynamics/make_dynamics.hpp"
+#include "prediction/behavior_predictor.hpp"
 #include "scenario/scenario.hpp"
 
 #include <string>
@@ -147,6 +148,7 @@ struct StackConfig {
   PlannerStackConfig planner;
   ControllerStackConfig controller;
   RestartStackConfig restart;  ///< launcher supervision (docs/faults.md)
+  prediction::PredictorConfig predictor;  ///< behavior_predictor processes (Sec. 6.4.1.2)
 
   template <class V>
   void visitFields(V& v) {
@@ -154,6 +156,7 @@ struct StackConfig {
     v("planner", planner, "medium-horizon planner processes");
     v("controller", controller, "safe controller processes (rigid-body world)");
     v("restart", restart, "restart policy per process kind (deploy/launch.sh)");
+    v("predictor", predictor, "behaviour predictor processes (dynamic obstacles)");
   }
 };
 
@@ -165,8 +168,9 @@ struct StackScenario {
 };
 
 /// The processes deploy/robot.sh starts for every robot of `config`, in start order:
-/// medium_horizon_planner unless the controller tracks the desired trajectory, and
-/// safe_controller when the world takes motor commands.
+/// behavior_predictor when the world simulates dynamic obstacles, medium_horizon_planner unless
+/// the controller tracks the desired trajectory, and safe_controller when the world takes motor
+/// commands.
 [[nodiscard]] std::vector<std::string> robotModules(const StackScenario& config);
 
 /// Loads `file` strictly: everything but `stack:` through scenario::loadScenarioFile (which keeps
