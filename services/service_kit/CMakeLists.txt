@@ -14,9 +14,5 @@ mrnav_library(NAME service
     teammates.cpp
     dsht_guard.cpp
     service_main.cpp
-<<<<<<< HEAD
-  PUBLIC_DEPS mrnav::dsht mrnav::dds mrnav::scenario mrnav::dynamics mrnav::control mrnav::core spdlog::spdlog
-=======
-  PUBLIC_DEPS mrnav::dds mrnav::scenario mrnav::dynamics mrnav::control mrnav::prediction mrnav::core spdlog::spdlog
->>>>>>> dreamlab
+  PUBLIC_DEPS mrnav::dsht mrnav::dds mrnav::scenario mrnav::dynamics mrnav::control mrnav::prediction mrnav::core spdlog::spdlog
   PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json)
