@@ -7,6 +7,7 @@
 #include "core/config.hpp"
 #include "planning/bvc/bvc_planner.hpp"
 #include "planning/bvc/ebvc_planner.hpp"
+#include "planning/dream/dream_planner.hpp"
 #include "planning/rlss/rlss_planner.hpp"
 
 namespace mrnav::planning {
@@ -113,6 +114,10 @@ const std::vector<PlannerEntry>& plannerRegistry() {
       withDsht(entry<rlss::RlssConfig, rlss::RlssPlanner, true>(
                    "async_rlss", "async RLSS",
                    "RLSS with DSHT teammate constraints on the whole plan (Ch. 4 + Sec. 5.5)"),
+               dsht::SeparatorKind::kSvm),
+      withDsht(entry<dream::DreamConfig, dream::DreamPlanner>(
+                   "dream", "DREAM",
+                   "probabilistic planning among interactive dynamic obstacles (Ch. 6)"),
                dsht::SeparatorKind::kSvm),
   };
   return entries;

@@ -10,8 +10,12 @@ mrnav_unit_test(NAME planning
     planner_conformance_test.cpp
     plan_history_test.cpp
     teammate_inflation_test.cpp
+    dream_search_test.cpp
+    dream_planner_test.cpp
   DEPS
     mrnav::rlss
+    mrnav::dream
+    mrnav::prediction
     mrnav::bvc
     mrnav::planners)
 mrnav_unit_test(NAME dsht

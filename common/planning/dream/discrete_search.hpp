@@ -1,0 +1,171 @@
+#pragma once
+/// Discrete search of DREAM (Sec. 6.3.3): cost-algebraic A* with re-openings over states
+/// (p, Delta, t, O, D, H), actions FORWARD(s, t), ROTATE(Delta') and REACHGOAL, six
+/// lexicographically ordered costs with admissible heuristics, and a time-limited best-effort
+/// return.
+///
+/// State sets (docs/dream.md "State sets"): O and H are persistent singly linked lists in an
+/// arena owned by the search (a state stores the head of its list; a child that adds nothing
+/// shares its parent's head, one that adds k elements appends k nodes), so an expansion costs
+/// what changed. D is stored as a contiguous run, sorted by model index, of the surviving
+/// (behaviour model, position) pairs in a second arena: every time-changing action moves every
+/// surviving model, so D must be rewritten by FORWARD and REACHGOAL, while ROTATE shares the
+/// run. Nothing is copied per state besides the 27 words of the state itself.
+
+#include "core/stop_condition.hpp"
+#include "core/types.hpp"
+#include "geometry/aligned_box.hpp"
+#include "map/obstacle_map.hpp"
+#include "planning/dream/dream_config.hpp"
+#include "planning/planner.hpp"
+
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace mrnav::planning::dream {
+
+/// The six cost terms J = (J_static, J_dynamic, J_team, J_distance, J_duration, J_rotation).
+using CostVector = std::array<double, 6>;
+enum CostTerm { kStatic = 0, kDynamic = 1, kTeam = 2, kDistance = 3, kDuration = 4, kRotation = 5 };
+
+/// Lexicographic order of cost vectors (Def. 15). The three probability terms are compared at
+/// a resolution of kCostResolution (rounded), so that rounding noise in products of
+/// probabilities does not outrank the distance term (docs/dream.md "Comparing costs").
+[[nodiscard]] bool lexicographicLess(const CostVector& a, const CostVector& b);
+inline constexpr double kCostResolution = 1e-9;
+
+enum class Action : std::uint8_t { kStart, kForward, kRotate, kReachGoal };
+
+/// Identity of a static obstacle: its leaf voxel key (min corner / resolution, rounded, 21 bits
+/// per axis).
+using ObstacleKey = std::uint64_t;
+[[nodiscard]] ObstacleKey obstacleKey(const geometry::AlignedBox& box, double resolution);
+
+/// One behaviour model of a dynamic obstacle as the search sees it.
+struct BehaviorModel {
+  int obstacle{0};           ///< index into SearchInput::dynamic
+  int behavior{0};           ///< index into that obstacle's behaviors
+  double probability{0.0};   ///< p^dyn_{j,k}
+};
+
+/// A (behaviour model, position) pair of a state's D.
+struct ModelPosition {
+  int model{0};  ///< index into DreamSearch::models()
+  Vector3 position{Vector3::Zero()};
+};
+
+/// A state of the returned state sequence, with its sets materialised.
+struct PathState {
+  Vector3 p{Vector3::Zero()};
+  double t{0.0};
+  Action action{Action::kStart};
+  CostVector cost{};
+  double static_probability{0.0};   ///< p_s: probability of colliding with a static obstacle
+  double dynamic_probability{0.0};  ///< p_d: upper bound of colliding with a dynamic obstacle
+  std::vector<ObstacleKey> colliding;   ///< O, sorted
+  std::vector<ModelPosition> surviving; ///< D, sorted by model
+  std::vector<int> violated;            ///< H: indices into SearchInput::teammates, sorted
+};
+
+struct SearchInput {
+  Vector3 start{Vector3::Zero()};
+  /// Current velocity: the grid is rotated so that Delta = (1, 0, 0) points along it.
+  Vector3 velocity{Vector3::Zero()};
+  Vector3 goal{Vector3::Zero()};
+  double horizon{0.0};  ///< tau' [s]
+  geometry::AlignedBox shape;      ///< R0
+  geometry::AlignedBox positions;  ///< FORWARD actions must end in this box (the workspace)
+  const map::ObstacleMap* obstacles{nullptr};
+  const std::vector<DynamicObstacle>* dynamic{nullptr};
+  const std::vector<TeammateConstraint>* teammates{nullptr};
+  /// The search's maximum speed gamma~_1 and FORWARD speeds, capped (cap_search_speed).
+  double max_speed{5.0};
+  std::vector<double> forward_speeds;
+  std::vector<double> forward_durations;
+  double teammate_horizon{1.0};  ///< T_team [s]
+  int max_expansions{0};         ///< 0 = none
+};
+
+enum class SearchStatus {
+  kOptimal,     ///< a goal state was selected for expansion: optimal under J
+  kBestEffort,  ///< cut off by the stop condition or budget; best goal path so far
+  kStopped,     ///< stopped before any goal state was generated
+};
+[[nodiscard]] const char* toString(SearchStatus s);
+
+struct SearchResult {
+  SearchStatus status{SearchStatus::kStopped};
+  /// x1..xN with the ROTATE states removed (Sec. 6.3.3 end).
+  std::vector<PathState> path;
+  int expansions{0};
+  int generated{0};
+  int reopened{0};
+};
+
+/// The search as a reusable object: keeps its arenas between calls. Identity type, not
+/// thread-safe.
+class DreamSearch {
+ public:
+  DreamSearch();
+  ~DreamSearch();
+  DreamSearch(const DreamSearch&) = delete;
+  DreamSearch& operator=(const DreamSearch&) = delete;
+
+  /// Runs A* until a goal state is selected, `stop` fires or the budget is spent.
+  [[nodiscard]] SearchResult search(const SearchInput& input, const core::StopCondition& stop);
+  /// The behaviour models of the last search (index = ModelPosition::model).
+  [[nodiscard]] const std::vector<BehaviorModel>& models() const { return models_; }
+  /// Rotation R_rot of the last search: its first column is the grid's (1, 0, 0).
+  [[nodiscard]] const Matrix3& rotation() const { return rotation_; }
+
+ private:
+  struct Node;
+  struct ListNode {
+    std::uint64_t value;
+    int prev;
+  };
+  struct Open {
+    CostVector f;
+    double g_distance;
+    int node;
+    bool goal;
+  };
+  struct OpenGreater {
+    bool operator()(const Open& a, const Open& b) const;
+  };
+
+  void setUp(const SearchInput& input);
+  int makeStart();
+  /// Appends the child of `parent` reached by moving to `to` in `duration` (FORWARD or
+  /// REACHGOAL); returns its index.
+  int makeMove(int parent, const Vector3& to, double duration, Action action);
+  void push(int node);
+  [[nodiscard]] CostVector heuristic(const Node& n) const;
+  [[nodiscard]] bool inList(int head, std::uint64_t value) const;
+  [[nodiscard]] std::vector<std::uint64_t> listValues(int head) const;
+  /// Static obstacles swept by R0 along a -> b (keys, probabilities) into scratch.
+  void staticHits(const Vector3& a, const Vector3& b);
+  [[nodiscard]] bool violates(int plane, const Vector3& p) const;
+  [[nodiscard]] PathState materialise(int node) const;
+
+  const SearchInput* input_{nullptr};
+  Matrix3 rotation_{Matrix3::Identity()};
+  std::vector<Vector3> directions_;  // 26 unit directions in the world frame, index = Delta
+  std::vector<geometry::Hyperplane> shifted_planes_;  // teammate planes buffered by R0
+  std::vector<BehaviorModel> models_;
+  std::vector<Node> nodes_;
+  std::vector<ListNode> lists_;
+  std::vector<ModelPosition> dyn_;
+  std::vector<Open> open_;
+  std::unordered_map<std::uint64_t, int> index_;
+  double resolution_{1.0};
+  // Scratch.
+  std::vector<map::ObstacleBox> boxes_;
+  std::vector<std::pair<ObstacleKey, double>> hits_;
+  std::vector<double> mass_before_;
+  std::vector<double> mass_after_;
+};
+
+}  // namespace mrnav::planning::dream

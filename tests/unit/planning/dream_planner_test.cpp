@@ -1,0 +1,215 @@
+/// DREAM's trajectory optimisation (Sec. 6.3.4, App. B) and the planner end to end (Sec. 6.3).
+
+#include "planner_conformance.hpp"
+
+#include "planning/dream/dream_planner.hpp"
+#include "planning/dream/sweep_collision.hpp"
+#include "planning/registry.hpp"
+#include "prediction/behavior_models.hpp"
+
+#include <gtest/gtest.h>
+
+namespace mrnav::planning::dream {
+namespace {
+
+using geometry::AlignedBox;
+using testing::atRest;
+using testing::makeTask;
+using testing::stateAt;
+
+/// Largest violation of the per-axis limits gamma_k / sqrt(3) over the derivative control
+/// points of every piece.
+double worstAxisLimit(const splines::PiecewiseBezier& f, const std::vector<double>& limits) {
+  double worst = -1e9;
+  for (const splines::Bezier& piece : f.pieces()) {
+    for (std::size_t k = 1; k <= limits.size(); ++k) {
+      const splines::Bezier d = piece.derivativeCurve(static_cast<int>(k));
+      for (std::size_t i = 0; i < d.controlPoints().size(); ++i) {
+        worst = std::max(worst, d.controlPoints()[i].cwiseAbs().maxCoeff() -
+                                    limits[k - 1] / std::sqrt(3.0));
+      }
+    }
+  }
+  return worst;
+}
+
+DynamicObstacle movingObstacle(const Vector3& position, const Vector3& velocity, double f = 0.0) {
+  DynamicObstacle o;
+  o.id = 1;
+  o.shape = AlignedBox::fromCenterSize(Vector3::Zero(), Vector3::Constant(1.0));
+  o.position = position;
+  o.velocity = velocity;
+  o.behaviors.push_back(BehaviorHypothesis{
+      std::make_shared<prediction::ConstantVelocityMovement>(velocity),
+      std::make_shared<prediction::RepulsiveInteraction>(f), 1.0});
+  return o;
+}
+
+DreamConfig deterministicConfig() {
+  DreamConfig c;
+  c.search_time_limit = 10.0;
+  c.max_expansions = 5000;
+  return c;
+}
+
+TEST(DreamConfig, DefaultsAreTheDissertationsAndValidate) {
+  const DreamConfig c;
+  EXPECT_EQ(c.existence_threshold, 0.1);
+  EXPECT_EQ(c.search_max_speed, 5.0);
+  EXPECT_EQ(c.min_search_horizon, 2.0);
+  EXPECT_EQ(c.horizon_multiplier, 1.5);
+  EXPECT_EQ(c.bezier_degree, 13);
+  EXPECT_EQ(c.forward_speeds, (std::vector<double>{2.0, 3.5, 4.5}));
+  EXPECT_EQ(c.forward_durations, (std::vector<double>{0.5, 0.5, 0.5}));
+  EXPECT_EQ(c.energy_weights, (std::vector<double>{2.8, 4.2, 0.0, 0.2}));
+  EXPECT_EQ(c.position_weights, (std::vector<double>{10, 20, 30, 40}));
+  EXPECT_EQ(c.velocity_weights, (std::vector<double>{10, 20, 30, 40}));
+  EXPECT_EQ(c.search_time_limit, 0.075);
+  EXPECT_EQ(c.teammate_horizon, 1.0);
+  EXPECT_EQ(c.desired_horizon, 2.5);
+  EXPECT_NO_THROW(core::validateConfig(c, "dream"));
+  DreamConfig bad;
+  bad.forward_durations = {0.5};
+  bad.horizon_multiplier = 0.5;
+  bad.forward_speeds = {2.0, 3.5, 6.0};
+  try {
+    core::validateConfig(bad, "dream");
+    FAIL() << "expected a ConfigError";
+  } catch (const core::ConfigError& e) {
+    EXPECT_EQ(e.violations().size(), 3U);
+  }
+}
+
+TEST(DreamTrajectory, MeetsContinuityLimitsAndObstacleConstraints) {
+  // A forest-like field of columns between start and goal, the robot moving at the start.
+  map::ObstacleMap map(0.5);
+  for (const Vector3& c : {Vector3(2.0, 0.0, 0.0), Vector3(3.5, 1.0, 0.0), Vector3(3.5, -1.0, 0.0),
+                           Vector3(5.0, 0.0, 0.0), Vector3(5.0, 2.0, 0.0)}) {
+    map.addBox(AlignedBox(c + Vector3(-0.5, -0.5, 0.0), c + Vector3(0.5, 0.5, 5.0)));
+  }
+  const Vector3 start(0, 0, 2);
+  RobotTask task = makeTask(start, Vector3(8, 0, 2));
+  task.max_derivative = {6.0, 8.0};
+  DreamPlanner planner(task, deterministicConfig());
+  Snapshot s = atRest(start, 2);
+  s.state[1] = Vector3(1.5, 0.5, 0.0);
+  s.state[2] = Vector3(0.5, 0.0, 0.0);
+  s.obstacles = &map;
+  const PlanResult r = planner.plan(s);
+  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+  const DreamDiagnostics& d = planner.lastDiagnostics();
+  for (const auto& st : d.path) std::cout << "DEBUG " << st.p.transpose() << " t " << st.t << " O " << st.colliding.size() << " ps " << st.static_probability << std::endl;
+  std::cout << "DEBUG expansions " << d.expansions << std::endl;
+  EXPECT_EQ(d.search_status, SearchStatus::kOptimal);
+  ASSERT_EQ(r.trajectory.size() + 1, d.path.size()) << "one Bezier piece per segment";
+  for (std::size_t l = 0; l < r.trajectory.size(); ++l) {
+    EXPECT_EQ(r.trajectory.piece(l).degree(), 13);
+    EXPECT_NEAR(r.trajectory.piece(l).duration(), d.path[l + 1].t - d.path[l].t, 1e-12);
+  }
+  for (int k = 0; k <= 2; ++k) {
+    EXPECT_LT((r.trajectory.derivative(0.0, k) - s.state[static_cast<std::size_t>(k)]).norm(), 1e-9);
+  }
+  EXPECT_LT(r.trajectory.continuityError(2), 1e-9);
+  EXPECT_LE(worstAxisLimit(r.trajectory, task.max_derivative), 1e-6);
+  EXPECT_LE(testing::worstLimitRatio(r.trajectory, task.max_derivative), 1.0 + 1e-6);
+  EXPECT_TRUE(std::isnan(testing::firstObstacleHit(r.trajectory, task.shape, map, 0.0,
+                                                   r.trajectory.duration())));
+  // App. B: far fewer planes than obstacle boxes times pieces.
+  const int boxes = static_cast<int>(map.size());
+  EXPECT_GT(d.static_planes, 0);
+  EXPECT_LT(d.static_planes, boxes * static_cast<int>(r.trajectory.size()));
+  EXPECT_GT(d.skipped_regions, 0);
+}
+
+TEST(DreamPlanner, AvoidsAMovingObstacleOverTime) {
+  // An obstacle crossing the robot's line; the robot replans every 0.1 s while the obstacle
+  // moves as predicted. It must never touch it.
+  const Vector3 start(0, 0, 2);
+  RobotTask task = makeTask(start, Vector3(10, 0, 2));
+  task.max_derivative = {6.0, 8.0};
+  DreamPlanner planner(task, deterministicConfig());
+  Snapshot s = atRest(start, 2);
+  DynamicObstacle obstacle = movingObstacle(Vector3(5, -5, 2), Vector3(0, 1.5, 0));
+  int successes = 0;
+  for (int iteration = 0; iteration < 40; ++iteration) {
+    s.dynamic_obstacles = {obstacle};
+    const PlanResult r = planner.plan(s);
+    if (!r.ok()) std::cout << "DEBUG fail " << iteration << " " << r.message << std::endl;
+    if (r.ok()) {
+      ++successes;
+      EXPECT_EQ(planner.lastDiagnostics().path.back().dynamic_probability, 0.0);
+      // The plan keeps clear of the predicted motion over its first second.
+      for (double t = 0.0; t <= std::min(1.0, r.trajectory.duration()); t += 0.01) {
+        const AlignedBox robot = task.shape.translated(r.trajectory.eval(t));
+        EXPECT_FALSE(robot.intersects(obstacle.shape.translated(obstacle.position +
+                                                                obstacle.velocity * t)))
+            << "iteration " << iteration << " t=" << t;
+      }
+      s.state = stateAt(r.trajectory, 0.1, 2);
+    }
+    s.time += 0.1;
+    obstacle.position += obstacle.velocity * 0.1;
+    ASSERT_FALSE(task.shape.translated(s.state[0]).intersects(obstacle.shape.translated(obstacle.position)));
+  }
+  EXPECT_GE(successes, 35);
+  EXPECT_GT(s.state[0].x(), 5.0) << "the robot got past the obstacle's lane";
+}
+
+TEST(DreamPlanner, RespectsADshtPlaneUntilTTeam) {
+  // Teammate plane y <= 0.5 - 0.1 for the shape; the desired line runs at y = 2, beyond it.
+  const Vector3 start(0, 0, 2);
+  RobotTask task = makeTask(start, Vector3(8, 2, 2));
+  task.max_derivative = {6.0, 8.0};
+  DreamPlanner planner(task, deterministicConfig());
+  Snapshot s = atRest(start, 2);
+  s.teammate_constraints = {
+      TeammateConstraint{RobotId{3}, geometry::Hyperplane(Vector3::UnitY(), -0.5)}};
+  const PlanResult r = planner.plan(s);
+  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+  EXPECT_GT(planner.lastDiagnostics().teammate_planes, 0);
+  // Every piece that starts before T_team keeps the shape on the ego side.
+  const DreamDiagnostics& d = planner.lastDiagnostics();
+  double piece_start = 0.0;
+  for (std::size_t l = 0; l < r.trajectory.size(); ++l) {
+    if (d.path[l].t < 1.0) {
+      for (const Vector3& p : r.trajectory.piece(l).controlPoints()) {
+        EXPECT_LE(p.y() + 0.1, 0.5 + 1e-6) << "piece " << l;
+      }
+    }
+    piece_start += r.trajectory.piece(l).duration();
+  }
+  EXPECT_GT(piece_start, 1.0);
+}
+
+TEST(DreamPlanner, TimeLimitGivesABestEffortPlan) {
+  // A long wall in front of the goal and a budget of one expansion: the plan still exists.
+  map::ObstacleMap map(0.5);
+  map.addBox(AlignedBox(Vector3(3.0, -8.0, 0.0), Vector3(3.5, 8.0, 6.0)));
+  const Vector3 start(0, 0, 2);
+  RobotTask task = makeTask(start, Vector3(7, 0, 2));
+  DreamConfig config;
+  config.max_expansions = 1;
+  DreamPlanner planner(task, config);
+  Snapshot s = atRest(start, 2);
+  s.obstacles = &map;
+  const PlanResult r = planner.plan(s);
+  EXPECT_EQ(planner.lastDiagnostics().search_status, SearchStatus::kBestEffort);
+  EXPECT_TRUE(r.ok()) << r.message;
+}
+
+TEST(DreamPlanner, IsRegisteredWithSvmDsht) {
+  const PlannerEntry* e = findPlanner("dream");
+  ASSERT_NE(e, nullptr);
+  ASSERT_TRUE(e->dsht_separator.has_value());
+  EXPECT_EQ(*e->dsht_separator, dsht::SeparatorKind::kSvm);
+  YAML::Node params;
+  params["teammate_horizon"] = 0.5;
+  const auto loaded = e->load(params, "planner.dream", PlannerContext{});
+  EXPECT_EQ(loaded->describe()["teammate_horizon"].as<double>(), 0.5);
+  YAML::Node bad;
+  bad["no_such_key"] = 1;
+  EXPECT_THROW((void)e->load(bad, "planner.dream", PlannerContext{}), core::ConfigError);
+}
+
+}  // namespace
+}  // namespace mrnav::planning::dream
