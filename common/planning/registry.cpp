@@ -117,7 +117,8 @@ const std::vector<PlannerEntry>& plannerRegistry() {
                dsht::SeparatorKind::kSvm),
       withDsht(entry<dream::DreamConfig, dream::DreamPlanner>(
                    "dream", "DREAM",
-                   "probabilistic planning among interactive dynamic obstacles (Ch. 6)"),
+                   "probabilistic planning among interactive dynamic obstacles (Ch. 6)",
+                   dream::kObstacleGuaranteeSeconds),
                dsht::SeparatorKind::kSvm),
   };
   return entries;

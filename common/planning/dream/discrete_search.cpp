@@ -443,10 +443,14 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
     nodes_[static_cast<std::size_t>(top.node)].expanded = true;
     ++result.expansions;
 
+    // A ROTATE state differs from its parent only by Delta and one more rotation, so its
+    // REACHGOAL and ROTATE successors are dominated by the parent's own (same state, lower
+    // J_rotation) and are not generated; only its FORWARD successors are new.
+    const bool rotated = n.action == Action::kRotate;
     // REACHGOAL: duration max(tau' - x.t, |g - x.p| / gamma~_1).
     const double distance = (input.goal - n.p).norm();
     const double duration = std::max(input.horizon - n.t, distance / input.max_speed);
-    if (duration > 1e-9) {
+    if (!rotated && duration > 1e-9) {
       const int child = makeMove(top.node, input.goal, duration, Action::kReachGoal);
       ++result.generated;
       push(child);
@@ -469,6 +473,9 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
     }
     // ROTATE(Delta') for every other direction.
     for (int d = 0; d < static_cast<int>(directions_.size()); ++d) {
+      if (rotated) {
+        break;
+      }
       if (d == n.dir) {
         continue;
       }

@@ -47,9 +47,11 @@ struct DreamConfig {
   /// Expansion budget of one search, >= 0, 0 = only the time limit (not in the text; a budget
   /// makes benchmarks and tests independent of the machine's speed).
   int max_expansions{0};
-  /// Cap the FORWARD speeds and gamma~_1 at gamma_1 / sqrt(3) of the task, the per-axis speed
-  /// limit of the QP, so that the discrete path is one the trajectory can follow (not in the
-  /// text, whose robots have gamma_1 = 10 m/s > 4.5 sqrt(3); docs/dream.md "Search speeds").
+  /// Cap the FORWARD speeds and gamma~_1 at the task's per-axis speed limit gamma_1 / sqrt(3)
+  /// and at the speed its per-axis acceleration limit gamma_2 / sqrt(3) reaches within the
+  /// shortest FORWARD duration, so that the discrete path is one the trajectory can follow
+  /// (not in the text; with its gamma_1 = 10 m/s, gamma_2 = 15 m/s the cap is 4.33 m/s;
+  /// docs/dream.md "Search speeds").
   bool cap_search_speed{true};
 
   // Trajectory optimisation (Sec. 6.3.4).
@@ -69,7 +71,7 @@ struct DreamConfig {
   /// path stays feasible (not in the text).
   double constraint_tightening{1e-4};
   /// Trajectory optimisation solver.
-  qp::SolverSettings qp{};
+  qp::SolverSettings qp{qp::Backend::kAlglibDenseIpm};
 
   template <class V>
   void visitFields(V& v);
@@ -98,7 +100,7 @@ void DreamConfig::visitFields(V& v) {
     "teammate safety enforcement duration T_team [s], >= 0 (Sec. 6.4.2.13: 1.0)");
   v("max_expansions", max_expansions, "search expansion budget, >= 0, 0 = time limit only");
   v("cap_search_speed", cap_search_speed,
-    "cap search speeds at the task's gamma_1 / sqrt(3) (not in the text)");
+    "cap search speeds at what the per-axis QP limits can follow (not in the text)");
   v("bezier_degree", bezier_degree, "Bezier piece degree h, >= 2c + 1 (Sec. 6.4.1.4: 13)");
   v("energy_weights", energy_weights,
     "lambda_k for derivative k = 1.. (Sec. 6.4.1.4: [2.8, 4.2, 0, 0.2])");

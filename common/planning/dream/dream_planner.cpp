@@ -23,6 +23,17 @@ void requireWeights(core::Violations& out, const std::string& path,
 
 }  // namespace
 
+double searchSpeedCap(const RobotTask& task, const DreamConfig& config) {
+  const double root_d = std::sqrt(3.0);
+  double cap = task.max_derivative.front() / root_d;
+  if (task.max_derivative.size() >= 2 && !config.forward_durations.empty()) {
+    const double shortest =
+        *std::min_element(config.forward_durations.begin(), config.forward_durations.end());
+    cap = std::min(cap, task.max_derivative[1] / root_d * shortest);
+  }
+  return cap;
+}
+
 void DreamConfig::validate(core::Violations& out, const std::string& path) const {
   const auto at = [&path](const char* key) { return core::joinPath(path, key); };
   out.require(finitePositive(desired_horizon), at("desired_horizon"), "finite and > 0",
@@ -109,12 +120,20 @@ PlanResult DreamPlanner::doPlan(const Snapshot& snapshot, const core::StopCondit
   in.teammates = &snapshot.teammate_constraints;
   in.teammate_horizon = config_.teammate_horizon;
   in.max_expansions = config_.max_expansions;
-  const double axis_speed = task.max_derivative.front() / std::sqrt(3.0);
-  const double cap = config_.cap_search_speed ? axis_speed : std::numeric_limits<double>::infinity();
+  const double cap = config_.cap_search_speed ? searchSpeedCap(task, config_)
+                                              : std::numeric_limits<double>::infinity();
   in.max_speed = std::min(config_.search_max_speed, cap);
   for (std::size_t i = 0; i < config_.forward_speeds.size(); ++i) {
-    in.forward_speeds.push_back(std::min(config_.forward_speeds[i], cap));
-    in.forward_durations.push_back(config_.forward_durations[i]);
+    const double speed = std::min(config_.forward_speeds[i], cap);
+    const double duration = config_.forward_durations[i];
+    bool repeated = false;  // capping can make two actions equal; keep one
+    for (std::size_t j = 0; j < in.forward_speeds.size(); ++j) {
+      repeated = repeated || (in.forward_speeds[j] == speed && in.forward_durations[j] == duration);
+    }
+    if (!repeated) {
+      in.forward_speeds.push_back(speed);
+      in.forward_durations.push_back(duration);
+    }
   }
   in.horizon = std::max({config_.min_search_horizon, diagnostics_.goal.goal_time - snapshot.time,
                          config_.horizon_multiplier * (p - in.goal).norm() / in.max_speed});

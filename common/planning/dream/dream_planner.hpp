@@ -32,6 +32,19 @@ struct DreamDiagnostics {
   int qp_rows{0};
 };
 
+/// Prefix of a plan [s] that DREAM keeps out of static obstacles (the registry's
+/// obstacle_guarantee_s): a plan avoids every obstacle its discrete path avoids (Sec. 6.3.4),
+/// and an obstacle that no path found within T_search avoids is a cost, not a constraint. The
+/// search minimises the integrated collision probability, so unavoidable collisions come as
+/// late as the path allows; its first FORWARD duration (0.5 s) is the prefix this relies on
+/// (docs/dream.md "Obstacle guarantee").
+inline constexpr double kObstacleGuaranteeSeconds = 0.5;
+
+/// The cap of the search speeds with cap_search_speed (docs/dream.md "Search speeds"): the
+/// per-axis speed limit gamma_1 / sqrt(3) of the QP, and the speed the per-axis acceleration
+/// limit gamma_2 / sqrt(3) reaches within the shortest FORWARD duration.
+[[nodiscard]] double searchSpeedCap(const RobotTask& task, const DreamConfig& config);
+
 /// DREAM behind the common Planner interface: goal selection (Sec. 6.3.2), cost-algebraic A*
 /// (Sec. 6.3.3) and trajectory optimisation (Sec. 6.3.4). Reads Snapshot::state, obstacles
 /// (with existence probabilities), dynamic_obstacles and teammate_constraints; ignores robots

@@ -154,9 +154,10 @@ TEST(DreamSearch, PrefersAvoidingLikelyObstacles) {
   ASSERT_GE(r.path.size(), 2U);
   const PathState& last = r.path.back();
   ASSERT_FALSE(last.colliding.empty());
-  // Crossing the 0.5 m wall meets 1 to 4 of its voxels (corners), each with p = 0.6.
+  // Crossing the 0.5 m wall meets a few of its voxels, each with p = 0.6 (stored as float
+  // log-odds by the octree, hence the tolerance).
   const double expected = 1.0 - std::pow(0.4, static_cast<double>(last.colliding.size()));
-  EXPECT_NEAR(last.static_probability, expected, 1e-12);
+  EXPECT_NEAR(last.static_probability, expected, 1e-6);
   EXPECT_GT(last.cost[kStatic], 0.0);
 }
 
@@ -164,15 +165,15 @@ TEST(DreamSearch, CollisionProbabilityOfStaticObstaclesIsCountedOnce) {
   // The start already overlaps an obstacle: p(not C_s(x1)) = 1 - p, and passing it again does
   // not count it twice.
   map::ObstacleMap map(0.5);
-  map.addBox(AlignedBox(Vector3(-0.25, -0.25, 1.75), Vector3(0.25, 0.25, 2.25)), 0.7);
-  SearchInput in = baseInput(Vector3(0, 0, 2), Vector3(4, 0, 2));
+  map.addBox(AlignedBox(Vector3(0.0, 0.0, 2.0), Vector3(0.5, 0.5, 2.5)), 0.7);
+  SearchInput in = baseInput(Vector3(0.25, 0.25, 2.25), Vector3(4, 0.25, 2.25));
   in.obstacles = &map;
   in.max_expansions = 2000;
   DreamSearch search;
   const SearchResult r = search.search(in, core::StopCondition());
   ASSERT_GE(r.path.size(), 2U);
-  EXPECT_NEAR(r.path.front().static_probability, 0.7, 1e-12);
-  EXPECT_NEAR(r.path.back().static_probability, 0.7, 1e-12);
+  EXPECT_NEAR(r.path.front().static_probability, 0.7, 1e-6);
+  EXPECT_NEAR(r.path.back().static_probability, 0.7, 1e-6);
   EXPECT_EQ(r.path.back().colliding.size(), 1U);
 }
 
