@@ -11,4 +11,7 @@ if(MRNAV_BUILD_BENCHMARKS)
     DEPS mrnav::control mrnav::dynamics mrnav::scenario benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(mrnav-bench-control PRIVATE MRNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mrnav_executable(NAME mrnav-bench-dsht SOURCES bench_dsht.cpp DEPS mrnav::dsht benchmark::benchmark benchmark::benchmark_main)
+  # One DREAM plan() in a forest with 15 dynamic obstacles (docs/dream.md).
+  mrnav_executable(NAME mrnav-bench-dream SOURCES bench_dream.cpp
+    DEPS mrnav::dream mrnav::map mrnav::prediction benchmark::benchmark benchmark::benchmark_main)
 endif()
