@@ -6,7 +6,7 @@ name: dream_forest_single
 description: "DREAM, 1 robot, small forest, static obstacles"
 seed: 3
 duration: 25.0
-replanning_period: 0.2
+replanning_period: 0.1
 workspace: {min: [-10, -10, 0], max: [10, 10, 6]}
 obstacles:
   kind: forest
