@@ -8,6 +8,7 @@
 //
 //   BM_DreamPlan: the dissertation's T_search = 75 ms (the search usually spends its budget).
 //   BM_DreamPlanFixedBudget: 1000 expansions and no time limit (machine-independent work).
+//   BM_DreamPlanDenseIpm: the same with ALGLIB's dense IPM instead of the default sparse IPM.
 
 #include "map/generators.hpp"
 #include "planning/dream/dream_planner.hpp"
@@ -103,6 +104,7 @@ void run(benchmark::State& state, const dream::DreamConfig& config) {
   double planes = 0;
   double variables = 0;
   double successes = 0;
+  double fallbacks = 0;
   for (auto _ : state) {
     const planning::PlanResult r = planner.plan(s.snapshot);
     benchmark::DoNotOptimize(r.trajectory);
@@ -111,6 +113,7 @@ void run(benchmark::State& state, const dream::DreamConfig& config) {
     planes += d.static_planes + d.dynamic_planes + d.teammate_planes;
     variables += d.qp_variables;
     successes += r.ok() ? 1 : 0;
+    fallbacks += d.qp_fallback ? 1 : 0;
     for (const planning::StageTiming& t : r.stages) {
       if (t.stage == "discrete_search") {
         search_s += t.seconds;
@@ -126,6 +129,7 @@ void run(benchmark::State& state, const dream::DreamConfig& config) {
   state.counters["search_ms"] = benchmark::Counter(search_s * 1e3, avg);
   state.counters["qp_ms"] = benchmark::Counter(qp_s * 1e3, avg);
   state.counters["success"] = benchmark::Counter(successes, avg);
+  state.counters["qp_fallback"] = benchmark::Counter(fallbacks, avg);
 }
 
 void BM_DreamPlan(benchmark::State& state) { run(state, dream::DreamConfig{}); }
@@ -138,5 +142,20 @@ void BM_DreamPlanFixedBudget(benchmark::State& state) {
   run(state, config);
 }
 BENCHMARK(BM_DreamPlanFixedBudget)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+namespace {
+
+// The fixed-budget plan with ALGLIB's dense IPM and no fallback (docs/dream.md "Solver").
+void BM_DreamPlanDenseIpm(benchmark::State& state) {
+  dream::DreamConfig config;
+  config.search_time_limit = 60.0;
+  config.max_expansions = 1000;
+  config.qp.backend = mrnav::qp::Backend::kAlglibDenseIpm;
+  config.qp_fallback = false;
+  run(state, config);
+}
+BENCHMARK(BM_DreamPlanDenseIpm)->Unit(benchmark::kMillisecond);
 
 }  // namespace

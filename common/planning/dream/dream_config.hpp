@@ -70,8 +70,11 @@ struct DreamConfig {
   /// clearance from it) [m], >= 0, so that solver tolerances never become contact; the discrete
   /// path stays feasible (not in the text).
   double constraint_tightening{1e-4};
-  /// Trajectory optimisation solver.
-  qp::SolverSettings qp{qp::Backend::kAlglibDenseIpm};
+  /// Trajectory optimisation solver (docs/dream.md "Solver").
+  qp::SolverSettings qp{};
+  /// When the solver returns anything but optimal (or a stop), solve again with ALGLIB's dense
+  /// IPM (not in the text; docs/dream.md "Solver").
+  bool qp_fallback{true};
 
   template <class V>
   void visitFields(V& v);
@@ -111,6 +114,8 @@ void DreamConfig::visitFields(V& v) {
   v("constraint_tightening", constraint_tightening,
     "obstacle/DSHT plane tightening [m], >= 0 (not in the text)");
   v("qp", qp, "trajectory optimisation solver");
+  v("qp_fallback", qp_fallback,
+    "re-solve a failed QP with alglib_dense_ipm (not in the text)");
 }
 
 }  // namespace mrnav::planning::dream

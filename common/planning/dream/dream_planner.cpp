@@ -179,6 +179,7 @@ PlanResult DreamPlanner::doPlan(const Snapshot& snapshot, const core::StopCondit
   diagnostics_.skipped_regions = optimized.skipped_regions;
   diagnostics_.qp_variables = optimized.variables;
   diagnostics_.qp_rows = optimized.rows;
+  diagnostics_.qp_fallback = optimized.fallback_solve;
   if (optimized.status == OptimizationStatus::kStopped) {
     return stopped("during trajectory optimisation");
   }

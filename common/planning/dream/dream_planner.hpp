@@ -30,6 +30,7 @@ struct DreamDiagnostics {
   int skipped_regions{0};
   int qp_variables{0};
   int qp_rows{0};
+  bool qp_fallback{false};  ///< the QP was re-solved with the dense IPM (qp_fallback)
 };
 
 /// Prefix of a plan [s] that DREAM keeps out of static obstacles (the registry's

@@ -54,6 +54,11 @@ const char* toString(OptimizationStatus s) {
 
 TrajectoryOptimizer::TrajectoryOptimizer(const DreamConfig& config, int continuity)
     : config_(config), continuity_(continuity), solver_(qp::makeSolver(config.qp)) {
+  if (config.qp_fallback && config.qp.backend != qp::Backend::kAlglibDenseIpm) {
+    qp::SolverSettings dense = config.qp;
+    dense.backend = qp::Backend::kAlglibDenseIpm;
+    fallback_ = qp::makeSolver(dense);
+  }
   if (config.bezier_degree < 2 * continuity + 1) {
     throw std::invalid_argument("dream: bezier_degree must be >= 2 * continuity + 1");
   }
@@ -345,7 +350,12 @@ OptimizationResult TrajectoryOptimizer::optimize(const OptimizationInput& input,
   const qp::Problem problem = pb.build();
   result.variables = problem.numVariables();
   result.rows = problem.numConstraints();
-  const qp::Result solved = solver_->solve(problem, stop);
+  qp::Result solved = solver_->solve(problem, stop);
+  if (solved.status != qp::Status::kOptimal && solved.status != qp::Status::kTimeLimit &&
+      fallback_ && !stop.stopRequested()) {
+    solved = fallback_->solve(problem, stop);
+    result.fallback_solve = true;
+  }
   result.solver_status = solved.status;
   if (stop.stopRequested()) {
     result.status = OptimizationStatus::kStopped;

@@ -68,6 +68,8 @@ struct OptimizationResult {
   int skipped_regions{0};
   int variables{0};
   int rows{0};
+  /// The primary solver failed and the fallback solver's result was used (qp_fallback).
+  bool fallback_solve{false};
   double max_violation{0.0};
   std::string message;
   [[nodiscard]] bool ok() const { return status == OptimizationStatus::kSolved; }
@@ -96,6 +98,7 @@ class TrajectoryOptimizer {
   DreamConfig config_;
   int continuity_;
   std::unique_ptr<qp::Solver> solver_;
+  std::unique_ptr<qp::Solver> fallback_;  ///< null without qp_fallback
 };
 
 }  // namespace mrnav::planning::dream
