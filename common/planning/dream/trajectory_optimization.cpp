@@ -137,48 +137,44 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
                    [](const Region& x, const Region& y) { return x.distance < y.distance; });
 
   const geometry::ConvexPolytope robot_sweep = geometry::sweep(input.shape, a, b);
+  // One region of A_l: skipped when a plane of H_l already has all of it on its other side
+  // (`lowest(n)` = min over the region of n.x), else its snapped-and-shifted SVM is added.
+  const auto avoid = [&](const auto& region, const auto& lowest, PieceConstraint::Source source,
+                         const char* what) {
+    const bool excluded = std::any_of(excluding.begin(), excluding.end(), [&](const auto& h) {
+      return h.offset() + lowest(h.normal()) >= 0.0;
+    });
+    if (excluded) {
+      ++result.skipped_regions;
+      return true;
+    }
+    const collision::Separation sep = collision::svm(robot_sweep, region);
+    if (sep.status != collision::SeparationStatus::kSeparated &&
+        sep.status != collision::SeparationStatus::kTouching) {
+      result.message = std::string(what) + " not separable from piece " + std::to_string(piece) +
+                       ": " + collision::toString(sep.status);
+      return false;
+    }
+    add(collision::snapToPoints(sep.plane, region), sep.margin, source);
+    ++(source == PieceConstraint::Source::kStatic ? result.static_planes : result.dynamic_planes);
+    return true;
+  };
   for (const Region& r : regions) {
     if (!r.dynamic) {
       const geometry::AlignedBox& box = input.obstacles->boxes()[r.index].box;
-      const bool excluded = std::any_of(excluding.begin(), excluding.end(), [&](const auto& h) {
-        return h.offset() - box.support(-h.normal()) >= 0.0;
-      });
-      if (excluded) {
-        ++result.skipped_regions;
-        continue;
-      }
-      const collision::Separation sep = collision::svm(robot_sweep, box);
-      if (sep.status != collision::SeparationStatus::kSeparated &&
-          sep.status != collision::SeparationStatus::kTouching) {
-        result.message = std::string("static obstacle not separable from piece ") +
-                         std::to_string(piece) + ": " + collision::toString(sep.status);
+      if (!avoid(box, [&](const Vector3& n) { return -box.support(-n); },
+                 PieceConstraint::Source::kStatic, "static obstacle")) {
         return false;
       }
-      add(collision::snapToPoints(sep.plane, box), sep.margin, PieceConstraint::Source::kStatic);
-      ++result.static_planes;
     } else {
       const ModelPosition& m = to.surviving[r.index];
-      const ModelPosition* start = startOf(m.model);
       const DynamicObstacle& o =
           (*input.dynamic)[static_cast<std::size_t>((*input.models)[static_cast<std::size_t>(m.model)].obstacle)];
-      const geometry::ConvexPolytope region = geometry::sweep(o.shape, start->position, m.position);
-      const bool excluded = std::any_of(excluding.begin(), excluding.end(), [&](const auto& h) {
-        return h.offset() + region.minAlong(h.normal()) >= 0.0;
-      });
-      if (excluded) {
-        ++result.skipped_regions;
-        continue;
-      }
-      const collision::Separation sep = collision::svm(robot_sweep, region);
-      if (sep.status != collision::SeparationStatus::kSeparated &&
-          sep.status != collision::SeparationStatus::kTouching) {
-        result.message = std::string("dynamic behaviour model not separable from piece ") +
-                         std::to_string(piece) + ": " + collision::toString(sep.status);
+      const geometry::ConvexPolytope region = geometry::sweep(o.shape, startOf(m.model)->position, m.position);
+      if (!avoid(region, [&](const Vector3& n) { return region.minAlong(n); },
+                 PieceConstraint::Source::kDynamic, "dynamic behaviour model")) {
         return false;
       }
-      add(collision::snapToPoints(sep.plane, region), sep.margin,
-          PieceConstraint::Source::kDynamic);
-      ++result.dynamic_planes;
     }
   }
   return true;

@@ -1,6 +1,7 @@
 /// DREAM's trajectory optimisation (Sec. 6.3.4, App. B) and the planner end to end (Sec. 6.3).
 
 #include "planner_conformance.hpp"
+#include "dream_test_support.hpp"
 
 #include "planning/dream/dream_planner.hpp"
 #include "planning/dream/sweep_collision.hpp"
@@ -33,17 +34,7 @@ double worstAxisLimit(const splines::PiecewiseBezier& f, const std::vector<doubl
   return worst;
 }
 
-DynamicObstacle movingObstacle(const Vector3& position, const Vector3& velocity, double f = 0.0) {
-  DynamicObstacle o;
-  o.id = 1;
-  o.shape = AlignedBox::fromCenterSize(Vector3::Zero(), Vector3::Constant(1.0));
-  o.position = position;
-  o.velocity = velocity;
-  o.behaviors.push_back(BehaviorHypothesis{
-      std::make_shared<prediction::ConstantVelocityMovement>(velocity),
-      std::make_shared<prediction::RepulsiveInteraction>(f), 1.0});
-  return o;
-}
+using test_support::movingObstacle;
 
 DreamConfig deterministicConfig() {
   DreamConfig c;

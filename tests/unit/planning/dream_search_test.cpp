@@ -1,6 +1,7 @@
 /// DREAM's goal selection (Sec. 6.3.2), sweep collision checks and discrete search (Sec. 6.3.3).
 
 #include "planner_conformance.hpp"
+#include "dream_test_support.hpp"
 
 #include "planning/dream/discrete_search.hpp"
 #include "planning/dream/goal_selection.hpp"
@@ -177,18 +178,7 @@ TEST(DreamSearch, CollisionProbabilityOfStaticObstaclesIsCountedOnce) {
   EXPECT_EQ(r.path.back().colliding.size(), 1U);
 }
 
-DynamicObstacle movingObstacle(const Vector3& position, const Vector3& velocity,
-                               double probability = 1.0) {
-  DynamicObstacle o;
-  o.id = 1;
-  o.shape = AlignedBox::fromCenterSize(Vector3::Zero(), Vector3::Constant(1.0));
-  o.position = position;
-  o.velocity = velocity;
-  o.behaviors.push_back(BehaviorHypothesis{
-      std::make_shared<prediction::ConstantVelocityMovement>(velocity),
-      std::make_shared<prediction::RepulsiveInteraction>(0.0), probability});
-  return o;
-}
+using test_support::movingObstacle;
 
 TEST(DreamSearch, AvoidsAMovingObstacleUnderConstantVelocity) {
   // An obstacle crossing the straight line from the side: the straight path meets its sweep,
