@@ -10,7 +10,8 @@
 /// what changed. D is stored as a contiguous run, sorted by model index, of the surviving
 /// (behaviour model, position) pairs in a second arena: every time-changing action moves every
 /// surviving model, so D must be rewritten by FORWARD and REACHGOAL, while ROTATE shares the
-/// run. Nothing is copied per state besides the 27 words of the state itself.
+/// run. Nothing is copied per state besides its fixed-size record (position, time, costs,
+/// probabilities and the list heads).
 
 #include "core/stop_condition.hpp"
 #include "core/types.hpp"
