@@ -125,11 +125,13 @@ TEST(DreamPlanner, AvoidsAMovingObstacleOverTime) {
   splines::PiecewiseBezier executing;
   double executed = 0.0;  // time spent on `executing`
   int successes = 0;
+  int with_dynamic_planes = 0;
   for (int iteration = 0; iteration < 40; ++iteration) {
     s.dynamic_obstacles = {obstacle};
     const PlanResult r = planner.plan(s);
     if (r.ok()) {
       ++successes;
+      with_dynamic_planes += planner.lastDiagnostics().dynamic_planes > 0 ? 1 : 0;
       // A plan whose discrete path avoids the model keeps clear of the predicted motion.
       const double horizon =
           planner.lastDiagnostics().path.back().dynamic_probability == 0.0 ? 1.0 : 0.0;
@@ -153,6 +155,7 @@ TEST(DreamPlanner, AvoidsAMovingObstacleOverTime) {
   // Grazing the conservative sweeps sometimes leaves the QP no room (Sec. 6.3.4: no
   // feasibility proof for continuity and limits); most calls succeed.
   EXPECT_GE(successes, 24);
+  EXPECT_GT(with_dynamic_planes, 0) << "the behaviour model's sweeps constrain the QP";
   EXPECT_GT(s.state[0].x(), 5.0) << "the robot got past the obstacle's lane";
 }
 
