@@ -7,6 +7,7 @@
 #include "core/config.hpp"
 #include "planning/bvc/bvc_planner.hpp"
 #include "planning/bvc/ebvc_planner.hpp"
+#include "planning/dream/dream_planner.hpp"
 #include "planning/rlss/rlss_planner.hpp"
 
 namespace mrnav::planning {
@@ -122,6 +123,13 @@ const std::vector<PlannerEntry>& plannerRegistry() {
                    "async_rlss", "async RLSS",
                    "RLSS with DSHT teammate constraints on the whole plan (Ch. 4 + Sec. 5.5)"),
                dsht::SeparatorKind::kSvm),
+      // DREAM reasons over predicted behaviour models of dynamic obstacles (Sec. 6.3).
+      withDynamicObstacles(withDsht(entry<dream::DreamConfig, dream::DreamPlanner>(
+                                        "dream", "DREAM",
+                                        "probabilistic planning among interactive dynamic obstacles (Ch. 6)",
+                                        dream::kObstacleGuaranteeSeconds),
+                                    dsht::SeparatorKind::kSvm),
+                           DynamicObstacleInput::kPredicted),
   };
   return entries;
 }

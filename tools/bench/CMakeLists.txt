@@ -14,4 +14,7 @@ if(MRNAV_BUILD_BENCHMARKS)
   # Behaviour predictors of dynamic obstacles (docs/results/prediction.md).
   mrnav_executable(NAME mrnav-bench-prediction SOURCES bench_prediction.cpp
     DEPS mrnav::prediction benchmark::benchmark benchmark::benchmark_main)
+  # One DREAM plan() in a forest with 15 dynamic obstacles (docs/dream.md).
+  mrnav_executable(NAME mrnav-bench-dream SOURCES bench_dream.cpp
+    DEPS mrnav::dream mrnav::map mrnav::prediction benchmark::benchmark benchmark::benchmark_main)
 endif()
