@@ -104,6 +104,20 @@ bool parseEnum(const std::string& text, PhaseKind& kind) {
   return core::parseEnumByName(text, kind, {PhaseKind::kRandom, PhaseKind::kZero});
 }
 
+const char* toString(DynamicsKind kind) {
+  switch (kind) {
+    case DynamicsKind::kKinematic:
+      return "kinematic";
+    case DynamicsKind::kRigidBody:
+      return "rigid_body";
+  }
+  return "?";
+}
+
+bool parseEnum(const std::string& text, DynamicsKind& kind) {
+  return core::parseEnumByName(text, kind, {DynamicsKind::kKinematic, DynamicsKind::kRigidBody});
+}
+
 void AsynchronyConfig::validate(core::Violations& out, const std::string& path) const {
   out.require(std::isfinite(period_min) && period_min >= 0.0, core::joinPath(path, "period_min"),
               "finite and >= 0", period_min);

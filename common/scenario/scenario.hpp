@@ -307,6 +307,15 @@ struct DshtSimulationConfig {
   [[nodiscard]] planning::dsht::DshtConfig toDshtConfig(planning::dsht::SeparatorKind separator) const;
 };
 
+/// How robots move in a world: the lab's `simulation.dynamics` and the stack's
+/// `stack.world.dynamics` (sim::Dynamics implementations, docs/physics.md).
+enum class DynamicsKind {
+  kKinematic,  ///< robots follow their active reference trajectory exactly
+  kRigidBody,  ///< Bullet rigid bodies with the motor-speed plugin
+};
+[[nodiscard]] const char* toString(DynamicsKind kind);
+[[nodiscard]] bool parseEnum(const std::string& text, DynamicsKind& kind);
+
 /// Numerical settings of the synchronized simulation.
 struct SimulationConfig {
   /// Collision checks sample every robot at least this densely along its path [m] > 0.
@@ -320,6 +329,10 @@ struct SimulationConfig {
   AsynchronyConfig asynchrony;        ///< asynchronous planning (off: synchronized)
   CommunicationConfig communication;  ///< medium of the DSHT success signals
   DshtSimulationConfig dsht;          ///< DSHT bookkeeping for planners that use it
+  /// How the lab's robots move: `kinematic` (exactly along their trajectories) or `rigid_body`
+  /// (Bullet quadrotors flown by the Lee controller and the SBC filter, with the vehicle and
+  /// controller parameters of the file's `stack:` section; docs/lab.md "Rigid-body dynamics").
+  DynamicsKind dynamics{DynamicsKind::kKinematic};
 
   template <class V>
   void visitFields(V& v) {
@@ -334,6 +347,7 @@ struct SimulationConfig {
     v("asynchrony", asynchrony, "asynchronous planning periods, phases and durations");
     v("communication", communication, "delay and loss of the DSHT success signals");
     v("dsht", dsht, "DSHT bookkeeping (planners with DSHT constraints)");
+    v("dynamics", dynamics, "kinematic | rigid_body (Bullet quadrotors, Lee + SBC)");
   }
   void validate(core::Violations& out, const std::string& path) const;
 };

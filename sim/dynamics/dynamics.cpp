@@ -9,20 +9,6 @@
 
 namespace mrnav::sim {
 
-const char* toString(DynamicsKind kind) {
-  switch (kind) {
-    case DynamicsKind::kKinematic:
-      return "kinematic";
-    case DynamicsKind::kRigidBody:
-      return "rigid_body";
-  }
-  return "?";
-}
-
-bool parseEnum(const std::string& text, DynamicsKind& kind) {
-  return core::parseEnumByName(text, kind, {DynamicsKind::kKinematic, DynamicsKind::kRigidBody});
-}
-
 const char* toString(CommandKind kind) {
   switch (kind) {
     case CommandKind::kTrajectory:

@@ -17,16 +17,15 @@
 #include "core/types.hpp"
 #include "geometry/aligned_box.hpp"
 #include "planning/timed_trajectory.hpp"
+#include "scenario/scenario.hpp"
 
 namespace mrnav::sim {
 
-/// Which dynamics a world runs (`stack.world.dynamics`).
-enum class DynamicsKind {
-  kKinematic,  ///< robots follow their active reference trajectory exactly
-  kRigidBody,  ///< Bullet rigid bodies with the motor-speed plugin
-};
-[[nodiscard]] const char* toString(DynamicsKind kind);
-[[nodiscard]] bool parseEnum(const std::string& text, DynamicsKind& kind);
+/// Which dynamics a world runs (`stack.world.dynamics`, the lab's `simulation.dynamics`): one
+/// vocabulary, defined with the scenario.
+using DynamicsKind = scenario::DynamicsKind;
+using scenario::parseEnum;
+using scenario::toString;
 
 /// One robot's state (the Odometry content).
 struct RobotState {

@@ -51,7 +51,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
   RunResult result;
   detail::recordWorld(world, options, result);
 
-  detail::Team team(world, factory);
+  detail::Team team(scenario, world, factory);
   std::vector<std::unique_ptr<planning::Planner>>& planners = team.planners;
   std::vector<Motion>& motions = team.motions;
   const std::vector<metrics::RobotBody>& bodies = team.bodies;
@@ -100,7 +100,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
   };
   detail::TrajectoryOutput output(options.record_trajectories, output_period, n);
   const auto shapeAt = [&](std::size_t i, double t) {
-    return world.robots[i].task.shape.translated(motions[i].position(t));
+    return world.robots[i].task.shape.translated(team.position(i, t));
   };
 
   // A pending plan takes effect: the robot switches to it and a DSHT success is broadcast.
@@ -229,13 +229,14 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
       // Sensing at t; the plan starts from the state the robot reaches at t + d.
       const double t_plan = t + duration_d;
       snapshot.time = t_plan;
-      snapshot.state = motions[i].state(t_plan, continuity);
+      planning::ProjectedState start = team.plannerState(i, t, t_plan, continuity);
+      snapshot.state = std::move(start.state);
       snapshot.obstacles = world.obstacles.get();
-      snapshot.previous = motions[i].previous(t_plan);
+      snapshot.previous = std::move(start.previous);
       snapshot.robots.reserve(n - 1);
       for (std::size_t j = 0; j < n; ++j) {
         if (j != i) {
-          const Vector3 p = motions[j].position(t);
+          const Vector3 p = team.position(j, t);
           snapshot.robots.push_back(planning::SensedRobot{
               world.robots[j].task.id, world.robots[j].task.shape.translated(p), p});
         }
@@ -248,6 +249,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
       }
       const bool nominal = plan.ok() && !plan.fallback;
       if (plan_book.record(result, i, t, plan)) {
+        team.planned(i, plan.trajectory, t_plan);
         double effect = t_plan;
         if (async.enabled && async.measure_planning_duration) {
           effect = std::max(effect, t + plan.total_seconds);
@@ -265,6 +267,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
 
   result.robots = recorder.outcomes();
   plan_book.finish(result, world);
+  team.finish(result);
   result.dsht.signals_dropped = medium.stats().dropped;
   result.dsht.signal_deliveries = medium.stats().deliveries;
   for (const dsht::HyperplaneTrajectories& b : books) {

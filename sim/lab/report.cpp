@@ -288,6 +288,18 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
              {"planning_iterations", m.planning_iterations},
              {"planning_failures", m.planning_failures},
              {"obstacle_boxes", run.obstacle_boxes.size()}});
+    if (run.rigid_body.used) {
+      const RigidBodyRunStats& rb = run.rigid_body;
+      runs.back()["rigid_body"] = json{{"physics_steps", rb.physics_steps},
+                                       {"control_steps", rb.control_steps},
+                                       {"max_tracking_error_m", rb.max_tracking_error_m},
+                                       {"rms_tracking_error_m", rb.rms_tracking_error_m},
+                                       {"sbc_modified", rb.sbc_modified},
+                                       {"sbc_braking", rb.sbc_braking},
+                                       {"sbc_inside", rb.sbc_inside},
+                                       {"open_loop_projections", rb.open_loop_projections},
+                                       {"closed_loop_projections", rb.closed_loop_projections}};
+    }
     for (const metrics::RobotOutcome& o : run.robots) {
       robots.push_back(robotJson(run.index, o));
     }

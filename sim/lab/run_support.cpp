@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lab/rigid_body_motion.hpp"
 #include "map/obstacle_map.hpp"
 
 namespace mrnav::lab::detail {
@@ -96,7 +97,8 @@ void PlanBook::finish(RunResult& result, const scenario::RunSetup& world) const 
   result.planning.status_counts.assign(status_counts_.begin(), status_counts_.end());
 }
 
-Team::Team(const scenario::RunSetup& world, const scenario::PlannerFactory& factory) {
+Team::Team(const scenario::Scenario& scenario, const scenario::RunSetup& world,
+           const scenario::PlannerFactory& factory) {
   planners.reserve(world.robots.size());
   motions.reserve(world.robots.size());
   for (const scenario::RobotSetup& robot : world.robots) {
@@ -104,9 +106,45 @@ Team::Team(const scenario::RunSetup& world, const scenario::PlannerFactory& fact
     motions.emplace_back(robot.start);
     bodies.push_back(metrics::RobotBody{robot.task.shape, robot.goal});
   }
+  if (scenario.simulation.dynamics == scenario::DynamicsKind::kRigidBody) {
+    rigid_body_ = std::make_unique<RigidBodyMotion>(scenario, world, motions);
+  }
+}
+
+Team::~Team() = default;
+
+Vector3 Team::position(std::size_t i, double t) {
+  return rigid_body_ ? rigid_body_->position(i, t) : motions[i].position(t);
+}
+
+planning::ProjectedState Team::plannerState(std::size_t i, double sensed, double start,
+                                            int continuity) {
+  if (rigid_body_) {
+    return rigid_body_->plannerState(i, sensed, start, continuity);
+  }
+  planning::ProjectedState p;
+  p.projection = planning::Projection::kOpenLoop;
+  p.state = motions[i].state(start, continuity);
+  p.previous = motions[i].previous(start);
+  return p;
+}
+
+void Team::planned(std::size_t i, const splines::PiecewiseBezier& trajectory, double start) {
+  if (rigid_body_) {
+    rigid_body_->planned(i, trajectory, start);
+  }
+}
+
+void Team::finish(RunResult& result) const {
+  if (rigid_body_) {
+    result.rigid_body = rigid_body_->stats();
+  }
 }
 
 const Points& Team::positionsAt(double t) {
+  if (rigid_body_) {
+    return rigid_body_->positionsAt(t);
+  }
   positions_.resize(motions.size());
   for (std::size_t i = 0; i < motions.size(); ++i) {
     positions_[i] = motions[i].position(t);

@@ -11,6 +11,7 @@
 
 #include "lab/simulation.hpp"
 #include "metrics/metrics.hpp"
+#include "planning/plan_history.hpp"
 #include "planning/planner.hpp"
 #include "scenario/planner_setup.hpp"
 #include "scenario/run_setup.hpp"
@@ -69,17 +70,38 @@ class PlanBook {
   std::map<std::string, std::size_t> status_counts_;
 };
 
-/// The robots of a run: one planner per robot from `factory`, each at rest at its start.
+class RigidBodyMotion;
+
+/// The robots of a run: one planner per robot from `factory`, each at rest at its start. With
+/// `simulation.dynamics: rigid_body` the robots are quadrotors tracking `motions`
+/// (lab/rigid_body_motion.hpp) and every position and planner state below is the bodies'.
 struct Team {
-  Team(const scenario::RunSetup& world, const scenario::PlannerFactory& factory);
+  Team(const scenario::Scenario& scenario, const scenario::RunSetup& world,
+       const scenario::PlannerFactory& factory);
+  ~Team();
+  Team(const Team&) = delete;
+  Team& operator=(const Team&) = delete;
   std::vector<std::unique_ptr<planning::Planner>> planners;
+  /// What every robot executes (kinematic) or tracks (rigid body).
   std::vector<Motion> motions;
   std::vector<metrics::RobotBody> bodies;
   /// Every robot's executed position at time t (one buffer, overwritten by the next call).
   [[nodiscard]] const Points& positionsAt(double t);
+  /// Robot i's position at time t.
+  [[nodiscard]] Vector3 position(std::size_t i, double t);
+  /// The initial state and previous trajectory of a plan of robot i sensed at `sensed` that
+  /// starts at `start`: the executed motion at `start` (kinematic), or the projection of the
+  /// body's odometry at `sensed` (rigid body, App. C.5.1).
+  [[nodiscard]] planning::ProjectedState plannerState(std::size_t i, double sensed, double start,
+                                                      int continuity);
+  /// Robot i executes `trajectory` from `start` (recorded for the projection).
+  void planned(std::size_t i, const splines::PiecewiseBezier& trajectory, double start);
+  /// Fills the dynamics counters of `result` (RunResult::rigid_body).
+  void finish(RunResult& result) const;
 
  private:
   Points positions_;
+  std::unique_ptr<RigidBodyMotion> rigid_body_;  ///< null for kinematic runs
 };
 
 /// Records the map boxes and the desired-trajectory waypoints of `world` into `result`.

@@ -34,7 +34,7 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
   RunResult result;
   detail::recordWorld(world, options, result);
 
-  detail::Team team(world, factory);
+  detail::Team team(scenario, world, factory);
   std::vector<std::unique_ptr<planning::Planner>>& planners = team.planners;
   std::vector<Motion>& motions = team.motions;
   const std::vector<metrics::RobotBody>& bodies = team.bodies;
@@ -73,21 +73,21 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
     }
 
     // One snapshot for everyone: states and shapes at the start of the iteration.
-    std::vector<std::vector<Vector3>> states(n);
+    std::vector<planning::ProjectedState> states(n);
     std::vector<planning::SensedRobot> sensed(n);
     for (std::size_t i = 0; i < n; ++i) {
-      states[i] = motions[i].state(t, continuity);
+      states[i] = team.plannerState(i, t, t, continuity);
       sensed[i].id = world.robots[i].task.id;
-      sensed[i].position = states[i][0];
-      sensed[i].shape = world.robots[i].task.shape.translated(states[i][0]);
+      sensed[i].position = team.position(i, t);
+      sensed[i].shape = world.robots[i].task.shape.translated(sensed[i].position);
     }
     std::vector<Motion> next = motions;
     for (std::size_t i = 0; i < n; ++i) {
       planning::Snapshot snapshot;
       snapshot.time = t;
-      snapshot.state = states[i];
+      snapshot.state = states[i].state;
       snapshot.obstacles = world.obstacles.get();
-      snapshot.previous = motions[i].previous(t);
+      snapshot.previous = states[i].previous;
       snapshot.robots.reserve(n - 1);
       for (std::size_t j = 0; j < n; ++j) {
         if (j != i) {
@@ -101,6 +101,7 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
         observer->planned(static_cast<std::uint32_t>(i), t, plan);
       }
       if (book.record(result, i, t, plan)) {
+        team.planned(i, plan.trajectory, t);
         next[i] = Motion(std::move(plan.trajectory), t);
       }
     }
@@ -125,6 +126,7 @@ RunResult simulateSynchronizedRun(const scenario::Scenario& scenario,
 
   result.robots = recorder.outcomes();
   book.finish(result, world);
+  team.finish(result);
   result.collision_events = recorder.collisionEvents();
   result.wall_time_s = wall.elapsedS();
   if (observer != nullptr) {

@@ -71,6 +71,22 @@ struct DshtRunStats {
   double constraints_sum{0.0};          ///< summed active-set sizes (mean = sum / active_sets)
 };
 
+/// The quadrotors of a rigid-body run (`simulation.dynamics: rigid_body`, docs/lab.md).
+struct RigidBodyRunStats {
+  bool used{false};                  ///< the run flew rigid bodies
+  std::uint64_t physics_steps{0};    ///< fixed world steps taken
+  std::uint64_t control_steps{0};    ///< controller steps, summed over robots
+  /// Tracking error |p - p_ref| of the centre of mass at the control instants [m]: largest and
+  /// RMS over every robot's steps.
+  double max_tracking_error_m{0.0};
+  double rms_tracking_error_m{0.0};
+  std::uint64_t sbc_modified{0};     ///< SBC steps that changed the desired acceleration
+  std::uint64_t sbc_braking{0};      ///< SBC steps that braked (QP infeasible or solver failure)
+  std::uint64_t sbc_inside{0};       ///< SBC steps with a neighbour inside its safety distance
+  std::uint64_t open_loop_projections{0};    ///< plans started along the executed plan
+  std::uint64_t closed_loop_projections{0};  ///< plans started from the odometry
+};
+
 /// Everything a run produced.
 struct RunResult {
   std::size_t index{0};    ///< run number r
@@ -82,6 +98,7 @@ struct RunResult {
   /// Synchronized planning iterations; asynchronous runs: planning instants of all robots.
   std::size_t iterations{0};
   DshtRunStats dsht;                 ///< DSHT bookkeeping (asynchronous DSHT runs)
+  RigidBodyRunStats rigid_body;      ///< controller and projection counters (rigid-body runs)
   std::vector<metrics::RobotOutcome> robots;  ///< outcomes with planning counters, by robot id
   PlanningStats planning;
   std::vector<PlanFailure> failures;       ///< every failed call, in call order

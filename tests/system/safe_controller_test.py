@@ -8,9 +8,9 @@ CASE:
   headon     two quadrotors whose desired trajectories pass through each other, planner
              bypassed: with SBC neither collides and both reach their goals; without SBC
              (stack.controller.sbc: false) they collide.
-  physics_1  one quadrotor takes off from the floor, flies its desired trajectory over a wall
-             (planner bypassed) and lands:
-             at its goal (landed), no collision, tracking error within the documented bound.
+  physics_1  one quadrotor takes off from the floor, flies RLSS's plans over a wall and lands:
+             at its goal (landed), no collision, one controller and one planner process,
+             tracking error within the documented bound.
   physics_8  the kinematic_8 circle swap on Bullet with RLSS planners and Lee + SBC controllers:
              every robot at its goal, no collision, 8 controller and 8 planner processes, the
              world links Bullet, tracking error within the planner's projection tolerance.
@@ -99,7 +99,7 @@ def case_physics_1(check, bindir, work):
     scenario = SCENARIOS / "physics_1.yaml"
     rc, launch, summary = run(bindir, work, "physics_1", ["--trace"])
     check(rc == 0, f"launcher exit code 0 ({rc})")
-    lines, controllers = stack_checks(check, bindir, work / "physics_1", launch, summary, 1, planners=False)
+    lines, controllers = stack_checks(check, bindir, work / "physics_1", launch, summary, 1)
     z = [l["sample"]["position"][2] for l in lines if l["topic"] == "mrnav/odometry"]
     check(bool(z), "the recording holds odometry")
     first, top, last = (z[0], max(z), z[-1]) if z else (float("nan"),) * 3

@@ -1,10 +1,13 @@
 # Rigid-body stack (docs/stack.md, "Rigid-body stack"): the kinematic_8 circle swap (8 robots on
 # a circle of radius 4 m to antipodal points, two pillars near the straight paths) with Bullet
-# quadrotors. Each robot runs RLSS in its medium_horizon_planner process and Lee + SBC in its
-# safe_controller process; the world steps in lock-step with the controllers. The planner's
-# projection tolerance matches the controller's tracking error (docs/stack.md).
+# quadrotors. Each robot runs async RLSS (RLSS with DSHT teammate constraints, Ch. 5) in its
+# medium_horizon_planner process and Lee + SBC in its safe_controller process; the planners
+# exchange planning-success signals over the radio and the world steps in lock-step with the
+# controllers. The planner's projection tolerance matches the controller's tracking error
+# (docs/stack.md). The batch lab flies the same quadrotors (simulation.dynamics: rigid_body, the
+# vehicles and controllers of `stack:`): mrnav-experiment run deploy/scenarios/stack/physics_8.yaml.
 name: stack_physics_8
-description: "Stack: 8-robot circle swap, rigid-body world, RLSS planners and Lee + SBC controllers over Fast DDS"
+description: "Stack: 8-robot circle swap, rigid-body world, async RLSS planners and Lee + SBC controllers over Fast DDS"
 seed: 0
 duration: 40.0
 replanning_period: 0.1
@@ -27,14 +30,19 @@ desired:
   kind: straight
   speed: 1.2
 planner:
-  name: rlss
-  rlss:
+  name: async_rlss
+  async_rlss:
     planning_horizon: 3.0
     search_step: 0.5
     safety_duration: 0.11
     obstacle_check_distance: 1.0
     robot_check_distance: 2.0
     bezier_degree: 8
+# DSHT frames at 10 Hz (every 10th world publication in the stack), as kinematic_8; the lab
+# flies rigid bodies too.
+simulation:
+  dsht: {detection_rate: 10.0}
+  dynamics: rigid_body
 metrics:
   goal_reach_distance: 0.25
   deadlock_window: 1.0

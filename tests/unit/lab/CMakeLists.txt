@@ -1,5 +1,5 @@
 mrnav_unit_test(NAME lab
-  SOURCES simulation_test.cpp experiment_test.cpp
+  SOURCES simulation_test.cpp experiment_test.cpp rigid_body_lab_test.cpp
   DEPS mrnav::lab mrnav::scenario nlohmann_json::nlohmann_json)
 
 # The command line, end to end: a finished experiment exits 0 and writes summary.json; invalid
