@@ -38,6 +38,14 @@ planner:
     obstacle_check_distance: 1.0
     robot_check_distance: 2.0
     bezier_degree: 8
+  # The synchronous RLSS of Ch. 4 (`planner.name: rlss`), for comparison.
+  rlss:
+    planning_horizon: 3.0
+    search_step: 0.5
+    safety_duration: 0.11
+    obstacle_check_distance: 1.0
+    robot_check_distance: 2.0
+    bezier_degree: 8
 # DSHT frames at 10 Hz (every 10th world publication in the stack), as kinematic_8; the lab
 # flies rigid bodies too.
 simulation:
