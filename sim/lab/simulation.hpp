@@ -6,7 +6,9 @@
 /// each robot plans with its own period and phase, plans take effect a planning duration later,
 /// and DSHT planners get their teammate constraints from per-robot hyperplane trajectories fed
 /// at the detection rate, with success signals over a simulated lossy medium (docs/lab.md
-/// "Asynchronous runs").
+/// "Asynchronous runs"). With `simulation.dynamics: rigid_body` the robots are Bullet quadrotors
+/// that track those trajectories with Lee + SBC, planners start from their projected odometry
+/// and collisions are counted on the bodies (lab/rigid_body_motion.hpp, docs/lab.md).
 
 #include <cstdint>
 #include <functional>
