@@ -47,8 +47,9 @@ struct RigidBodyLabConfig {
 /// query at time t first advances it to the first physics step at or after t; control instants
 /// are the physics steps every round(1 / (rate_hz * step_s)) steps, and the command of an
 /// instant is computed when the world steps on from it, so a trajectory the lab switches to at
-/// t is tracked from the first control instant >= t. Queries may look back at most
-/// `history_s` (the longest interval between two lab events); older ones throw std::logic_error.
+/// t is tracked from the first control instant >= t. Queries may look back by the longest
+/// planning period (replanning_period, asynchrony.period_max) plus 1 s, more than the lab's
+/// longest interval between two events; older ones throw std::logic_error.
 class RigidBodyMotion {
  public:
   /// `references[i]` is what robot i is to execute (the lab's Team::motions; read at every
