@@ -6,6 +6,7 @@
 
 #include "core/config.hpp"
 #include "lab/rigid_body_motion.hpp"
+#include "lab/run_support.hpp"
 #include "lab/simulation.hpp"
 #include "scenario/planner_setup.hpp"
 #include "scenario/run_setup.hpp"
@@ -130,6 +131,26 @@ TEST(RigidBodyLab, InvalidStackParametersAreConfigErrorsNamingTheKey) {
   }
   // The run refuses to start with them.
   EXPECT_THROW((void)runOnce(s), core::ConfigError);
+}
+
+TEST(RigidBodyLab, BodiesHoldTheirStartsAndOldQueriesAreRefused) {
+  const scenario::Scenario s = swap();
+  const scenario::RunSetup world = scenario::drawRun(s, s.seed);
+  const std::vector<detail::Motion> holds{detail::Motion(world.robots[0].start),
+                                          detail::Motion(world.robots[1].start)};
+  detail::RigidBodyMotion bodies(s, world, holds);
+  const Points& at3 = bodies.positionsAt(3.0);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_LT((at3[i] - world.robots[i].start).norm(), 0.01) << "robot " << i;
+  }
+  // Between two physics steps the position is linear in time.
+  const Vector3 a = bodies.position(0, 2.999);
+  const Vector3 b = bodies.position(0, 3.0);
+  EXPECT_LT((bodies.position(0, 2.9995) - 0.5 * (a + b)).norm(), 1e-12);
+  EXPECT_EQ(bodies.stats().physics_steps, 3000U);
+  // More than the longest planning period + 1 s back: no longer kept.
+  EXPECT_THROW((void)bodies.positionsAt(1.5), std::logic_error);
+  EXPECT_NO_THROW((void)bodies.positionsAt(2.5));
 }
 
 TEST(RigidBodyLab, TheDynamicsKeyTakesTheStackVocabulary) {
