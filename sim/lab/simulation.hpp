@@ -6,7 +6,9 @@
 /// each robot plans with its own period and phase, plans take effect a planning duration later,
 /// and DSHT planners get their teammate constraints from per-robot hyperplane trajectories fed
 /// at the detection rate, with success signals over a simulated lossy medium (docs/lab.md
-/// "Asynchronous runs").
+/// "Asynchronous runs"). With `simulation.dynamics: rigid_body` the robots are Bullet quadrotors
+/// that track those trajectories with Lee + SBC, planners start from their projected odometry
+/// and collisions are counted on the bodies (lab/rigid_body_motion.hpp, docs/lab.md).
 
 #include <cstdint>
 #include <functional>
@@ -71,6 +73,22 @@ struct DshtRunStats {
   double constraints_sum{0.0};          ///< summed active-set sizes (mean = sum / active_sets)
 };
 
+/// The quadrotors of a rigid-body run (`simulation.dynamics: rigid_body`, docs/lab.md).
+struct RigidBodyRunStats {
+  bool used{false};                  ///< the run flew rigid bodies
+  std::uint64_t physics_steps{0};    ///< fixed world steps taken
+  std::uint64_t control_steps{0};    ///< controller steps, summed over robots
+  /// Tracking error |p - p_ref| of the centre of mass at the control instants [m]: largest and
+  /// RMS over every robot's steps.
+  double max_tracking_error_m{0.0};
+  double rms_tracking_error_m{0.0};
+  std::uint64_t sbc_modified{0};     ///< SBC steps that changed the desired acceleration
+  std::uint64_t sbc_braking{0};      ///< SBC steps that braked (QP infeasible or solver failure)
+  std::uint64_t sbc_inside{0};       ///< SBC steps with a neighbour inside its safety distance
+  std::uint64_t open_loop_projections{0};    ///< plans started along the executed plan
+  std::uint64_t closed_loop_projections{0};  ///< plans started from the odometry
+};
+
 /// Everything a run produced.
 struct RunResult {
   std::size_t index{0};    ///< run number r
@@ -85,6 +103,7 @@ struct RunResult {
   std::size_t dynamic_obstacles{0};  ///< dynamic obstacles simulated (scenario dynamic_obstacles.count)
   /// Observations the robots fed their behaviour predictors (planners that read predictions).
   std::uint64_t predictor_observations{0};
+  RigidBodyRunStats rigid_body;      ///< controller and projection counters (rigid-body runs)
   std::vector<metrics::RobotOutcome> robots;  ///< outcomes with planning counters, by robot id
   PlanningStats planning;
   std::vector<PlanFailure> failures;       ///< every failed call, in call order
