@@ -220,9 +220,18 @@ Eigen::Vector2d estimateRotationCenter(const Eigen::Matrix2Xd& p, const Eigen::M
   return {c[0], c[1]};
 }
 
-// Sum of squared velocity errors |v_k - s d_k - f u_k|^2 of one (s, f) fit.
-double squaredVelocityError(const Eigen::Matrix3Xd& directions, const BoxedLeastSquares2& sf, const FitInput& input) {
-  return (input.obstacle_velocities - sf.x * directions - sf.y * input.repulsion).squaredNorm();
+// The (s, f) fit along the directions of `vectors` (normalised; zero stays zero) with its sum of
+// squared velocity errors |v_k - s d_k - f u_k|^2.
+struct AlongFit {
+  double speed{0.0};
+  double repulsion{0.0};
+  double cost{0.0};
+};
+AlongFit fitAlong(const Eigen::Matrix3Xd& vectors, const FitInput& input, const PredictorConfig& config) {
+  const Eigen::Matrix3Xd directions = unitDirections(vectors);
+  const BoxedLeastSquares2 sf = fitSpeedAndRepulsion(directions, input, config);
+  const double cost = (input.obstacle_velocities - sf.x * directions - sf.y * input.repulsion).squaredNorm();
+  return {sf.x, sf.y, cost};
 }
 
 }  // namespace
@@ -266,27 +275,22 @@ BoxedLeastSquares2 solveBoxedLeastSquares2(double aa, double ab, double bb, doub
 GoalAttractiveFit fitGoalAttractiveRepulsive(const FitInput& input, const PredictorConfig& config) {
   GoalAttractiveFit best;
   double best_cost = std::numeric_limits<double>::infinity();
+  // Fits s, f for `goal`, keeps the best goal so far and returns the fitted f.
   const auto consider = [&](const Vector3& goal) {
-    GoalAttractiveFit fit;
-    fit.goal = goal;
-    const Eigen::Matrix3Xd to_goal = unitDirections((-input.obstacle_positions).colwise() + goal);
-    const BoxedLeastSquares2 sf = fitSpeedAndRepulsion(to_goal, input, config);
-    fit.speed = sf.x;
-    fit.repulsion = sf.y;
-    const double cost = squaredVelocityError(to_goal, sf, input);
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = fit;
+    const AlongFit a = fitAlong((-input.obstacle_positions).colwise() + goal, input, config);
+    if (a.cost < best_cost) {
+      best_cost = a.cost;
+      best = {goal, a.speed, a.repulsion};
     }
-    return fit;
+    return a.repulsion;
   };
   Eigen::Matrix3Xd desired = input.obstacle_velocities;
   for (int round = 0; round <= config.refinement_rounds; ++round) {
-    const GoalAttractiveFit fit = consider(estimateGoal(input.obstacle_positions, desired, config));
+    const double repulsion = consider(estimateGoal(input.obstacle_positions, desired, config));
     if (config.heading_goal_candidate) {
       consider(headingGoal(input.obstacle_positions, desired, config));
     }
-    desired = input.obstacle_velocities - fit.repulsion * input.repulsion;
+    desired = input.obstacle_velocities - repulsion * input.repulsion;
   }
   return best;
 }
@@ -312,23 +316,18 @@ RotatingFit fitRotatingRepulsive(const FitInput& input, const PredictorConfig& c
   const double height = std::clamp(input.obstacle_positions.row(2).mean(), config.rotation_center_box_min.z(),
                                    config.rotation_center_box_max.z());
   for (int round = 0; round <= config.refinement_rounds; ++round) {
-    RotatingFit fit;
     const Eigen::Vector2d c = estimateRotationCenter(input.obstacle_positions.topRows<2>(), desired.topRows<2>(), config);
-    fit.center = Vector3(c.x(), c.y(), height);
+    const Vector3 center(c.x(), c.y(), height);
     Eigen::Matrix3Xd tangents(3, input.obstacle_positions.cols());
     for (Eigen::Index k = 0; k < tangents.cols(); ++k) {
-      tangents.col(k) = Vector3::UnitZ().cross(Vector3(input.obstacle_positions.col(k) - fit.center));
+      tangents.col(k) = Vector3::UnitZ().cross(Vector3(input.obstacle_positions.col(k) - center));
     }
-    tangents = unitDirections(tangents);
-    const BoxedLeastSquares2 sf = fitSpeedAndRepulsion(tangents, input, config);
-    fit.speed = sf.x;
-    fit.repulsion = sf.y;
-    const double cost = squaredVelocityError(tangents, sf, input);
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = fit;
+    const AlongFit a = fitAlong(tangents, input, config);
+    if (a.cost < best_cost) {
+      best_cost = a.cost;
+      best = {center, a.speed, a.repulsion};
     }
-    desired = input.obstacle_velocities - fit.repulsion * input.repulsion;
+    desired = input.obstacle_velocities - a.repulsion * input.repulsion;
   }
   return best;
 }

@@ -23,21 +23,23 @@ constexpr auto kWaitSlice = std::chrono::milliseconds(100);
 BehaviorPredictorService::BehaviorPredictorService(service_kit::ServiceContext& context)
     : context_(context),
       robot_(context.robot()),
-      predictor_(context.config.stack.predictor),
+      config_(context.config.stack.predictor),
+      predictor_(config_.fit),
       participant_(context.options.participant_profile, context.participantOptions()),
       lifecycle_(participant_, context.spec.name, robot_),
       clock_(context.makeClock(participant_)),
       odometry_reader_(participant_, dds::topics::kOdometry, dds::qos::kStateReader, context.validation()),
       obstacle_reader_(participant_, dds::topics::kDynamicObstacles, dds::qos::kStateReader, context.validation()),
       prediction_writer_(participant_, dds::topics::kPredictions, dds::qos::kStateWriter, context.trace) {
-  spdlog::info("config loaded: predictor {}", core::describeConfig(predictor_.config()));
+  spdlog::info("config loaded: predictor {}", core::describeConfig(config_));
   spdlog::info("entities created: participant '{}' on domain {}{}, readers {} {}, writers {} {}",
                participant_.profile(), participant_.domainId(), participant_.impaired() ? " (impaired link)" : "",
                dds::topics::kOdometry, dds::topics::kDynamicObstacles, dds::topics::kPredictions,
                dds::topics::kLifecycle);
   lifecycle_.report(dds::LifecycleState::kConfigured,
-                    "history " + std::to_string(predictor_.config().history_length) + ", softmax base " +
-                        std::to_string(predictor_.config().softmax_base));
+                    "sensing period " + std::to_string(config_.sensing_period_s) + " s, history " +
+                        std::to_string(config_.fit.history_length) + ", softmax base " +
+                        std::to_string(config_.fit.softmax_base));
 }
 
 BehaviorPredictorService::~BehaviorPredictorService() = default;
@@ -60,6 +62,10 @@ void BehaviorPredictorService::step(const dds::DynamicObstaclesSample& obstacles
   const double t = obstacles.header.stamp_s;
   if (!(t > last_stamp_)) {
     ++stats_.stale_samples;
+    return;
+  }
+  if (t < last_stamp_ + config_.sensing_period_s - 1e-9) {
+    ++stats_.skipped_samples;
     return;
   }
   if (!odometry_ || std::abs(odometry_->header.stamp_s - t) > kOdometryTimeout) {
@@ -121,6 +127,7 @@ std::string BehaviorPredictorService::statisticsDetail() const {
   const nlohmann::json j{
       {"obstacle_samples", stats_.obstacle_samples},
       {"stale_samples", stats_.stale_samples},
+      {"skipped_samples", stats_.skipped_samples},
       {"samples_without_odometry", stats_.without_odometry},
       {"rejected_observations", stats_.rejected_observations},
       {"publications", stats_.publications},

@@ -1,9 +1,9 @@
 #pragma once
-/// The behavior_predictor process of one robot (Sec. 6.4.1.2): on every dynamic obstacle sample
-/// (dynamic_obstacle_shapes_and_states, the sensing instants) it pairs each obstacle's state with
-/// the robot's newest own odometry, appends them to the obstacle's history, fits the three
-/// predictors (prediction::BehaviorPredictor, config `stack.predictor`) and publishes the
-/// hypotheses of every obstacle as one BehaviorPredictions sample stamped with the obstacle
+/// The behavior_predictor process of one robot (Sec. 6.4.1.2). It takes one dynamic obstacle
+/// sample (dynamic_obstacle_shapes_and_states) per `stack.predictor.sensing_period_s`, pairs each
+/// obstacle's state with the robot's newest own odometry, appends them to the obstacle's history,
+/// fits the three predictors (prediction::BehaviorPredictor, `stack.predictor.fit`) and publishes
+/// the hypotheses of every obstacle as one BehaviorPredictions sample stamped with the obstacle
 /// sample's stamp (state QoS class). Obstacles missing from a sample are forgotten.
 
 #include "dds/clock.hpp"
@@ -15,6 +15,7 @@
 #include "service_kit/logging.hpp"
 #include "service_kit/monitor.hpp"
 #include "service_kit/service_main.hpp"
+#include "service_kit/stack_config.hpp"
 #include "service_kit/trace.hpp"
 
 #include <cstdint>
@@ -29,7 +30,8 @@ namespace mrnav::behavior_predictor {
 /// Counters of one process, published in its final lifecycle event.
 struct PredictorStatistics {
   std::uint64_t obstacle_samples{0};      ///< obstacle samples processed
-  std::uint64_t stale_samples{0};         ///< older than the last processed one (ignored)
+  std::uint64_t stale_samples{0};         ///< not newer than the last processed one (ignored)
+  std::uint64_t skipped_samples{0};       ///< within the sensing period of the last one (ignored)
   std::uint64_t without_odometry{0};      ///< no own odometry within kOdometryTimeout (ignored)
   std::uint64_t rejected_observations{0}; ///< observations BehaviorPredictor::observe refused
   std::uint64_t publications{0};          ///< BehaviorPredictions published
@@ -61,6 +63,7 @@ class BehaviorPredictorService {
 
   service_kit::ServiceContext& context_;
   RobotId robot_;
+  const service_kit::PredictorStackConfig& config_;
   prediction::BehaviorPredictor predictor_;
   dds::Participant participant_;
   service_kit::Lifecycle lifecycle_;

@@ -1,5 +1,6 @@
 #include "service_kit/stack_config.hpp"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,11 @@ void ControllerStackConfig::validate(core::Violations& out, const std::string& p
   out.require(reference == "reference" || reference == "active" || reference == "desired",
               core::joinPath(path, "reference"), "reference, active or desired", reference);
   out.require(neighbour_timeout_s > 0.0, core::joinPath(path, "neighbour_timeout_s"), "> 0", neighbour_timeout_s);
+}
+
+void PredictorStackConfig::validate(core::Violations& out, const std::string& path) const {
+  out.require(std::isfinite(sensing_period_s) && sensing_period_s >= 0.001 && sensing_period_s <= 10.0,
+              core::joinPath(path, "sensing_period_s"), "in [0.001, 10]", sensing_period_s);
 }
 
 std::vector<std::string> robotModules(const StackScenario& config) {

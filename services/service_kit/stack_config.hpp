@@ -105,12 +105,28 @@ struct ControllerStackConfig {
   void validate(core::Violations& out, const std::string& path) const;
 };
 
+/// Behaviour predictor processes (services/behavior_predictor, docs/prediction.md).
+struct PredictorStackConfig {
+  /// Sensing period [s], in [0.001, 10]: the process takes one obstacle sample per period into the
+  /// histories and publishes once per period; samples arriving sooner are skipped. With the
+  /// default history_length of 20 the histories span 2 s.
+  double sensing_period_s{0.1};
+  prediction::PredictorConfig fit;  ///< the predictors (Sec. 6.4.1.2)
+
+  template <class V>
+  void visitFields(V& v) {
+    v("sensing_period_s", sensing_period_s, "history sample and publication period [s], in [0.001, 10]");
+    v("fit", fit, "behaviour predictor parameters");
+  }
+  void validate(core::Violations& out, const std::string& path) const;
+};
+
 /// The `stack:` section.
 struct StackConfig {
   WorldStackConfig world;
   PlannerStackConfig planner;
   ControllerStackConfig controller;
-  prediction::PredictorConfig predictor;  ///< behavior_predictor processes (Sec. 6.4.1.2)
+  PredictorStackConfig predictor;
 
   template <class V>
   void visitFields(V& v) {

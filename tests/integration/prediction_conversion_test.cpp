@@ -20,27 +20,29 @@ namespace {
 
 using namespace testing;
 
+// The suite's sender and receiver (UDP only), alive for the whole suite.
+struct Participants {
+  std::unique_ptr<Participant> sender;
+  std::unique_ptr<Participant> receiver;
+};
+std::unique_ptr<Participants>& participants() {
+  static std::unique_ptr<Participants> p;
+  return p;
+}
+
 class PredictionConversion : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     loadProfiles();
     disableIntraprocessDelivery();
-    sender() = std::make_unique<Participant>(qos::kLinkCleanUdp, options("prediction_sender"));
-    receiver() = std::make_unique<Participant>(qos::kLinkCleanUdp, options("prediction_receiver"));
+    participants() = std::make_unique<Participants>(
+        Participants{std::make_unique<Participant>(qos::kLinkCleanUdp, options("prediction_sender")),
+                     std::make_unique<Participant>(qos::kLinkCleanUdp, options("prediction_receiver"))});
   }
-  static void TearDownTestSuite() {
-    sender().reset();
-    receiver().reset();
-  }
-  static std::unique_ptr<Participant>& sender() {
-    static std::unique_ptr<Participant> p;
-    return p;
-  }
-  static std::unique_ptr<Participant>& receiver() {
-    static std::unique_ptr<Participant> p;
-    return p;
-  }
+  static void TearDownTestSuite() { participants().reset(); }
   void SetUp() override { context_.robots = RobotRegistry::firstN(4); }
+  Participant& sender() { return *participants()->sender; }
+  Participant& receiver() { return *participants()->receiver; }
 
   ValidationContext context_;
 };
@@ -79,8 +81,8 @@ TEST_F(PredictionConversion, FittedPredictionRoundTripsFaithfully) {
   const prediction::Prediction fitted = fittedPrediction();
   ASSERT_EQ(fitted.behaviors.size(), 3u);
   const std::string topic = uniqueTopic("prediction_roundtrip");
-  Reader<msgs::BehaviorPredictions> reader(*receiver(), topic, qos::kSignalReader, context_);
-  Writer<msgs::BehaviorPredictions> writer(*sender(), topic, qos::kSignalWriter);
+  Reader<msgs::BehaviorPredictions> reader(receiver(), topic, qos::kSignalReader, context_);
+  Writer<msgs::BehaviorPredictions> writer(sender(), topic, qos::kSignalWriter);
   ASSERT_TRUE(writer.waitForMatched(1, 20s));
   ASSERT_TRUE(reader.waitForMatched(1, 20s));
   ASSERT_TRUE(writer.write(sampleOf(fitted)));
@@ -116,8 +118,8 @@ TEST_F(PredictionConversion, FittedPredictionRoundTripsFaithfully) {
 
 TEST_F(PredictionConversion, MalformedPredictionsAreRejectedAndCounted) {
   const std::string topic = uniqueTopic("prediction_malformed");
-  Reader<msgs::BehaviorPredictions> reader(*receiver(), topic, qos::kSignalReader, context_);
-  Writer<msgs::BehaviorPredictions> writer(*sender(), topic, qos::kSignalWriter);
+  Reader<msgs::BehaviorPredictions> reader(receiver(), topic, qos::kSignalReader, context_);
+  Writer<msgs::BehaviorPredictions> writer(sender(), topic, qos::kSignalWriter);
   ASSERT_TRUE(writer.waitForMatched(1, 20s));
   ASSERT_TRUE(reader.waitForMatched(1, 20s));
   const msgs::BehaviorPredictions good = toMessage(sampleOf(fittedPrediction()));
