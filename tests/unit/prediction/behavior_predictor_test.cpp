@@ -187,6 +187,19 @@ TEST(PredictorFits, GoalEstimateStaysInTheGoalBox) {
   EXPECT_NEAR(fitGoalAttractiveRepulsive(in, config).goal.x(), 1.0, 1e-12);
 }
 
+TEST(PredictorFits, FlatBoxesPinTheirAxis) {
+  // A planar workspace: goal and centre boxes of zero height.
+  PredictorConfig config;
+  config.goal_box_min.z() = config.goal_box_max.z() = 2.2;
+  config.rotation_center_box_min.z() = config.rotation_center_box_max.z() = 1.0;
+  const GoalAttractiveFit g = fitGoalAttractiveRepulsive(makeFitInput(goalReachedHistory()), config);
+  EXPECT_EQ(g.goal.z(), 2.2);
+  EXPECT_LT((g.goal.head<2>() - Eigen::Vector2d(1.2, 0.9)).norm(), 0.02);
+  const RotatingFit r = fitRotatingRepulsive(makeFitInput(rotatingHistory({}, 0.0)), config);
+  EXPECT_EQ(r.center.z(), 1.0);
+  EXPECT_LT((r.center.head<2>() - Eigen::Vector2d(0.3, -0.2)).norm(), 1e-4);
+}
+
 TEST(PredictorFits, ConstantVelocityRecoversVelocityAndRepulsionExactly) {
   const FitInput in = makeFitInput(constantHistory());
   const ConstantVelocityFit fit = fitConstantVelocityRepulsive(in, PredictorConfig{});
