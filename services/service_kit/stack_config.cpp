@@ -41,6 +41,14 @@ void ControllerStackConfig::validate(core::Violations& out, const std::string& p
   out.require(neighbour_timeout_s > 0.0, core::joinPath(path, "neighbour_timeout_s"), "> 0", neighbour_timeout_s);
 }
 
+void RestartPolicy::validate(core::Violations& out, const std::string& path) const {
+  out.require(policy == "never" || policy == "on_failure" || policy == "always", core::joinPath(path, "policy"),
+              "never, on_failure or always", policy);
+  out.require(max_restarts >= 0, core::joinPath(path, "max_restarts"), ">= 0", max_restarts);
+  out.require(backoff_s >= 0.0 && std::isfinite(backoff_s), core::joinPath(path, "backoff_s"), ">= 0 and finite",
+              backoff_s);
+}
+
 void PredictorStackConfig::validate(core::Violations& out, const std::string& path) const {
   out.require(std::isfinite(sensing_period_s) && sensing_period_s >= 0.001 && sensing_period_s <= 10.0,
               core::joinPath(path, "sensing_period_s"), "in [0.001, 10]", sensing_period_s);

@@ -155,6 +155,7 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
     return report;
   }
   endpoints_ = input.path->endpoints;
+  path_durations_ = input.path->durations;
   state_ = input.state;
   end_at_rest_ = input.end_at_rest;
   const double eps = config_.constraint_tightening;
@@ -175,14 +176,12 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
 
   // Robot-robot BSVMs on the first piece (Alg. 3 lines 5-7).
   const geometry::AlignedBox body = input.shape.translated(p);
+  piece_bounds_.assign(pieces, bounds_);
+  pruned_.assign(pieces, {});
+  pruning_region_ = PruningRegion::kNone;
+  widenings_ = 0;
   if (input.teammate_constraints != nullptr) {
-    // DSHT constraints hold over the whole plan (Sec. 5.5.3), so on every piece.
-    for (std::size_t i = 0; i < pieces; ++i) {
-      for (const TeammateConstraint& c : *input.teammate_constraints) {
-        planes_[i].push_back({collision::shiftByShape(c.plane, input.shape), 0.0, true});
-      }
-    }
-    report.robot_planes = static_cast<int>(input.teammate_constraints->size());
+    addTeammatePlanes(*input.teammate_constraints, input.max_speed, report);
   } else if (input.robots != nullptr) {
     for (std::size_t k = 0; k < input.robots->size(); ++k) {
       const SensedRobot& robot = (*input.robots)[k];
@@ -261,8 +260,119 @@ ConstraintReport TrajectoryOptimizer::setConstraints(const OptimizationInput& in
   return report;
 }
 
+void TrajectoryOptimizer::addTeammatePlanes(const std::vector<TeammateConstraint>& constraints,
+                                            double max_speed, ConstraintReport& report) {
+  // DSHT constraints hold over the whole plan (Sec. 5.5.3), so on every piece.
+  shifted_.clear();
+  for (const TeammateConstraint& c : constraints) {
+    shifted_.push_back(collision::shiftByShape(c.plane, shape_));
+  }
+  report.robot_planes = static_cast<int>(constraints.size());
+  max_speed_ = max_speed;
+  const bool prune = config_.prune_teammate_planes && max_speed > 0.0 && std::isfinite(max_speed) &&
+                     !shifted_.empty();
+  report.pruned_robot_planes =
+      applyTeammatePlanes(prune ? PruningRegion::kSegment : PruningRegion::kNone);
+}
+
+int TrajectoryOptimizer::applyTeammatePlanes(PruningRegion region) {
+  pruning_region_ = region;
+  // Obstacle planes (the cover check may have added some) stay, after the teammate planes.
+  for (std::size_t i = 0; i < planes_.size(); ++i) {
+    std::vector<PieceConstraint>& piece = planes_[i];
+    piece.erase(std::remove_if(piece.begin(), piece.end(),
+                               [](const PieceConstraint& c) { return c.robot; }),
+                piece.end());
+    pruned_[i].clear();
+    piece_bounds_[i] = bounds_;
+  }
+  // A free control point passes verification within constraint_tightening + the feasibility
+  // tolerance of its box; the planes are tested on the box grown by that much, so that every
+  // control point that passes verification satisfies the dropped planes as well as the kept
+  // ones do (docs/dsht.md "Pruning in async RLSS").
+  const double slack = config_.constraint_tightening + config_.qp.feasibility_tolerance;
+  geometry::AlignedBox path_box = geometry::AlignedBox::around(Points{endpoints_.front()});
+  int dropped = 0;
+  std::vector<PieceConstraint> robot;
+  for (std::size_t i = 0; i < planes_.size(); ++i) {
+    robot.clear();
+    path_box = path_box.merged(geometry::AlignedBox::around(Points{endpoints_[i + 1]}));
+    // The reach region: the box of the segment (kSegment) or of the path from p to the
+    // piece's end (kPath: a plan held back by teammate planes parks its last pieces along
+    // it), grown by the distance the robot covers at gamma_1 over the piece's duration,
+    // within the workspace bounds.
+    bool pruned = false;
+    if (region != PruningRegion::kNone) {
+      const geometry::AlignedBox base =
+          region == PruningRegion::kSegment
+              ? geometry::AlignedBox::around(Points{endpoints_[i], endpoints_[i + 1]})
+              : path_box;
+      const geometry::AlignedBox reach = base.inflated(max_speed_ * path_durations_[i]);
+      const Vector3 lo = reach.min().cwiseMax(bounds_.min());
+      const Vector3 hi = reach.max().cwiseMin(bounds_.max());
+      if (!(lo.array() > hi.array()).any()) {  // else a segment outside the bounds: keep all
+        prunePlanes(shifted_, geometry::AlignedBox(lo, hi).inflated(slack), pruning_);
+        for (const std::size_t k : pruning_.kept) {
+          robot.push_back({shifted_[k], 0.0, true});
+        }
+        if (!pruning_.dropped.empty()) {
+          piece_bounds_[i] = geometry::AlignedBox(lo, hi);
+          for (const std::size_t k : pruning_.dropped) {
+            pruned_[i].push_back({shifted_[k], 0.0, true});
+          }
+          dropped += static_cast<int>(pruning_.dropped.size());
+        }
+        pruned = true;
+      }
+    }
+    if (!pruned) {
+      for (const geometry::Hyperplane& h : shifted_) {
+        robot.push_back({h, 0.0, true});
+      }
+    }
+    planes_[i].insert(planes_[i].begin(), robot.begin(), robot.end());
+  }
+  return dropped;
+}
+
+bool TrajectoryOptimizer::fixedPointsViolatePlanes(const std::vector<double>& durations) const {
+  const Points start = startControlPoints(durations.front());
+  const double feasibility = config_.qp.feasibility_tolerance;
+  for (const std::vector<PieceConstraint>* list : {&planes_[0], &pruned_[0]}) {
+    for (const PieceConstraint& c : *list) {
+      if (!c.robot) {
+        continue;
+      }
+      for (const Vector3& x : start) {
+        if (c.signedDistance(x) > feasibility) {
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
 OptimizationResult TrajectoryOptimizer::solve(const std::vector<double>& durations,
                                               const core::StopCondition& stop) {
+  // Pruned teammate planes: a failed solve is repeated once on the larger reach region (the
+  // segment boxes may be what made it fail), unless the state-fixed control points already
+  // violate a teammate plane, which no region changes (docs/dsht.md).
+  for (;;) {
+    OptimizationResult result = solveWithCover(durations, stop);
+    const bool failed = result.status == OptimizationStatus::kSolverFailed ||
+                        result.status == OptimizationStatus::kVerificationFailed;
+    if (!failed || pruning_region_ != PruningRegion::kSegment ||
+        fixedPointsViolatePlanes(durations)) {
+      return result;
+    }
+    ++widenings_;
+    applyTeammatePlanes(PruningRegion::kPath);
+  }
+}
+
+OptimizationResult TrajectoryOptimizer::solveWithCover(const std::vector<double>& durations,
+                                                       const core::StopCondition& stop) {
   int added = 0;
   for (int round = 0;; ++round) {
     OptimizationResult result = solveOnce(durations, stop);
@@ -379,7 +489,7 @@ bool TrajectoryOptimizer::stateFixed(std::size_t piece, int j) const {
 
 geometry::AlignedBox TrajectoryOptimizer::controlPointBounds(const Qp& q, std::size_t piece,
                                                              int j) const {
-  geometry::AlignedBox box = bounds_;
+  geometry::AlignedBox box = piece_bounds_[piece];
   if (stateFixed(piece, j)) {
     const Vector3& fixed = q.start[static_cast<std::size_t>(j)];
     box = geometry::AlignedBox(box.min().cwiseMin(fixed), box.max().cwiseMax(fixed));
@@ -783,13 +893,17 @@ void TrajectoryOptimizer::extractAndVerify(const Qp& q, const VectorX& solution,
   for (std::size_t i = 0; i < q.pieces; ++i) {
     for (int j = 0; j < q.ncp; ++j) {
       const Vector3& point = control[i][static_cast<std::size_t>(j)];
-      for (const PieceConstraint& c : planes_[i]) {
-        if (soft_robot_planes_ && c.robot) {
-          result.robot_plane_intrusion =
-              std::max(result.robot_plane_intrusion, c.signedDistance(point));
-          continue;
+      // The pruned DSHT planes too: they hold by construction on the verified box, except
+      // possibly at a state-fixed point outside it (docs/dsht.md "Pruning in async RLSS").
+      for (const std::vector<PieceConstraint>* list : {&planes_[i], &pruned_[i]}) {
+        for (const PieceConstraint& c : *list) {
+          if (soft_robot_planes_ && c.robot) {
+            result.robot_plane_intrusion =
+                std::max(result.robot_plane_intrusion, c.signedDistance(point));
+            continue;
+          }
+          worst = std::max(worst, c.signedDistance(point));
         }
-        worst = std::max(worst, c.signedDistance(point));
       }
       const geometry::AlignedBox box = controlPointBounds(q, i, j);
       worst = std::max({worst, (box.min() - tol_box - point).maxCoeff(),
