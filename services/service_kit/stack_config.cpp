@@ -49,6 +49,11 @@ void RestartPolicy::validate(core::Violations& out, const std::string& path) con
               backoff_s);
 }
 
+void PredictorStackConfig::validate(core::Violations& out, const std::string& path) const {
+  out.require(std::isfinite(sensing_period_s) && sensing_period_s >= 0.001 && sensing_period_s <= 10.0,
+              core::joinPath(path, "sensing_period_s"), "in [0.001, 10]", sensing_period_s);
+}
+
 std::vector<std::string> robotModules(const StackScenario& config) {
   std::vector<std::string> modules;
   // Behaviour predictions only where there are dynamic obstacles to predict (Sec. 6.4.1.2).
