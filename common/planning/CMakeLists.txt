@@ -1,5 +1,6 @@
 mrnav_library(NAME planning
   SOURCES planner.cpp timed_trajectory.cpp plan_history.cpp teammate_inflation.cpp
+    teammate_plane_pruning.cpp
   PUBLIC_DEPS mrnav::core mrnav::geometry mrnav::splines)
 
 # Every subfolder with a CMakeLists.txt is a planner (or a library planners share); each planner

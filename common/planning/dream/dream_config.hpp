@@ -70,6 +70,10 @@ struct DreamConfig {
   /// clearance from it) [m], >= 0, so that solver tolerances never become contact; the discrete
   /// path stays feasible (not in the text).
   double constraint_tightening{1e-4};
+  /// Drop the DSHT planes of a piece that cannot bind on the box its control points are held in
+  /// (prunePlanes(), the rule of async RLSS; not in the text; docs/dream.md "Teammate plane
+  /// pruning"). The returned plan still satisfies every plane.
+  bool prune_teammate_planes{true};
   /// Trajectory optimisation solver (docs/dream.md "Solver").
   qp::SolverSettings qp{};
   /// When the solver returns anything but optimal (or a stop), solve again with ALGLIB's dense
@@ -113,6 +117,8 @@ void DreamConfig::visitFields(V& v) {
     "beta_l per piece, last repeats (Sec. 6.4.1.4: [10, 20, 30, 40])");
   v("constraint_tightening", constraint_tightening,
     "obstacle/DSHT plane tightening [m], >= 0 (not in the text)");
+  v("prune_teammate_planes", prune_teammate_planes,
+    "drop DSHT planes that cannot bind on a piece's control point box (not in the text)");
   v("qp", qp, "trajectory optimisation solver");
   v("qp_fallback", qp_fallback,
     "re-solve a failed QP with alglib_dense_ipm (not in the text)");

@@ -176,6 +176,7 @@ PlanResult DreamPlanner::doPlan(const Snapshot& snapshot, const core::StopCondit
   diagnostics_.static_planes = optimized.static_planes;
   diagnostics_.dynamic_planes = optimized.dynamic_planes;
   diagnostics_.teammate_planes = optimized.teammate_planes;
+  diagnostics_.pruned_teammate_planes = optimized.pruned_teammate_planes;
   diagnostics_.skipped_regions = optimized.skipped_regions;
   diagnostics_.qp_variables = optimized.variables;
   diagnostics_.qp_rows = optimized.rows;

@@ -27,6 +27,7 @@ struct DreamDiagnostics {
   int static_planes{0};
   int dynamic_planes{0};
   int teammate_planes{0};
+  int pruned_teammate_planes{0};  ///< of teammate_planes, dropped by teammate plane pruning
   int skipped_regions{0};
   int qp_variables{0};
   int qp_rows{0};

@@ -67,7 +67,7 @@ TrajectoryOptimizer::TrajectoryOptimizer(const DreamConfig& config, int continui
 TrajectoryOptimizer::~TrajectoryOptimizer() = default;
 
 bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, std::size_t piece,
-                                              OptimizationResult& result) {
+                                              PruningRegion pruning, OptimizationResult& result) {
   const std::vector<PathState>& path = *input.path;
   const PathState& from = path[piece];
   const PathState& to = path[piece + 1];
@@ -86,6 +86,7 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
 
   // DSHT planes not violated by x1..x_{l+1}, while x_l.t < T_team.
   if (input.teammates != nullptr && from.t < input.teammate_horizon) {
+    team_planes_.clear();
     for (std::size_t i = 0; i < input.teammates->size(); ++i) {
       if (std::binary_search(to.violated.begin(), to.violated.end(), static_cast<int>(i))) {
         continue;
@@ -93,8 +94,47 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
       const geometry::Hyperplane& plane = (*input.teammates)[i].plane;
       const geometry::Hyperplane shifted = collision::shiftByShape(plane, input.shape);
       const double clearance = -std::max(shifted.signedDistance(a), shifted.signedDistance(b));
-      add(plane, clearance, PieceConstraint::Source::kTeammate);
+      const double tightening =
+          std::min(config_.constraint_tightening, std::max(0.0, clearance) / 4.0);
+      excluding.push_back(plane);
+      team_planes_.push_back(shifted.shifted(-tightening));
       ++result.teammate_planes;
+    }
+    // The pruning region: the segment's (or the path's) box grown by gamma_1 times the piece's
+    // duration, within the workspace box; the planes are tested on it grown by the slack with
+    // which the solver may leave a box (docs/dream.md "Teammate plane pruning").
+    bool pruned = false;
+    if (pruning != PruningRegion::kNone && !team_planes_.empty()) {
+      geometry::AlignedBox base = geometry::AlignedBox::around(Points{a, b});
+      if (pruning == PruningRegion::kPath) {
+        for (std::size_t l = 0; l < piece; ++l) {
+          base = base.merged(geometry::AlignedBox::around(Points{path[l].p}));
+        }
+      }
+      const geometry::AlignedBox reach = base.inflated(input.max_derivative.front() * (to.t - from.t));
+      const Vector3 lo = reach.min().cwiseMax(input.positions.min());
+      const Vector3 hi = reach.max().cwiseMin(input.positions.max());
+      if (!(lo.array() > hi.array()).any()) {
+        const double slack = config_.constraint_tightening + config_.qp.feasibility_tolerance;
+        prunePlanes(team_planes_, geometry::AlignedBox(lo, hi).inflated(slack), pruning_);
+        for (const std::size_t k : pruning_.kept) {
+          out.push_back(PieceConstraint{team_planes_[k], PieceConstraint::Source::kTeammate});
+        }
+        for (const std::size_t k : pruning_.dropped) {
+          result.pruned[piece].push_back(
+              PieceConstraint{team_planes_[k], PieceConstraint::Source::kTeammate});
+        }
+        if (!pruning_.dropped.empty()) {
+          result.piece_bounds[piece] = geometry::AlignedBox(lo, hi);
+        }
+        result.pruned_teammate_planes += static_cast<int>(pruning_.dropped.size());
+        pruned = true;
+      }
+    }
+    if (!pruned) {
+      for (const geometry::Hyperplane& h : team_planes_) {
+        out.push_back(PieceConstraint{h, PieceConstraint::Source::kTeammate});
+      }
     }
   }
 
@@ -182,6 +222,25 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
 
 OptimizationResult TrajectoryOptimizer::optimize(const OptimizationInput& input,
                                                  const core::StopCondition& stop) {
+  if (!config_.prune_teammate_planes || input.max_derivative.empty() ||
+      !(input.max_derivative.front() > 0.0) || !std::isfinite(input.max_derivative.front())) {
+    return optimizeOn(input, stop, PruningRegion::kNone);
+  }
+  OptimizationResult result = optimizeOn(input, stop, PruningRegion::kSegment);
+  // A plan held back by teammate planes may park its last pieces behind their segments, outside
+  // the segment boxes: a failed solve that pruned something is repeated on the path regions.
+  const bool failed = result.status == OptimizationStatus::kSolverFailed ||
+                      result.status == OptimizationStatus::kVerificationFailed;
+  if (failed && result.pruned_teammate_planes > 0 && !stop.stopRequested()) {
+    result = optimizeOn(input, stop, PruningRegion::kPath);
+    result.widened = true;
+  }
+  return result;
+}
+
+OptimizationResult TrajectoryOptimizer::optimizeOn(const OptimizationInput& input,
+                                                   const core::StopCondition& stop,
+                                                   PruningRegion region) {
   OptimizationResult result;
   if (input.path == nullptr || input.path->size() < 2 ||
       input.state.size() != static_cast<std::size_t>(continuity_) + 1) {
@@ -199,8 +258,10 @@ OptimizationResult TrajectoryOptimizer::optimize(const OptimizationInput& input,
     }
   }
   result.constraints.assign(pieces, {});
+  result.pruned.assign(pieces, {});
+  result.piece_bounds.assign(pieces, input.positions);
   for (std::size_t l = 0; l < pieces; ++l) {
-    if (!generateConstraints(input, l, result)) {
+    if (!generateConstraints(input, l, region, result)) {
       result.status = OptimizationStatus::kSeparationFailed;
       return result;
     }
@@ -300,14 +361,16 @@ OptimizationResult TrajectoryOptimizer::optimize(const OptimizationInput& input,
       }
     }
   }
-  // Workspace: control points in the position box (the state-fixed ones are exempt).
+  // Workspace: control points in the position box, or the pruning region of a pruned piece
+  // (the state-fixed ones are exempt).
   for (std::size_t l = 0; l < pieces; ++l) {
+    const geometry::AlignedBox& bounds = result.piece_bounds[l];
     for (int j = 0; j < np; ++j) {
       if (fixed(l, j)) {
         continue;
       }
       for (int axis = 0; axis < 3; ++axis) {
-        pb.setBounds(var(l, j, axis), input.positions.min()[axis], input.positions.max()[axis]);
+        pb.setBounds(var(l, j, axis), bounds.min()[axis], bounds.max()[axis]);
       }
     }
   }
@@ -395,14 +458,16 @@ OptimizationResult TrajectoryOptimizer::optimize(const OptimizationInput& input,
     }
   }
 
-  // Verification on the control points.
+  // Verification on the control points, against the pruned planes too.
   double worst = 0.0;
   std::vector<splines::Bezier> beziers;
   for (std::size_t l = 0; l < pieces; ++l) {
     beziers.emplace_back(cps[l], durations[l]);
-    for (const PieceConstraint& pc : result.constraints[l]) {
-      for (const Vector3& p : cps[l]) {
-        worst = std::max(worst, pc.plane.signedDistance(p));
+    for (const auto* list : {&result.constraints[l], &result.pruned[l]}) {
+      for (const PieceConstraint& pc : *list) {
+        for (const Vector3& p : cps[l]) {
+          worst = std::max(worst, pc.plane.signedDistance(p));
+        }
       }
     }
     for (std::size_t kk = 0; kk < input.max_derivative.size(); ++kk) {

@@ -13,6 +13,7 @@
 #include "planning/dream/discrete_search.hpp"
 #include "planning/dream/dream_config.hpp"
 #include "planning/planner.hpp"
+#include "planning/teammate_plane_pruning.hpp"
 #include "qp/qp.hpp"
 #include "splines/piecewise_bezier.hpp"
 
@@ -58,11 +59,20 @@ struct OptimizationResult {
   OptimizationStatus status{OptimizationStatus::kInvalidInput};
   qp::Status solver_status{qp::Status::kNumericalFailure};
   splines::PiecewiseBezier trajectory;  ///< local time from 0
-  /// Constraints per piece (App. B's H_l after generation).
+  /// Constraints per piece (App. B's H_l after generation), the QP's rows.
   std::vector<std::vector<PieceConstraint>> constraints;
+  /// DSHT planes of each piece that teammate plane pruning dropped (prunePlanes(): every point of
+  /// the piece's box satisfying the kept planes satisfies them); verified, not rows.
+  std::vector<std::vector<PieceConstraint>> pruned;
+  /// Box of each piece's free control points: the workspace box, or the pruning region where a
+  /// plane was dropped.
+  std::vector<geometry::AlignedBox> piece_bounds;
   int static_planes{0};
   int dynamic_planes{0};
-  int teammate_planes{0};
+  int teammate_planes{0};  ///< DSHT planes of all pieces, kept and pruned
+  int pruned_teammate_planes{0};
+  /// The segment regions failed and the pieces were pruned again on the path regions.
+  bool widened{false};
   /// Regions (static boxes and dynamic sweeps) the ordered generation skipped because earlier
   /// planes already excluded them.
   int skipped_regions{0};
@@ -86,19 +96,32 @@ class TrajectoryOptimizer {
   TrajectoryOptimizer& operator=(const TrajectoryOptimizer&) = delete;
 
   /// Generates the constraints (App. B), builds and solves the QP and verifies the solution.
+  /// With prune_teammate_planes, the DSHT planes of each piece are pruned on the segment
+  /// region, and on the path region when that solve fails (docs/dream.md "Teammate plane
+  /// pruning").
   [[nodiscard]] OptimizationResult optimize(const OptimizationInput& input,
                                             const core::StopCondition& stop);
 
+  /// Where a piece's DSHT planes are pruned: kNone keeps them all; kSegment on the box of the
+  /// piece's segment grown by gamma_1 times its duration; kPath on the box of the path up to the
+  /// piece's end, grown alike. Both within the workspace box.
+  enum class PruningRegion { kNone, kSegment, kPath };
+
  private:
+  OptimizationResult optimizeOn(const OptimizationInput& input, const core::StopCondition& stop,
+                                PruningRegion region);
   /// App. B for piece l: H_l starts with the DSHT planes (l within T_team) the path does not
-  /// violate; the avoided regions are added closest first unless a plane of H_l excludes them.
+  /// violate (pruned on `pruning`); the avoided regions are added closest first unless a plane of
+  /// H_l, pruned ones included, excludes them.
   bool generateConstraints(const OptimizationInput& input, std::size_t piece,
-                           OptimizationResult& result);
+                           PruningRegion pruning, OptimizationResult& result);
 
   DreamConfig config_;
   int continuity_;
   std::unique_ptr<qp::Solver> solver_;
   std::unique_ptr<qp::Solver> fallback_;  ///< null without qp_fallback
+  PlanePruning pruning_;                  ///< scratch of prunePlanes()
+  std::vector<geometry::Hyperplane> team_planes_;  ///< scratch: one piece's shifted DSHT planes
 };
 
 }  // namespace mrnav::planning::dream

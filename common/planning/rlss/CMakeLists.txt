@@ -4,7 +4,6 @@ mrnav_library(NAME rlss
     goal_selection.cpp
     discrete_search.cpp
     teammate_planes.cpp
-    teammate_plane_pruning.cpp
     trajectory_optimization.cpp
     temporal_rescaling.cpp
     rlss_planner.cpp

@@ -13,7 +13,7 @@
 #include "planning/planner.hpp"
 #include "planning/rlss/discrete_search.hpp"
 #include "planning/rlss/rlss_config.hpp"
-#include "planning/rlss/teammate_plane_pruning.hpp"
+#include "planning/teammate_plane_pruning.hpp"
 #include "qp/qp.hpp"
 #include "splines/piecewise_bezier.hpp"
 

@@ -1,4 +1,4 @@
-#include "planning/rlss/teammate_plane_pruning.hpp"
+#include "planning/teammate_plane_pruning.hpp"
 
 #include "collision/separating_hyperplane.hpp"
 #include "planning/rlss/discrete_search.hpp"

@@ -1,8 +1,8 @@
-#include "planning/rlss/teammate_plane_pruning.hpp"
+#include "planning/teammate_plane_pruning.hpp"
 
 #include <algorithm>
 
-namespace mrnav::planning::rlss {
+namespace mrnav::planning {
 namespace {
 
 /// A plane is dropped only when its test holds by this much [m], so that rounding in the
@@ -55,4 +55,4 @@ void prunePlanes(const std::vector<geometry::Hyperplane>& planes,
   std::sort(out.dropped.begin(), out.dropped.end());
 }
 
-}  // namespace mrnav::planning::rlss
+}  // namespace mrnav::planning

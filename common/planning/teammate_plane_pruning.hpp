@@ -1,8 +1,9 @@
 #pragma once
-/// Pruning of asynchronous RLSS's DSHT constraints (not in the text; docs/dsht.md "Pruning in
-/// async RLSS"). Under long delays a DSHT active set (Sec. 5.5.3) holds every plane of every
-/// teammate since its tail, and async RLSS imposes them all on every piece (Sec. 5.6.2), so the
-/// QP grows with the delay. Most of them cannot bind on a piece whose control points are boxed
+/// Pruning of DSHT constraints (not in the text; docs/dsht.md "Pruning in async RLSS",
+/// docs/dream.md "Teammate plane pruning"). Under long delays a DSHT active set (Sec. 5.5.3)
+/// holds every plane of every teammate since its tail; async RLSS imposes them all on every piece
+/// (Sec. 5.6.2) and DREAM on every piece before T_team (Sec. 6.3.4), so the QP grows with the
+/// delay and the team size. Most of them cannot bind on a piece whose control points are boxed
 /// in a region: this drops exactly those, so the QP's feasible set over the region is unchanged.
 
 #include "core/types.hpp"
@@ -12,7 +13,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace mrnav::planning::rlss {
+namespace mrnav::planning {
 
 /// What prunePlanes() kept and why it dropped the rest.
 struct PlanePruning {
@@ -36,4 +37,4 @@ struct PlanePruning {
 void prunePlanes(const std::vector<geometry::Hyperplane>& planes,
                  const geometry::AlignedBox& region, PlanePruning& out);
 
-}  // namespace mrnav::planning::rlss
+}  // namespace mrnav::planning
