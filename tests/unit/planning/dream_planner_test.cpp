@@ -3,6 +3,7 @@
 #include "planner_conformance.hpp"
 #include "dream_test_support.hpp"
 
+#include "collision/separating_hyperplane.hpp"
 #include "planning/dream/dream_planner.hpp"
 #include "planning/dream/sweep_collision.hpp"
 #include "planning/registry.hpp"
@@ -183,6 +184,105 @@ TEST(DreamPlanner, RespectsADshtPlaneUntilTTeam) {
     piece_start += r.trajectory.piece(l).duration();
   }
   EXPECT_GT(piece_start, 1.0);
+}
+
+/// A DSHT active set as DREAM sees it with delays: one binding plane y <= 0.5 (for the shape),
+/// copies of it, slightly looser tilted versions, and planes of far teammates.
+std::vector<TeammateConstraint> crowdedActiveSet() {
+  std::vector<TeammateConstraint> set;
+  for (int k = 0; k < 8; ++k) {
+    set.push_back({RobotId{3}, geometry::Hyperplane(Vector3::UnitY(), -0.5)});
+    set.push_back({RobotId{3}, geometry::Hyperplane(Vector3(0.02 * k, 1.0, 0.0).normalized(),
+                                                    -0.6 - 0.1 * k)});
+    set.push_back({RobotId{static_cast<std::uint32_t>(4 + k)},
+                   geometry::Hyperplane(-Vector3::UnitY(), -30.0 - k)});
+  }
+  return set;
+}
+
+TEST(DreamPlanner, TeammatePlanePruningDropsOnlyPlanesThatCannotBind) {
+  const Vector3 start(0, 0, 2);
+  RobotTask task = makeTask(start, Vector3(8, 2, 2));
+  task.max_derivative = {6.0, 8.0};
+  Snapshot s = atRest(start, 2);
+  s.teammate_constraints = crowdedActiveSet();
+  DreamConfig off = deterministicConfig();
+  off.prune_teammate_planes = false;
+  DreamPlanner pruning(task, deterministicConfig());
+  DreamPlanner full(task, off);
+  const PlanResult a = pruning.plan(s);
+  const PlanResult b = full.plan(s);
+  ASSERT_TRUE(a.ok()) << toString(a.status) << ": " << a.message;
+  ASSERT_TRUE(b.ok()) << toString(b.status) << ": " << b.message;
+  const DreamDiagnostics& d = pruning.lastDiagnostics();
+  EXPECT_EQ(full.lastDiagnostics().pruned_teammate_planes, 0);
+  EXPECT_EQ(d.teammate_planes, full.lastDiagnostics().teammate_planes);
+  // Per piece before T_team, at most the binding plane and the tilted ones that cut the box stay.
+  EXPECT_GT(d.pruned_teammate_planes, d.teammate_planes / 2);
+  EXPECT_LT(d.qp_rows, full.lastDiagnostics().qp_rows);
+  // Both plans keep the shape on the ego side of every plane, pruned ones included, before
+  // T_team, and make the same decision.
+  for (const PlanResult* r : {&a, &b}) {
+    const DreamDiagnostics& dd = r == &a ? d : full.lastDiagnostics();
+    for (std::size_t l = 0; l < r->trajectory.size(); ++l) {
+      if (dd.path[l].t >= 1.0) {
+        continue;
+      }
+      for (const TeammateConstraint& c : s.teammate_constraints) {
+        const geometry::Hyperplane shifted = collision::shiftByShape(c.plane, task.shape);
+        for (const Vector3& p : r->trajectory.piece(l).controlPoints()) {
+          EXPECT_LE(shifted.signedDistance(p), 1e-6) << "piece " << l;
+        }
+      }
+    }
+  }
+  EXPECT_LT((a.trajectory.eval(a.trajectory.duration()) - b.trajectory.eval(b.trajectory.duration()))
+                .norm(),
+            1e-3);
+}
+
+TEST(DreamTrajectory, PrunedPiecesAreBoxedAndVerifiedAgainstEveryPlane) {
+  const Vector3 start(0, 0, 2);
+  RobotTask task = makeTask(start, Vector3(8, 2, 2));
+  task.max_derivative = {6.0, 8.0};
+  Snapshot s = atRest(start, 2);
+  s.teammate_constraints = crowdedActiveSet();
+  DreamPlanner planner(task, deterministicConfig());
+  ASSERT_TRUE(planner.plan(s).ok());
+  const DreamConfig config = deterministicConfig();
+  TrajectoryOptimizer optimizer(config, task.continuity);
+  OptimizationInput in;
+  const DreamSearch search;  // models are unused without dynamic obstacles
+  const std::vector<DynamicObstacle> none;
+  in.path = &planner.lastDiagnostics().path;
+  in.models = &search.models();
+  in.dynamic = &none;
+  in.teammates = &s.teammate_constraints;
+  in.state = s.state;
+  in.shape = task.shape;
+  in.positions = AlignedBox(Vector3(-25, -25, 0), Vector3(25, 25, 6));
+  in.max_derivative = task.max_derivative;
+  const OptimizationResult r = optimizer.optimize(in, core::StopCondition{});
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_GT(r.pruned_teammate_planes, 0);
+  for (std::size_t l = 0; l < r.pruned.size(); ++l) {
+    if (r.pruned[l].empty()) {
+      EXPECT_EQ(r.piece_bounds[l].min(), in.positions.min());
+      continue;
+    }
+    // The box is the segment's grown by gamma_1 times its duration, within the workspace.
+    const PathState& from = (*in.path)[l];
+    const PathState& to = (*in.path)[l + 1];
+    const AlignedBox reach = AlignedBox::around(Points{from.p, to.p}).inflated(6.0 * (to.t - from.t));
+    EXPECT_LT((r.piece_bounds[l].min() - reach.min().cwiseMax(in.positions.min())).norm(), 1e-12);
+    EXPECT_LT((r.piece_bounds[l].max() - reach.max().cwiseMin(in.positions.max())).norm(), 1e-12);
+    for (const Vector3& p : r.trajectory.piece(l).controlPoints()) {
+      for (const PieceConstraint& c : r.pruned[l]) {
+        EXPECT_LE(c.plane.signedDistance(p), 1e-6);
+      }
+    }
+  }
+  EXPECT_FALSE(r.widened);
 }
 
 TEST(DreamPlanner, TimeLimitGivesABestEffortPlan) {
