@@ -200,12 +200,20 @@ std::vector<TeammateConstraint> crowdedActiveSet() {
   return set;
 }
 
+/// A robot at rest at (0, 0, 2) heading for (8, 2, 2) beyond the planes of crowdedActiveSet().
+struct CrowdedCase {
+  RobotTask task{makeTask(Vector3(0, 0, 2), Vector3(8, 2, 2))};
+  Snapshot s{atRest(Vector3(0, 0, 2), 2)};
+  CrowdedCase() {
+    task.max_derivative = {6.0, 8.0};
+    s.teammate_constraints = crowdedActiveSet();
+  }
+};
+
 TEST(DreamPlanner, TeammatePlanePruningDropsOnlyPlanesThatCannotBind) {
-  const Vector3 start(0, 0, 2);
-  RobotTask task = makeTask(start, Vector3(8, 2, 2));
-  task.max_derivative = {6.0, 8.0};
-  Snapshot s = atRest(start, 2);
-  s.teammate_constraints = crowdedActiveSet();
+  const CrowdedCase crowded;
+  const RobotTask& task = crowded.task;
+  const Snapshot& s = crowded.s;
   DreamConfig off = deterministicConfig();
   off.prune_teammate_planes = false;
   DreamPlanner pruning(task, deterministicConfig());
@@ -242,11 +250,9 @@ TEST(DreamPlanner, TeammatePlanePruningDropsOnlyPlanesThatCannotBind) {
 }
 
 TEST(DreamTrajectory, PrunedPiecesAreBoxedAndVerifiedAgainstEveryPlane) {
-  const Vector3 start(0, 0, 2);
-  RobotTask task = makeTask(start, Vector3(8, 2, 2));
-  task.max_derivative = {6.0, 8.0};
-  Snapshot s = atRest(start, 2);
-  s.teammate_constraints = crowdedActiveSet();
+  const CrowdedCase crowded;
+  const RobotTask& task = crowded.task;
+  const Snapshot& s = crowded.s;
   DreamPlanner planner(task, deterministicConfig());
   ASSERT_TRUE(planner.plan(s).ok());
   const DreamConfig config = deterministicConfig();
