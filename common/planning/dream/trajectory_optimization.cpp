@@ -100,9 +100,10 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
       team_planes_.push_back(shifted.shifted(-tightening));
       ++result.teammate_planes;
     }
-    // The pruning region: the segment's (or the path's) box grown by gamma_1 times the piece's
-    // duration, within the workspace box; the planes are tested on it grown by the slack with
-    // which the solver may leave a box (docs/dream.md "Teammate plane pruning").
+    // The pruning region: the segment's (or the path's) box grown by the per-axis speed bound
+    // gamma_1 / sqrt(3) times the piece's duration, within the workspace box; the planes are
+    // tested on it grown by the slack with which the solver may leave a box (docs/dream.md
+    // "Teammate plane pruning").
     bool pruned = false;
     if (pruning != PruningRegion::kNone && !team_planes_.empty()) {
       geometry::AlignedBox base = geometry::AlignedBox::around(Points{a, b});
@@ -111,7 +112,8 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
           base = base.merged(geometry::AlignedBox::around(Points{path[l].p}));
         }
       }
-      const geometry::AlignedBox reach = base.inflated(input.max_derivative.front() * (to.t - from.t));
+      const geometry::AlignedBox reach =
+          base.inflated(input.max_derivative.front() / std::sqrt(3.0) * (to.t - from.t));
       const Vector3 lo = reach.min().cwiseMax(input.positions.min());
       const Vector3 hi = reach.max().cwiseMin(input.positions.max());
       if (!(lo.array() > hi.array()).any()) {

@@ -103,8 +103,8 @@ class TrajectoryOptimizer {
                                             const core::StopCondition& stop);
 
   /// Where a piece's DSHT planes are pruned: kNone keeps them all; kSegment on the box of the
-  /// piece's segment grown by gamma_1 times its duration; kPath on the box of the path up to the
-  /// piece's end, grown alike. Both within the workspace box.
+  /// piece's segment grown by gamma_1 / sqrt(3) times its duration; kPath on the box of the path
+  /// up to the piece's end, grown alike. Both within the workspace box.
   enum class PruningRegion { kNone, kSegment, kPath };
 
  private:

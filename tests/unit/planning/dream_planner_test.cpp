@@ -276,10 +276,12 @@ TEST(DreamTrajectory, PrunedPiecesAreBoxedAndVerifiedAgainstEveryPlane) {
       EXPECT_EQ(r.piece_bounds[l].min(), in.positions.min());
       continue;
     }
-    // The box is the segment's grown by gamma_1 times its duration, within the workspace.
+    // The box is the segment's grown by gamma_1 / sqrt(3) times its duration, within the
+    // workspace.
     const PathState& from = (*in.path)[l];
     const PathState& to = (*in.path)[l + 1];
-    const AlignedBox reach = AlignedBox::around(Points{from.p, to.p}).inflated(6.0 * (to.t - from.t));
+    const AlignedBox reach =
+        AlignedBox::around(Points{from.p, to.p}).inflated(6.0 / std::sqrt(3.0) * (to.t - from.t));
     EXPECT_LT((r.piece_bounds[l].min() - reach.min().cwiseMax(in.positions.min())).norm(), 1e-12);
     EXPECT_LT((r.piece_bounds[l].max() - reach.max().cwiseMin(in.positions.max())).norm(), 1e-12);
     for (const Vector3& p : r.trajectory.piece(l).controlPoints()) {
