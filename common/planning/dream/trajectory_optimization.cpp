@@ -74,8 +74,11 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
   const Vector3& a = from.p;
   const Vector3& b = to.p;
   std::vector<PieceConstraint>& out = result.constraints[piece];
-  // Planes in their unshifted form (robot region on the negative side): App. B's H_l.
+  // Planes in their unshifted form (robot region on the negative side): App. B's H_l, the
+  // obstacle planes and the DSHT planes apart (the region test below tries the obstacle planes
+  // first: they exclude most regions, and with delays the DSHT planes are hundreds).
   std::vector<geometry::Hyperplane> excluding;
+  std::vector<geometry::Hyperplane> team_excluding;
   const auto add = [&](const geometry::Hyperplane& plane, double clearance,
                        PieceConstraint::Source source) {
     excluding.push_back(plane);
@@ -96,7 +99,7 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
       const double clearance = -std::max(shifted.signedDistance(a), shifted.signedDistance(b));
       const double tightening =
           std::min(config_.constraint_tightening, std::max(0.0, clearance) / 4.0);
-      excluding.push_back(plane);
+      team_excluding.push_back(plane);
       team_planes_.push_back(shifted.shifted(-tightening));
       ++result.teammate_planes;
     }
@@ -183,9 +186,11 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
   // (`lowest(n)` = min over the region of n.x), else its snapped-and-shifted SVM is added.
   const auto avoid = [&](const auto& region, const auto& lowest, PieceConstraint::Source source,
                          const char* what) {
-    const bool excluded = std::any_of(excluding.begin(), excluding.end(), [&](const auto& h) {
+    const auto excludes = [&](const geometry::Hyperplane& h) {
       return h.offset() + lowest(h.normal()) >= 0.0;
-    });
+    };
+    const bool excluded = std::any_of(excluding.begin(), excluding.end(), excludes) ||
+                          std::any_of(team_excluding.begin(), team_excluding.end(), excludes);
     if (excluded) {
       ++result.skipped_regions;
       return true;
