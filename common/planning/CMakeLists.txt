@@ -16,6 +16,6 @@ get_property(planner_targets GLOBAL PROPERTY MRNAV_PLANNER_TARGETS)
 
 # The planner registry (registry.hpp): name, config type and factory of every planner.
 mrnav_library(NAME planners
-  SOURCES registry.cpp
+  SOURCES registry.cpp sensed_obstacles.cpp
   PUBLIC_DEPS mrnav::planning mrnav::dsht mrnav::core yaml-cpp
   PRIVATE_DEPS ${planner_targets})

@@ -1,7 +1,9 @@
 #include "medium_horizon_planner/planner_service.hpp"
 
 #include "core/config.hpp"
+#include "dds/behavior_conversions.hpp"
 #include "dds/topics.hpp"
+#include "planning/sensed_obstacles.hpp"
 #include "planning/teammate_inflation.hpp"
 #include "scenario/planner_setup.hpp"
 #include "service_kit/dsht_guard.hpp"
@@ -58,8 +60,23 @@ PlannerService::PlannerService(service_kit::ServiceContext& context)
       signal_writer_(radio_ ? *radio_ : participant_, dds::topics::kPlanningSignals, dds::qos::kSignalWriter),
       signal_reader_(radio_ ? *radio_ : participant_, dds::topics::kPlanningSignals, dds::qos::kSignalReader,
                      context.validation()),
+      obstacle_input_(planning::plannerEntry(scenario_.planner.name).dynamic_obstacles),
       planner_(scenario::plannerFactory(scenario_)(setup_.task)) {
   const planning::PlannerEntry& entry = planning::plannerEntry(scenario_.planner.name);
+  if (scenario_.dynamic_obstacles.count > 0) {
+    obstacle_reader_.emplace(participant_, dds::topics::kDynamicObstacles, dds::qos::kStateReader,
+                             context.validation());
+    if (obstacle_input_ == planning::DynamicObstacleInput::kPredicted) {
+      prediction_reader_.emplace(participant_, dds::topics::kPredictions, dds::qos::kStateReader,
+                                 context.validation());
+    }
+    spdlog::info("dynamic obstacles: {} sensed {}{}", scenario_.dynamic_obstacles.count,
+                 obstacle_input_ == planning::DynamicObstacleInput::kPredicted      ? "with predictions"
+                 : obstacle_input_ == planning::DynamicObstacleInput::kCurrentState ? "by current state"
+                                                                                    : "as robots",
+                 prediction_reader_ ? ", prediction timeout " + std::to_string(config_.prediction_timeout_s) + " s"
+                                    : std::string());
+  }
   if (entry.dsht_separator) {
     // The frames are the world's publication stamps of teammate shapes, so both robots of a pair
     // sample the same instants (docs/deploy.md, "DSHT in the stack").
@@ -127,6 +144,22 @@ void PlannerService::receive() {
   if (dsht_) {
     frames_->feed(*dsht_);
   }
+  if (obstacle_reader_) {
+    for (dds::DynamicObstaclesSample& o : obstacle_reader_->take()) {
+      if (!obstacles_ || o.header.stamp_s >= obstacles_->header.stamp_s) {
+        obstacles_ = std::move(o);
+      }
+    }
+    monitor_.observe(*obstacle_reader_);
+  }
+  if (prediction_reader_) {
+    for (dds::BehaviorPredictionsSample& p : prediction_reader_->take()) {
+      if (p.header.robot_id == robot_ && (!predictions_ || p.header.stamp_s >= predictions_->header.stamp_s)) {
+        predictions_ = std::move(p);
+      }
+    }
+    monitor_.observe(*prediction_reader_);
+  }
   monitor_.observe(odometry_reader_);
   monitor_.observe(teammate_reader_);
   monitor_.observe(signal_reader_);
@@ -145,6 +178,53 @@ std::vector<planning::SensedRobot> PlannerService::sensedTeammates(double at_s, 
     states.push_back({s.header.robot_id, s.header.stamp_s, s.shape, s.position, s.velocity});
   }
   return planning::inflateTeammates(states, at_s, ego, setup_.task.shape, inflation);
+}
+
+void PlannerService::addDynamicObstacles(double start_s, planning::Snapshot& snapshot) {
+  if (!obstacles_) {
+    return;
+  }
+  stats_.max_obstacle_age_s = std::max(stats_.max_obstacle_age_s, start_s - obstacles_->header.stamp_s);
+  std::vector<planning::SensedObstacleState> sensed;
+  sensed.reserve(obstacles_->obstacles.size());
+  for (const dds::ObstacleShapeState& o : obstacles_->obstacles) {
+    sensed.push_back({o.obstacle_id, o.shape, o.position, o.velocity});
+  }
+  std::map<std::uint32_t, const dds::ObstaclePrediction*> fresh;
+  if (obstacle_input_ == planning::DynamicObstacleInput::kPredicted) {
+    if (!predictions_) {
+      ++stats_.missing_predictions;
+    } else if (start_s - predictions_->header.stamp_s > config_.prediction_timeout_s) {
+      ++stats_.stale_predictions;
+      if (stale_log_.allow()) {
+        spdlog::warn("t = {:.3f} s: newest behaviour predictions (t = {:.3f} s) older than {:.3f} s: dropped; {} "
+                     "similar warnings suppressed",
+                     start_s, predictions_->header.stamp_s, config_.prediction_timeout_s, stale_log_.heldBack());
+      }
+    } else {
+      stats_.max_prediction_age_s =
+          std::max(stats_.max_prediction_age_s, start_s - predictions_->header.stamp_s);
+      for (const dds::ObstaclePrediction& p : predictions_->predictions) {
+        fresh[p.obstacle_id] = &p;
+      }
+    }
+  }
+  planning::addSensedObstacles(
+      obstacle_input_, sensed,
+      [this, &fresh](std::uint32_t id) -> std::vector<planning::BehaviorHypothesis> {
+        const auto it = fresh.find(id);
+        if (it == fresh.end()) {
+          return {};
+        }
+        try {
+          return dds::toHypotheses(*it->second);
+        } catch (const std::invalid_argument& e) {
+          ++stats_.rejected_predictions;
+          spdlog::warn("prediction of obstacle {} refused: {}", id, e.what());
+          return {};
+        }
+      },
+      snapshot);
 }
 
 void PlannerService::releaseSignals(double now_s) {
@@ -180,6 +260,7 @@ void PlannerService::planOnce(double start_s) {
   snapshot.robots = sensedTeammates(activation, snapshot.state.front());
   snapshot.obstacles = world_.obstacles.get();
   snapshot.previous = std::move(projected.previous);
+  addDynamicObstacles(start_s, snapshot);
   double information_time = 0.0;
   if (dsht_) {
     planning::dsht::ActiveSet active = dsht_->activeSet(start_s);
@@ -300,7 +381,12 @@ std::string PlannerService::statisticsDetail() const {
                          {"dsht_holds", stats_.dsht_holds},
                          {"planner_exceptions", stats_.exceptions},
                          {"signals_sent", stats_.signals_sent},
-                         {"signals_received", stats_.signals_received}};
+                         {"signals_received", stats_.signals_received},
+                         {"stale_predictions", stats_.stale_predictions},
+                         {"missing_predictions", stats_.missing_predictions},
+                         {"rejected_predictions", stats_.rejected_predictions},
+                         {"max_obstacle_age_s", stats_.max_obstacle_age_s},
+                         {"max_prediction_age_s", stats_.max_prediction_age_s}};
   return j.dump();
 }
 

@@ -1,7 +1,10 @@
 #pragma once
-/// The medium_horizon_planner process (App. C.5) running the scenario's planner (RLSS, or eBVC)
-/// on what it receives over DDS: its own odometry, teammates' shapes and states, and the static
-/// obstacles of the scenario's real map, loaded in-process until the map_server exists. It plans
+/// The medium_horizon_planner process (App. C.5) running the scenario's planner (RLSS, eBVC,
+/// DREAM, ...) on what it receives over DDS: its own odometry, teammates' shapes and states, the
+/// dynamic obstacles' shapes and states with its own behavior_predictor's predictions (handed to
+/// the planner as its registry entry's DynamicObstacleInput asks, planning::addSensedObstacles,
+/// as in the batch lab), and the static obstacles of the scenario's real map, loaded in-process
+/// until the map_server exists. It plans
 /// at its own period on the clock, starts each plan at the projected state one planning lag
 /// ahead (App. C.5.1) and publishes it on the reference trajectory topic with that activation
 /// time; plans that finish after their activation time are dropped (App. C.5.2).
@@ -13,6 +16,7 @@
 #include "planning/dsht/hyperplane_trajectories.hpp"
 #include "planning/plan_history.hpp"
 #include "planning/planner.hpp"
+#include "planning/registry.hpp"
 #include "scenario/run_setup.hpp"
 #include "service_kit/lifecycle.hpp"
 #include "service_kit/logging.hpp"
@@ -47,6 +51,15 @@ struct PlanningStatistics {
   std::uint64_t exceptions{0};     ///< plan() calls that threw (a bug; counted as failures)
   std::uint64_t signals_sent{0};   ///< own planning-success signals published
   std::uint64_t signals_received{0};  ///< teammates' signals applied or found stale
+  /// Planning iterations whose newest own BehaviorPredictions was older than
+  /// PlannerStackConfig::prediction_timeout_s (dropped: obstacles planned without hypotheses).
+  std::uint64_t stale_predictions{0};
+  /// Iterations with dynamic obstacles but no own BehaviorPredictions received yet.
+  std::uint64_t missing_predictions{0};
+  /// Obstacle predictions whose hypotheses the model classes refused (dds::toHypotheses threw).
+  std::uint64_t rejected_predictions{0};
+  double max_obstacle_age_s{0.0};    ///< oldest dynamic obstacle sample planned with [s]
+  double max_prediction_age_s{0.0};  ///< oldest prediction planned with [s]
 };
 
 /// A successful plan whose success signal goes out when the plan takes effect (Sec. 5.5.3: a
@@ -77,6 +90,9 @@ class PlannerService {
   void planOnce(double start_s);
   /// Teammates as RLSS sees them at `at_s`, inflated for asynchrony; `ego` is the own position.
   [[nodiscard]] std::vector<planning::SensedRobot> sensedTeammates(double at_s, const Vector3& ego) const;
+  /// Appends the newest dynamic obstacle sample (and, for kPredicted, the fresh predictions) to
+  /// `snapshot` for a plan started at `start_s`.
+  void addDynamicObstacles(double start_s, planning::Snapshot& snapshot);
   [[nodiscard]] std::string statisticsDetail() const;
   /// Link counters of the participant that carries the planning signals.
   [[nodiscard]] nlohmann::json radioStatistics() const;
@@ -97,8 +113,17 @@ class PlannerService {
   service_kit::TracedWriter<msgs::Trajectory> trajectory_writer_;
   dds::Writer<msgs::PlanningSignal> signal_writer_;
   dds::Reader<msgs::PlanningSignal> signal_reader_;
+  /// How the planner senses dynamic obstacles (its registry entry).
+  planning::DynamicObstacleInput obstacle_input_;
+  /// Dynamic obstacle states (when the scenario has dynamic obstacles).
+  std::optional<dds::Reader<msgs::DynamicObstacleShapesStates>> obstacle_reader_;
+  /// The own behavior_predictor's output (with obstacle_reader_, for kPredicted planners).
+  std::optional<dds::Reader<msgs::BehaviorPredictions>> prediction_reader_;
+  std::optional<dds::DynamicObstaclesSample> obstacles_;
+  std::optional<dds::BehaviorPredictionsSample> predictions_;
   service_kit::EndpointMonitor monitor_;
   service_kit::RateLimiter failure_log_;
+  service_kit::RateLimiter stale_log_;
   std::unique_ptr<planning::Planner> planner_;
   std::optional<dds::OdometrySample> odometry_;
   service_kit::TeammateStates teammates_;

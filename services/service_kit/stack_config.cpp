@@ -33,6 +33,8 @@ void PlannerStackConfig::validate(core::Violations& out, const std::string& path
               projection_tolerance_m);
   out.require(teammate_timeout_s > 0.0, core::joinPath(path, "teammate_timeout_s"), "> 0",
               teammate_timeout_s);
+  out.require(prediction_timeout_s > 0.0, core::joinPath(path, "prediction_timeout_s"), "> 0",
+              prediction_timeout_s);
 }
 
 void ControllerStackConfig::validate(core::Violations& out, const std::string& path) const {

@@ -71,12 +71,18 @@ struct PlannerStackConfig {
   /// Teammate states older than this are silent [s], > 0: the teammate keeps its last position
   /// and is grown by half the gap to the robot, never dropped (docs/faults.md, "Silent teammates").
   double teammate_timeout_s{2.0};
+  /// Behaviour predictions (BehaviorPredictions of the own behavior_predictor) older than this at
+  /// a planning start are dropped and counted [s], > 0: the planner then gets the dynamic
+  /// obstacles without hypotheses (docs/dream.md, "In the stack"). Default 0.5 s: five of the
+  /// predictor's 0.1 s publication periods.
+  double prediction_timeout_s{0.5};
 
   template <class V>
   void visitFields(V& v) {
     v("planning_lag_s", planning_lag_s, "activation delay and inflation horizon [s], >= 0");
     v("projection_tolerance_m", projection_tolerance_m, "open-loop projection tolerance [m], > 0");
     v("teammate_timeout_s", teammate_timeout_s, "teammate states older than this are silent (grown by half the gap) [s], > 0");
+    v("prediction_timeout_s", prediction_timeout_s, "behaviour predictions older than this are dropped [s], > 0");
   }
   void validate(core::Violations& out, const std::string& path) const;
 };

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "comm/link_impairment.hpp"
+#include "planning/sensed_obstacles.hpp"
 
 namespace mrnav::lab::detail {
 namespace {
@@ -151,6 +152,8 @@ void ObstacleWorld::observeAll(double t, const Points& robot_positions, const Po
 
 void ObstacleWorld::sense(std::size_t robot, planning::Snapshot& snapshot) {
   const std::vector<sim::ObstacleState>& states = swarm_.states();
+  std::vector<planning::SensedObstacleState> sensed;
+  sensed.reserve(states.size());
   for (std::size_t j = 0; j < states.size(); ++j) {
     const sim::ObstacleState& s = states[j];
     Vector3 position = s.position;
@@ -160,22 +163,12 @@ void ObstacleWorld::sense(std::size_t robot, planning::Snapshot& snapshot) {
         (s.shape.max() - s.shape.min()) / 2.0 + shape_offsets_.at(robot).at(j);
     const Vector3 center = (s.shape.max() + s.shape.min()) / 2.0;
     const Vector3 sensed_half = half.cwiseMax(Vector3::Constant(kMinHalfExtent));
-    const geometry::AlignedBox shape(center - sensed_half, center + sensed_half);
-    if (input_ == planning::DynamicObstacleInput::kAsRobots) {
-      snapshot.robots.push_back(planning::SensedRobot{
-          RobotId{planning::kDynamicObstacleRobotIdBase + s.id}, shape.translated(position), position});
-      continue;
-    }
-    planning::DynamicObstacle o;
-    o.id = s.id;
-    o.shape = shape;
-    o.position = position;
-    o.velocity = velocity;
-    if (input_ == planning::DynamicObstacleInput::kPredicted) {
-      o.behaviors = predictors_.at(robot).predict(s.id).behaviors;
-    }
-    snapshot.dynamic_obstacles.push_back(std::move(o));
+    sensed.push_back(planning::SensedObstacleState{
+        s.id, geometry::AlignedBox(center - sensed_half, center + sensed_half), position, velocity});
   }
+  planning::addSensedObstacles(
+      input_, sensed,
+      [this, robot](std::uint32_t id) { return predictors_.at(robot).predict(id).behaviors; }, snapshot);
 }
 
 }  // namespace mrnav::lab::detail
