@@ -1,7 +1,11 @@
 # The stack as one container per robot plus the world and the recorder (docs/deploy.md,
 # "Containers"). Every container runs a deploy/ script through deploy/compose-entry.sh on one
 # bridge network; the service names, resolved by each container at start, are the DDS initial
-# peers (no multicast needed).
+# peers (no multicast needed). A robot_<i> container runs deploy/robot.sh, which starts that
+# robot's processes as the scenario asks (service_kit robotModules, docs/deploy.md): its
+# medium_horizon_planner, its safe_controller in a rigid_body world, and its
+# behavior_predictor when stack.world.dynamic_obstacles.count > 0 (dream_8.yaml). Processes are
+# not services of their own: they share their robot's container, network name and identity.
 #
 #   docker compose -f deploy/docker-compose.yml up --abort-on-container-exit
 #   MRNAV_LINK_PROFILE=mrnav_link_lossy_fast docker compose -f deploy/docker-compose.yml up ...

@@ -306,7 +306,8 @@ def main(argv):
         log(f"{a.scenario}: no such scenario")
         return 2
     bindir = Path(a.bin).resolve()
-    for exe in ("mrnav-world", "mrnav-medium-horizon-planner", "mrnav-safe-controller", "mrnav-record", "mrnav-report"):
+    for exe in ("mrnav-world", "mrnav-medium-horizon-planner", "mrnav-safe-controller", "mrnav-behavior-predictor",
+                "mrnav-record", "mrnav-report"):
         if not (bindir / exe).is_file():
             log(f"{bindir / exe} missing: build the stack targets first (docs/deploy.md)")
             return 2

@@ -63,14 +63,14 @@ PlannerService::PlannerService(service_kit::ServiceContext& context)
       obstacle_input_(planning::plannerEntry(scenario_.planner.name).dynamic_obstacles),
       planner_(scenario::plannerFactory(scenario_)(setup_.task)) {
   const planning::PlannerEntry& entry = planning::plannerEntry(scenario_.planner.name);
-  if (scenario_.dynamic_obstacles.count > 0) {
+  if (context.config.stack.world.dynamic_obstacles.count > 0) {
     obstacle_reader_.emplace(participant_, dds::topics::kDynamicObstacles, dds::qos::kStateReader,
                              context.validation());
     if (obstacle_input_ == planning::DynamicObstacleInput::kPredicted) {
       prediction_reader_.emplace(participant_, dds::topics::kPredictions, dds::qos::kStateReader,
                                  context.validation());
     }
-    spdlog::info("dynamic obstacles: {} sensed {}{}", scenario_.dynamic_obstacles.count,
+    spdlog::info("dynamic obstacles: {} sensed {}{}", context.config.stack.world.dynamic_obstacles.count,
                  obstacle_input_ == planning::DynamicObstacleInput::kPredicted      ? "with predictions"
                  : obstacle_input_ == planning::DynamicObstacleInput::kCurrentState ? "by current state"
                                                                                     : "as robots",
