@@ -26,6 +26,15 @@ add_test(NAME system.stack_async_bvc_drop50
           --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/stack_async_bvc_drop50)
 set_tests_properties(system.stack_async_bvc_drop50 PROPERTIES
   TIMEOUT 400 RESOURCE_LOCK mrnav_stack LABELS "system")
+# DREAM (Ch. 6): dream_8.yaml, 8 robots with DREAM planners and behaviour predictors among 25
+# interactive dynamic obstacles, signals over the lossy radio; all at goal, no teammate collision.
+if(TARGET mrnav-behavior-predictor)
+  add_test(NAME system.stack_dream_8
+    COMMAND ${MRNAV_CHECKED} ${CMAKE_CURRENT_SOURCE_DIR}/dream_stack_test.py
+            --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/stack_dream_8 --domain 150)
+  set_tests_properties(system.stack_dream_8 PROPERTIES
+    TIMEOUT 600 RESOURCE_LOCK mrnav_stack LABELS "system")
+endif()
 foreach(case IN ITEMS physics_1 physics_8)
   add_test(NAME system.stack_${case}
     COMMAND ${MRNAV_CHECKED} ${CMAKE_CURRENT_SOURCE_DIR}/safe_controller_test.py --case ${case}

@@ -11,6 +11,7 @@ mrnav_unit_test(NAME planning
     planner_conformance_test.cpp
     plan_history_test.cpp
     teammate_inflation_test.cpp
+    sensed_obstacles_test.cpp
     dream_search_test.cpp
     dream_planner_test.cpp
   DEPS
