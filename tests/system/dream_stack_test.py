@@ -13,7 +13,6 @@ of every obstacle (their final statistics).
 Exit 0 pass, 1 fail.
 """
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -34,13 +33,10 @@ def final_details(lines, process):
 
 def case_dream(args):
     work = Path(args.work)
-    before = stack_test.shm_files()
     extra = ["--link", "lossy", "--transport", "udp"]
     if args.domain is not None:
         extra += ["--domain", str(args.domain)]
-    rc = stack_test.launch(args, work, extra)
-    outcome = stack_test.common_checks(work, before)
-    check(rc == 0, f"launcher exit code 0 (got {rc})")
+    outcome = stack_test.launched(args, extra)
     check(outcome["status"] == "ok" and outcome["end_reason"] == "world_finished",
           f"launch.json: status ok, world finished the run ({outcome['status']}, {outcome['end_reason']})")
     summary = json.loads((work / "summary.json").read_text())
@@ -76,22 +72,5 @@ def case_dream(args):
           flush=True)
 
 
-def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--bin", required=True)
-    p.add_argument("--work", required=True)
-    p.add_argument("--scenario", default=str(SCENARIO))
-    p.add_argument("--domain", type=int, default=None, help="DDS domain (default: the launcher's)")
-    p.add_argument("--timeout", type=float, default=540.0)
-    args = p.parse_args()
-    try:
-        case_dream(args)
-    except Failure as e:
-        print(f"FAIL: {e}", flush=True)
-        return 1
-    print("PASS", flush=True)
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(stack_test.single_case_main(case_dream, SCENARIO, 540.0))

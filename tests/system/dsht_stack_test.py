@@ -12,7 +12,6 @@ exercised in the lab (Table 5.2) and by the DSHT property test.
 Exit 0 pass, 1 fail.
 """
 
-import argparse
 import json
 import sys
 from pathlib import Path
@@ -28,13 +27,10 @@ ROBOTS = 4
 
 def case_async_bvc_drop50(args):
     work = Path(args.work)
-    before = stack_test.shm_files()
     extra = ["--link", LINK, "--transport", "udp"]
     if args.domain is not None:
         extra += ["--domain", str(args.domain)]
-    rc = stack_test.launch(args, work, extra)
-    outcome = stack_test.common_checks(work, before)
-    check(rc == 0, f"launcher exit code 0 (got {rc})")
+    outcome = stack_test.launched(args, extra)
     summary = stack_test.run_checks(work, outcome, robots=ROBOTS, expect_loss=True)
     check(summary["planner"] == "async_bvc" and summary["planner_uses_dsht"],
           f"the robots ran AsyncBVC with DSHTs ({summary['planner']})")
@@ -57,22 +53,5 @@ def case_async_bvc_drop50(args):
           f"DSHT holds {sum(d['dsht_holds'] for d in details)}", flush=True)
 
 
-def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--bin", required=True)
-    p.add_argument("--work", required=True)
-    p.add_argument("--scenario", default=str(SCENARIO))
-    p.add_argument("--domain", type=int, default=None, help="DDS domain (default: the launcher's)")
-    p.add_argument("--timeout", type=float, default=240.0)
-    args = p.parse_args()
-    try:
-        case_async_bvc_drop50(args)
-    except Failure as e:
-        print(f"FAIL: {e}", flush=True)
-        return 1
-    print("PASS", flush=True)
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(stack_test.single_case_main(case_async_bvc_drop50, SCENARIO, 240.0))

@@ -104,6 +104,35 @@ def common_checks(work, shm_before):
     return outcome
 
 
+def launched(args, extra):
+    """Launches one run into args.work and checks its shutdown and its exit code; the launch.json
+    outcome."""
+    work = Path(args.work)
+    before = shm_files()
+    rc = launch(args, work, extra)
+    outcome = common_checks(work, before)
+    check(rc == 0, f"launcher exit code 0 (got {rc})")
+    return outcome
+
+
+def single_case_main(case, scenario, timeout):
+    """main() of a test script with one case: --bin, --work, --scenario, --domain, --timeout."""
+    p = argparse.ArgumentParser()
+    p.add_argument("--bin", required=True)
+    p.add_argument("--work", required=True)
+    p.add_argument("--scenario", default=str(scenario))
+    p.add_argument("--domain", type=int, default=None, help="DDS domain (default: the launcher's)")
+    p.add_argument("--timeout", type=float, default=timeout)
+    args = p.parse_args()
+    try:
+        case(args)
+    except Failure as e:
+        print(f"FAIL: {e}", flush=True)
+        return 1
+    print("PASS", flush=True)
+    return 0
+
+
 def run_checks(work, outcome, robots=8, expect_loss=False):
     check(outcome["status"] == "ok" and outcome["end_reason"] == "world_finished",
           f"launch.json: status ok, world finished the run ({outcome['status']}, {outcome['end_reason']})")
