@@ -220,7 +220,10 @@ void PlannerService::addDynamicObstacles(double start_s, planning::Snapshot& sna
           return dds::toHypotheses(*it->second);
         } catch (const std::invalid_argument& e) {
           ++stats_.rejected_predictions;
-          spdlog::warn("prediction of obstacle {} refused: {}", id, e.what());
+          if (stale_log_.allow()) {
+            spdlog::warn("prediction of obstacle {} refused: {}; {} similar warnings suppressed", id, e.what(),
+                         stale_log_.heldBack());
+          }
           return {};
         }
       },

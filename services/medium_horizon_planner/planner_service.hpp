@@ -123,7 +123,7 @@ class PlannerService {
   std::optional<dds::BehaviorPredictionsSample> predictions_;
   service_kit::EndpointMonitor monitor_;
   service_kit::RateLimiter failure_log_;
-  service_kit::RateLimiter stale_log_;
+  service_kit::RateLimiter stale_log_;  ///< stale or refused predictions
   std::unique_ptr<planning::Planner> planner_;
   std::optional<dds::OdometrySample> odometry_;
   service_kit::TeammateStates teammates_;

@@ -73,6 +73,10 @@ metrics:
 simulation:
   # The radio of --link lossy: delta = 1 s, kappa = 0.25 (deploy/qos/link_lossy.xml).
   communication: {mean_delay: 1.0, drop_probability: 0.25}
+  # The stack's planners all start at k * replanning_period on the sim clock and plan from the
+  # state one planning lag (stack.planner.planning_lag_s, 0.2 s) ahead with what they sensed at
+  # the start; the lab models that lag with d = 0.19 s (d must stay below the period).
+  asynchrony: {enabled: true, phase: zero, planning_duration: 0.19}
 stack:
   world:
     dynamics: kinematic
