@@ -9,6 +9,7 @@
 #include "planning/bvc/ebvc_planner.hpp"
 #include "planning/dream/dream_planner.hpp"
 #include "planning/rlss/rlss_planner.hpp"
+#include "planning/sbc/sbc_planner.hpp"
 
 namespace mrnav::planning {
 namespace {
@@ -130,6 +131,11 @@ const std::vector<PlannerEntry>& plannerRegistry() {
                                         dream::kObstacleGuaranteeSeconds),
                                     dsht::SeparatorKind::kSvm),
                            DynamicObstacleInput::kPredicted),
+      // SBC filters against the current positions and velocities of dynamic obstacles (Sec. 6.4.3.3).
+      withDynamicObstacles(entry<sbc::SbcPlannerConfig, sbc::SbcPlanner>(
+                               "sbc", "SBC",
+                               "safety barrier certificates tracking the desired trajectory (Sec. 6.4.3.3)"),
+                           DynamicObstacleInput::kCurrentState),
   };
   return entries;
 }

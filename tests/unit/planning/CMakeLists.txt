@@ -13,8 +13,10 @@ mrnav_unit_test(NAME planning
     teammate_inflation_test.cpp
     dream_search_test.cpp
     dream_planner_test.cpp
+    sbc_planner_test.cpp
   DEPS
     mrnav::rlss
+    mrnav::sbc_planner
     mrnav::dream
     mrnav::prediction
     mrnav::bvc
