@@ -15,11 +15,6 @@ namespace {
 /// Radius of the smallest sphere containing `box` (Sec. 6.4.3.3) [m].
 double boundingRadius(const geometry::AlignedBox& box) { return 0.5 * box.size().norm(); }
 
-/// Number of control steps of a plan: the rollout uses horizon / steps <= control_step.
-int stepCount(const SbcPlannerConfig& c) {
-  return std::max(1, static_cast<int>(std::ceil(c.horizon / c.control_step - 1e-9)));
-}
-
 control::SbcConfig barrierConfig(const SbcPlannerConfig& c, const RobotTask& task) {
   if (task.max_derivative.size() < 2 || !(task.max_derivative[1] > 0.0) ||
       !(task.max_derivative[0] > 0.0)) {
@@ -52,12 +47,9 @@ void SbcPlannerConfig::validate(core::Violations& out, const std::string& path) 
   positive(max_speed, "max_speed");
   positive(gamma, "gamma");
   positive(sensing_range, "sensing_range");
-  out.require(!(horizon < replanning_period), joinPath(path, "horizon"), ">= replanning_period",
-              horizon);
-  out.require(!(control_step > horizon), joinPath(path, "control_step"), "<= horizon",
+  out.require(std::max(horizon, replanning_period) / std::max(control_step, 1e-12) <= 100000.0,
+              joinPath(path, "control_step"), ">= max(horizon, replanning_period) / 100000",
               control_step);
-  out.require(horizon / std::max(control_step, 1e-12) <= 100000.0, joinPath(path, "control_step"),
-              ">= horizon / 100000", control_step);
   out.require(existence_threshold >= 0.0 && existence_threshold <= 1.0,
               joinPath(path, "existence_threshold"), "in [0, 1]", existence_threshold);
   out.require(std::isfinite(margin) && margin >= 0.0, joinPath(path, "margin"), "finite and >= 0",
@@ -76,7 +68,9 @@ SbcPlanner::SbcPlanner(RobotTask task, SbcPlannerConfig config)
       filter_(barrierConfig(config_, this->task())),
       shape_offset_(this->task().shape.center()),
       shape_radius_(boundingRadius(this->task().shape)),
-      max_speed_(std::min(config_.max_speed, this->task().max_derivative[0])) {
+      max_speed_(std::min(config_.max_speed, this->task().max_derivative[0])),
+      duration_(std::max(config_.horizon, config_.replanning_period)),
+      steps_(std::max(1, static_cast<int>(std::ceil(duration_ / config_.control_step - 1e-9)))) {
   if (this->task().continuity != 1 && this->task().continuity != 2) {
     throw std::invalid_argument("sbc: continuity must be 1 or 2 (double integrator), got " +
                                 std::to_string(this->task().continuity));
@@ -92,7 +86,7 @@ void SbcPlanner::staticSpheres(const Snapshot& snapshot, std::vector<control::Sb
   }
   // Every box the rollout can come within sensing range of: the robot's reach over the horizon
   // at full acceleration plus the sensing range.
-  const double h = config_.horizon;
+  const double h = duration_;
   const double reach = snapshot.state[1].norm() * h +
                        0.5 * task().max_derivative[1] * h * h + config_.sensing_range;
   boxes_.clear();
@@ -171,8 +165,8 @@ PlanResult SbcPlanner::doPlan(const Snapshot& snapshot, const core::StopConditio
 
   watch.restart();
   const int continuity = task().continuity;
-  const int steps = stepCount(config_);
-  const double dt = config_.horizon / steps;
+  const int steps = steps_;
+  const double dt = duration_ / steps;
   const bvc::IntegratorChain chain = bvc::IntegratorChain::forContinuity(continuity, dt);
   const double gamma_1 = task().max_derivative[0];
   const double gamma_2 = task().max_derivative[1];

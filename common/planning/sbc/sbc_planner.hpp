@@ -29,10 +29,11 @@ namespace mrnav::planning::sbc {
 struct SbcPlannerConfig {
   /// The scenario's replanning period [s], > 0; owned by the run (PlannerContext).
   double replanning_period{0.1};
-  /// Duration of each plan [s], >= replanning_period: the rollout must cover the time until the
-  /// next plan takes effect (the lab's per-robot periods are at most replanning_period).
+  /// Shortest plan [s], > 0: a plan lasts max(horizon, replanning_period), so it covers the time
+  /// until the next plan takes effect (the lab's per-robot periods are at most
+  /// replanning_period).
   double horizon{0.5};
-  /// Period of the rolled-out SBC loop [s], in (0, horizon]: the filter is evaluated this often
+  /// Period of the rolled-out SBC loop [s], > 0: the filter is evaluated this often
   /// along the plan (Sec. 6.4.3.3: SBC runs at > 50 Hz and assumes constant obstacle velocities
   /// for < 20 ms).
   double control_step{0.02};
@@ -62,8 +63,8 @@ struct SbcPlannerConfig {
   template <class V>
   void visitFields(V& v) {
     v("replanning_period", replanning_period, "scenario replanning period [s], owned by the run");
-    v("horizon", horizon, "plan duration [s], >= replanning_period (0.5)");
-    v("control_step", control_step, "period of the rolled-out SBC loop [s], in (0, horizon] (0.02)");
+    v("horizon", horizon, "shortest plan [s], > 0; plans last max(horizon, replanning_period) (0.5)");
+    v("control_step", control_step, "period of the rolled-out SBC loop [s], > 0 (0.02)");
     v("desired_horizon", desired_horizon, "goal selection tau [s], > 0 (Sec. 6.4.2.9: 2.5)");
     v("existence_threshold", existence_threshold,
       "p_min of goal selection and of the obstacles the barrier sees, in [0, 1] (0.1)");
@@ -122,6 +123,8 @@ class SbcPlanner final : public Planner {
   Vector3 shape_offset_{Vector3::Zero()};  ///< centre of the task's shape R0 [m]
   double shape_radius_{0.0};               ///< radius of the smallest sphere containing R0 [m]
   double max_speed_{0.0};                  ///< min(max_speed, gamma_1) [m/s]
+  double duration_{0.0};                   ///< max(horizon, replanning_period) [s]
+  int steps_{1};                           ///< control steps per plan: ceil(duration / control_step)
   std::map<RobotId, TeammateTrack> teammates_;
   std::vector<map::ObstacleBox> boxes_;    ///< scratch
   SbcDiagnostics diagnostics_;

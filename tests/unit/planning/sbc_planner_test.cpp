@@ -33,13 +33,12 @@ RobotTask taskAlong(const Vector3& from, const Vector3& to, double speed, std::u
 
 TEST(SbcPlannerConfig, DefaultsValidateAndBadValuesAreRejected) {
   EXPECT_NO_THROW(core::validateConfig(SbcPlannerConfig{}));
-  SbcPlannerConfig short_horizon;
-  short_horizon.replanning_period = 0.4;
-  short_horizon.horizon = 0.3;
-  EXPECT_THROW(core::validateConfig(short_horizon), core::ConfigError);
-  SbcPlannerConfig coarse;
-  coarse.control_step = 1.0;
-  EXPECT_THROW(core::validateConfig(coarse), core::ConfigError);
+  SbcPlannerConfig zero_horizon;
+  zero_horizon.horizon = 0.0;
+  EXPECT_THROW(core::validateConfig(zero_horizon), core::ConfigError);
+  SbcPlannerConfig fine;
+  fine.control_step = 1e-6;
+  EXPECT_THROW(core::validateConfig(fine), core::ConfigError) << "500000 steps per plan";
   SbcPlannerConfig solver;
   solver.solver = "simplex";
   EXPECT_THROW(core::validateConfig(solver), core::ConfigError);
@@ -66,8 +65,20 @@ TEST(SbcPlanner, RegistryEntrySensesCurrentObstacleStatesAndTakesThePeriod) {
   EXPECT_FALSE(e.dsht_separator.has_value());
   const auto loaded = e.load(YAML::Node(), "planner.sbc", PlannerContext{0.4});
   EXPECT_DOUBLE_EQ(loaded->describe()["replanning_period"].as<double>(), 0.4);
-  // The default 0.5 s plan cannot cover a 0.6 s period.
-  EXPECT_THROW((void)e.load(YAML::Node(), "planner.sbc", PlannerContext{0.6}), core::ConfigError);
+}
+
+TEST(SbcPlanner, PlansCoverTheReplanningPeriod) {
+  const Vector3 start(0, 0, 2);
+  for (const double period : {0.1, 0.4, 0.5, 1.0, 2.0}) {
+    SbcPlannerConfig config;
+    config.replanning_period = period;
+    SbcPlanner planner(taskAlong(start, Vector3(30, 0, 2), 1.5), config);
+    const PlanResult r = planner.plan(atRest(start, 2));
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_NEAR(r.trajectory.duration(), std::max(0.5, period), 1e-9) << "period " << period;
+    EXPECT_EQ(planner.diagnostics().steps, static_cast<int>(std::ceil(std::max(0.5, period) / 0.02 - 1e-9)));
+    EXPECT_LE(r.trajectory.piece(0).duration(), 0.02 + 1e-12);
+  }
 }
 
 TEST(SbcPlanner, FollowsTheDesiredTrajectoryWhenFree) {
