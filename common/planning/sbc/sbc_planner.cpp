@@ -1,13 +1,13 @@
 #include "planning/sbc/sbc_planner.hpp"
 
-#include "planning/bvc/integrator_mpc.hpp"
-#include "planning/dream/goal_selection.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <utility>
+
+#include "planning/bvc/integrator_mpc.hpp"
+#include "planning/dream/goal_selection.hpp"
 
 namespace mrnav::planning::sbc {
 namespace {
@@ -87,8 +87,8 @@ void SbcPlanner::staticSpheres(const Snapshot& snapshot, std::vector<control::Sb
   // Every box the rollout can come within sensing range of: the robot's reach over the horizon
   // at full acceleration plus the sensing range.
   const double h = duration_;
-  const double reach = snapshot.state[1].norm() * h +
-                       0.5 * task().max_derivative[1] * h * h + config_.sensing_range;
+  const double reach =
+      snapshot.state[1].norm() * h + 0.5 * task().max_derivative[1] * h * h + config_.sensing_range;
   boxes_.clear();
   snapshot.obstacles->boxesIntersecting(task().shape.translated(snapshot.state[0]).inflated(reach),
                                         boxes_);
@@ -196,8 +196,7 @@ PlanResult SbcPlanner::doPlan(const Snapshot& snapshot, const core::StopConditio
     }
     // Saturated to the filter's box, so that the filter reports only barrier modifications.
     const double alpha = filter_.config().max_acceleration;
-    const Vector3 nominal =
-        (config_.velocity_gain * (v_ref - v)).cwiseMax(-alpha).cwiseMin(alpha);
+    const Vector3 nominal = (config_.velocity_gain * (v_ref - v)).cwiseMax(-alpha).cwiseMin(alpha);
     const control::SbcResult safe =
         filter_.filter(control::SbcEgo{p + shape_offset_, v, shape_radius_}, nominal, neighbours);
     Vector3 u = safe.acceleration;

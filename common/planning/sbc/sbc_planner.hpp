@@ -10,14 +10,14 @@
 /// dynamic obstacles (current sensed position and velocity, no behaviour models) and the
 /// teammates moving at constant velocity and the static obstacles fixed (docs/sbc_planner.md).
 
+#include <map>
+#include <string>
+#include <vector>
+
 #include "control/sbc.hpp"
 #include "core/config.hpp"
 #include "map/obstacle_map.hpp"
 #include "planning/planner.hpp"
-
-#include <map>
-#include <string>
-#include <vector>
 
 namespace mrnav::planning::sbc {
 
@@ -63,12 +63,14 @@ struct SbcPlannerConfig {
   template <class V>
   void visitFields(V& v) {
     v("replanning_period", replanning_period, "scenario replanning period [s], owned by the run");
-    v("horizon", horizon, "shortest plan [s], > 0; plans last max(horizon, replanning_period) (0.5)");
+    v("horizon", horizon,
+      "shortest plan [s], > 0; plans last max(horizon, replanning_period) (0.5)");
     v("control_step", control_step, "period of the rolled-out SBC loop [s], > 0 (0.02)");
     v("desired_horizon", desired_horizon, "goal selection tau [s], > 0 (Sec. 6.4.2.9: 2.5)");
     v("existence_threshold", existence_threshold,
       "p_min of goal selection and of the obstacles the barrier sees, in [0, 1] (0.1)");
-    v("desired_sampling_step", desired_sampling_step, "goal selection sampling step [s], > 0 (0.01)");
+    v("desired_sampling_step", desired_sampling_step,
+      "goal selection sampling step [s], > 0 (0.01)");
     v("position_gain", position_gain, "k_p of v_ref = k_p (g - p) [1/s], > 0 (1)");
     v("velocity_gain", velocity_gain, "k_v of u = k_v (v_ref - v) [1/s], > 0 (4)");
     v("max_speed", max_speed, "speed cap of v_ref [m/s], > 0 (2); gamma_1 caps it too");
@@ -124,9 +126,9 @@ class SbcPlanner final : public Planner {
   double shape_radius_{0.0};               ///< radius of the smallest sphere containing R0 [m]
   double max_speed_{0.0};                  ///< min(max_speed, gamma_1) [m/s]
   double duration_{0.0};                   ///< max(horizon, replanning_period) [s]
-  int steps_{1};                           ///< control steps per plan: ceil(duration / control_step)
+  int steps_{1};  ///< control steps per plan: ceil(duration / control_step)
   std::map<RobotId, TeammateTrack> teammates_;
-  std::vector<map::ObstacleBox> boxes_;    ///< scratch
+  std::vector<map::ObstacleBox> boxes_;  ///< scratch
   SbcDiagnostics diagnostics_;
 };
 

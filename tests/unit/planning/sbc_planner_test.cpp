@@ -1,16 +1,16 @@
 /// The SBC baseline planner (Sec. 6.4.3.3): config, registry entry, and closed-loop flights in
 /// which every robot replans every 0.1 s and executes the first 0.1 s of its plan.
 
-#include "planner_conformance.hpp"
-
-#include "core/config.hpp"
-#include "planning/registry.hpp"
 #include "planning/sbc/sbc_planner.hpp"
 
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <vector>
+
+#include "core/config.hpp"
+#include "planner_conformance.hpp"
+#include "planning/registry.hpp"
 
 namespace mrnav::planning::sbc {
 namespace {
@@ -76,7 +76,8 @@ TEST(SbcPlanner, PlansCoverTheReplanningPeriod) {
     const PlanResult r = planner.plan(atRest(start, 2));
     ASSERT_TRUE(r.ok()) << r.message;
     EXPECT_NEAR(r.trajectory.duration(), std::max(0.5, period), 1e-9) << "period " << period;
-    EXPECT_EQ(planner.diagnostics().steps, static_cast<int>(std::ceil(std::max(0.5, period) / 0.02 - 1e-9)));
+    EXPECT_EQ(planner.diagnostics().steps,
+              static_cast<int>(std::ceil(std::max(0.5, period) / 0.02 - 1e-9)));
     EXPECT_LE(r.trajectory.piece(0).duration(), 0.02 + 1e-12);
   }
 }
@@ -131,7 +132,8 @@ TEST(SbcPlanner, HeadOnTeammatesAvoidEachOther) {
       modified += planners[i]->diagnostics().modified_steps;
     }
     for (double t = 0.0; t <= kPeriod + 1e-12; t += testing::kCheckStep) {
-      closest = std::min(closest, (plans[0].trajectory.eval(t) - plans[1].trajectory.eval(t)).norm());
+      closest =
+          std::min(closest, (plans[0].trajectory.eval(t) - plans[1].trajectory.eval(t)).norm());
     }
     for (std::size_t i = 0; i < 2; ++i) {
       states[i].state = stateAt(plans[i].trajectory, kPeriod, 2);
