@@ -6,7 +6,7 @@
 /// control::SafetyBarrierFilter) against teammates, static obstacles and dynamic obstacles, all
 /// as the smallest spheres containing their boxes (Sec. 6.4.3.3). SBC is a short-horizon
 /// controller that runs at > 50 Hz; behind the receding-horizon Planner interface one plan()
-/// call rolls the filtered loop out at that rate (`control_step`) over `horizon`, with the
+/// call rolls the filtered loop out at that rate (`control_step`) over the plan, with the
 /// dynamic obstacles (current sensed position and velocity, no behaviour models) and the
 /// teammates moving at constant velocity and the static obstacles fixed (docs/sbc_planner.md).
 
