@@ -65,6 +65,10 @@ sensing:
     rotation_center_box_max: [7, 7, 5]
 planner:
   name: dream
+  # For comparison runs with planner.name rlss or async_rlss (RLSS needs safety_duration >=
+  # replanning_period).
+  rlss: {safety_duration: 0.2}
+  async_rlss: {safety_duration: 0.2}
 metrics:
   goal_reach_distance: 0.25
   deadlock_window: 1.0
