@@ -2,6 +2,7 @@
 
 #include "collision/separating_hyperplane.hpp"
 #include "planning/dream/sweep_collision.hpp"
+#include "planning/rlss/collision_queries.hpp"
 
 #include <Eigen/Geometry>
 
@@ -198,7 +199,7 @@ void DreamSearch::staticHits(const Vector3& a, const Vector3& b) {
     boxes_.clear();
     input_->obstacles->boxesIntersecting(sweepBounds(input_->shape, c0, c1), boxes_);
     for (const map::ObstacleBox& o : boxes_) {
-      if (sweepsIntersect(input_->shape, c0, c1, o.box, Vector3::Zero(), Vector3::Zero())) {
+      if (rlss::sweptBoxIntersects(input_->shape, c0, c1, o.box)) {
         hits_.emplace_back(obstacleKey(o.box, resolution_), o.existence_probability);
       }
     }
