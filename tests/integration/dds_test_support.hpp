@@ -7,6 +7,7 @@
 #include <chrono>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "dds/participant.hpp"
 #include "dds/profiles.hpp"
@@ -44,6 +45,27 @@ bool eventually(F&& done, std::chrono::milliseconds timeout = 20000ms) {
     std::this_thread::sleep_for(5ms);
   }
   return true;
+}
+
+/// Writes the raw `messages` in order, then polls `reader` until it has accepted or rejected every
+/// one of them. Returns false when a write fails or the samples do not all arrive within 20 s;
+/// the decoded accepted samples are appended to `accepted` in arrival order.
+template <class ReaderT, class WriterT, class Msg>
+bool sendAndAccount(WriterT& writer, ReaderT& reader, const std::vector<Msg>& messages,
+                    std::vector<typename ReaderT::Sample>& accepted) {
+  for (const Msg& m : messages) {
+    if (!writer.writeMessage(m)) {
+      return false;
+    }
+  }
+  return eventually([&] {
+    reader.waitForData(20ms);
+    for (auto& s : reader.take()) {
+      accepted.push_back(std::move(s));
+    }
+    const auto st = reader.statistics();
+    return st.accepted + st.rejections.total() >= messages.size();
+  });
 }
 
 }  // namespace mrnav::dds::testing

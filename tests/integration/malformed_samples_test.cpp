@@ -69,21 +69,11 @@ TEST_F(MalformedSamples, TrajectoriesAreRejectedAndCountedByReason) {
   msgs::Trajectory absurd = validTrajectory(2);
   absurd.pieces()[0].duration(1e12);
 
-  ASSERT_TRUE(writer.writeMessage(validTrajectory(0)));
-  for (const auto& m : {nan, wrong_count, unknown, mismatch, absurd}) {
-    ASSERT_TRUE(writer.writeMessage(m));
-  }
-  ASSERT_TRUE(writer.writeMessage(validTrajectory(3)));
-
   std::vector<TrajectorySample> accepted;
-  ASSERT_TRUE(eventually([&] {
-    reader.waitForData(20ms);
-    for (auto& s : reader.take()) {
-      accepted.push_back(std::move(s));
-    }
-    const ReaderStatistics st = reader.statistics();
-    return st.accepted + st.rejections.total() >= 7;
-  }));
+  ASSERT_TRUE(sendAndAccount(writer, reader,
+                             std::vector<msgs::Trajectory>{validTrajectory(0), nan, wrong_count, unknown,
+                                                           mismatch, absurd, validTrajectory(3)},
+                             accepted));
   const ReaderStatistics st = reader.statistics();
   EXPECT_EQ(st.accepted, 2u);
   ASSERT_EQ(accepted.size(), 2u);
@@ -113,15 +103,9 @@ TEST_F(MalformedSamples, MapsAndStatesAreValidatedToo) {
   probability.obstacles()[0].existence_probability(-0.1);
   msgs::StaticObstacles frame = good;
   frame.header().frame_id("body");
-  for (const auto& m : {good, inverted, probability, frame}) {
-    ASSERT_TRUE(writer.writeMessage(m));
-  }
-  ASSERT_TRUE(eventually([&] {
-    reader.waitForData(20ms);
-    (void)reader.take();
-    const ReaderStatistics st = reader.statistics();
-    return st.accepted + st.rejections.total() >= 4;
-  }));
+  std::vector<StaticObstaclesSample> accepted;
+  ASSERT_TRUE(sendAndAccount(writer, reader, std::vector<msgs::StaticObstacles>{good, inverted, probability, frame},
+                             accepted));
   const ReaderStatistics st = reader.statistics();
   EXPECT_EQ(st.accepted, 1u);
   EXPECT_EQ(st.rejections.count(RejectReason::kInvalidGeometry), 1u);

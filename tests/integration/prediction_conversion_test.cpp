@@ -130,15 +130,10 @@ TEST_F(PredictionConversion, MalformedPredictionsAreRejectedAndCounted) {
   msgs::BehaviorPredictions too_likely = good;
   too_likely.predictions()[0].models()[1].probability(0.99);
   too_likely.predictions()[0].models()[2].probability(0.99);
-  for (const auto& m : {good, nan_speed, negative, too_likely}) {
-    ASSERT_TRUE(writer.writeMessage(m));
-  }
-  ASSERT_TRUE(eventually([&] {
-    reader.waitForData(20ms);
-    (void)reader.take();
-    const ReaderStatistics st = reader.statistics();
-    return st.accepted + st.rejections.total() >= 4;
-  }));
+  std::vector<BehaviorPredictionsSample> accepted;
+  ASSERT_TRUE(sendAndAccount(writer, reader,
+                             std::vector<msgs::BehaviorPredictions>{good, nan_speed, negative, too_likely},
+                             accepted));
   const ReaderStatistics st = reader.statistics();
   EXPECT_EQ(st.accepted, 1u);
   EXPECT_EQ(st.rejections.count(RejectReason::kNonFinite), 1u);
