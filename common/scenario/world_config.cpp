@@ -68,6 +68,8 @@ void SensingConfig::validate(core::Violations& out, const std::string& path) con
   }
   out.require(std::isfinite(shape_noise_std) && shape_noise_std >= 0.0,
               core::joinPath(path, "shape_noise_std"), "finite and >= 0", shape_noise_std);
+  out.require(std::isfinite(obstacle_inflation) && obstacle_inflation >= 0.0,
+              core::joinPath(path, "obstacle_inflation"), "finite and >= 0", obstacle_inflation);
   out.require(rate > 0.0 && rate <= 1000.0, core::joinPath(path, "rate"), "in (0, 1000]", rate);
 }
 

@@ -112,6 +112,11 @@ struct SensingConfig {
   /// negative, deflates) every half-extent of each dynamic obstacle's box, drawn once per robot,
   /// obstacle and axis [m], >= 0 (Table 6.11: 0 .. 0.5).
   double shape_noise_std{0.0};
+  /// Margin each robot adds to every half-extent of each sensed dynamic obstacle's box before
+  /// planning [m], finite and >= 0: the inflation against unmodelled sensing error of Sec.
+  /// 6.4.2.10 (Table 6.12: 0.2 .. 4.0 m), applied after the shape noise; 0 = none. Collisions
+  /// are counted against the true boxes.
+  double obstacle_inflation{0.0};
   /// Rate of the observations each robot feeds its behaviour predictor and senses dynamic
   /// obstacles at [Hz], in (0, 1000] (the text does not give one; docs/lab.md).
   double rate{10.0};
@@ -128,6 +133,8 @@ struct SensingConfig {
     v("noise_covariance", noise_covariance,
       "diagonal of Sigma (position x,y,z then velocity x,y,z), each >= 0 [m^2, m^2/s^2]");
     v("shape_noise_std", shape_noise_std, "sigma: std of the per-axis box inflation [m], >= 0");
+    v("obstacle_inflation", obstacle_inflation,
+      "margin added to every half-extent of each sensed dynamic obstacle box [m], >= 0");
     v("rate", rate, "observation rate of dynamic obstacles [Hz], in (0, 1000]");
     v("static_map", static_map, "imperfection operations applied to the planners' static map");
     v("predictor", predictor, "behaviour predictor parameters (Sec. 6.4.1.2)");

@@ -159,8 +159,8 @@ void ObstacleWorld::sense(std::size_t robot, planning::Snapshot& snapshot) {
     Vector3 position = s.position;
     Vector3 velocity = s.velocity;
     addStateNoise(sensing_.noise_covariance, noise_, position, velocity);
-    const Vector3 half =
-        (s.shape.max() - s.shape.min()) / 2.0 + shape_offsets_.at(robot).at(j);
+    const Vector3 half = (s.shape.max() - s.shape.min()) / 2.0 + shape_offsets_.at(robot).at(j) +
+                         Vector3::Constant(sensing_.obstacle_inflation);
     const Vector3 center = (s.shape.max() + s.shape.min()) / 2.0;
     const Vector3 sensed_half = half.cwiseMax(Vector3::Constant(kMinHalfExtent));
     sensed.push_back(planning::SensedObstacleState{

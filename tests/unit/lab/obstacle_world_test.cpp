@@ -106,6 +106,27 @@ TEST(ObstacleWorld, ShapeNoiseIsFixedPerRobotAndStateNoiseIsFreshPerSensing) {
   EXPECT_NE(a.velocity, b.velocity);
 }
 
+TEST(ObstacleWorld, InflationGrowsEveryHalfExtentOfTheSensedBoxOnly) {
+  const scenario::Scenario s =
+      hoverScenario(std::string(kOneObstacle) + "\nsensing: {obstacle_inflation: 0.5}");
+  const scenario::RunSetup world = scenario::drawRun(s, 3);
+  ObstacleWorld w(s, world, DynamicObstacleInput::kCurrentState);
+  planning::Snapshot snapshot;
+  w.sense(0, snapshot);
+  const planning::DynamicObstacle& o = snapshot.dynamic_obstacles.at(0);
+  // The true 1 m cube is sensed as a 2 m cube about the same centre; collisions use the truth.
+  EXPECT_LT((o.shape.min() - Vector3::Constant(-1.0)).norm(), 1e-12);
+  EXPECT_LT((o.shape.max() - Vector3::Constant(1.0)).norm(), 1e-12);
+  EXPECT_LT((o.position - Vector3(-4, 0, 1)).norm(), 1e-9);
+  const geometry::AlignedBox truth = w.trueBoxes()[0];
+  EXPECT_NEAR(truth.max().x() - truth.min().x(), 1.0, 1e-12);
+}
+
+TEST(ObstacleWorld, NegativeOrNonFiniteInflationIsRejected) {
+  EXPECT_THROW(hoverScenario("sensing: {obstacle_inflation: -0.1}"), core::ConfigError);
+  EXPECT_THROW(hoverScenario("sensing: {obstacle_inflation: .inf}"), core::ConfigError);
+}
+
 TEST(ObstacleWorld, StateNoiseHasTheConfiguredCovariance) {
   std::mt19937_64 rng(11);
   const std::vector<double> covariance{0.04, 0.0, 0.25, 1.0, 0.0, 0.0};
