@@ -70,6 +70,40 @@ if(MRNAV_BUILD_TESTS AND TARGET mrnav-experiment)
       -DSCRIPT=${PROJECT_SOURCE_DIR}/tools/experiment/dream_tables.py
       -P ${CMAKE_CURRENT_SOURCE_DIR}/dream_table_ci.cmake)
   set_tests_properties(lab.dream_table6_16_exp94_ci lab.dream_table6_17_exp99_ci PROPERTIES TIMEOUT 600)
+  # Short CI versions of DREAM's parameter studies, one experiment per table (Tables 6.1-6.15,
+  # docs/results/dream_studies.md): TABLE:EXPERIMENT:DURATION:ROBOTS:OBSTACLES; the 16-robot
+  # Tables 6.14 / 6.15 with 3 robots.
+  foreach(ci IN ITEMS 1:3:20:1:25 2:12:20:1:25 3:13:20:1:25 4:24:20:1:50 5:30:20:1:50
+                      6:35:20:1:100 7:42:20:1:0 8:44:10:1:100 9:50:10:1:100 10:60:20:1:25
+                      11:66:20:1:50 12:72:20:1:50 13:78:20:1:0 14:84:10:3:50 15:88:10:3:50)
+    string(REPLACE ":" ";" ci "${ci}")
+    list(GET ci 0 table)
+    list(GET ci 1 exp)
+    list(GET ci 2 duration)
+    list(GET ci 3 robots)
+    list(GET ci 4 obstacles)
+    set(no_row OFF)
+    if(obstacles EQUAL 0 AND NOT table EQUAL 13)
+      set(no_row ON)  # the report prints its Table 6 row only with dynamic obstacles or noise
+    endif()
+    add_test(NAME lab.dream_table6_${table}_exp${exp}_ci
+      COMMAND ${CMAKE_COMMAND}
+        -DEXE=$<TARGET_FILE:mrnav-experiment>
+        -DSCENARIO=${PROJECT_SOURCE_DIR}/deploy/scenarios/dream/table6_${table}_exp${exp}.yaml
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dream_exp${exp}_ci
+        -DPLANNER=dream -DEXPERIMENT=${exp} -DDURATION=${duration} -DROBOTS=${robots}
+        -DOBSTACLES=${obstacles} "-DEXTRA=robots.circle.count=${robots}" -DNO_REPORT_ROW=${no_row}
+        -DPYTHON=${dream_python}
+        -DSCRIPT=${PROJECT_SOURCE_DIR}/tools/experiment/dream_tables.py
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/dream_table_ci.cmake)
+    set_tests_properties(lab.dream_table6_${table}_exp${exp}_ci PROPERTIES TIMEOUT 300)
+  endforeach()
+  add_test(NAME lab.dream_study_scenarios_generated
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE=$<TARGET_FILE:mrnav-experiment> -DPYTHON=${dream_python}
+      -DSCRIPT=${PROJECT_SOURCE_DIR}/tools/experiment/dream_study_scenarios.py
+      -DDIR=${PROJECT_SOURCE_DIR}/deploy/scenarios/dream
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/dream_study_scenarios.cmake)
   # The reproduction table script reads what the two smoke runs wrote (as exp1 and exp1_ebvc).
   if(Python3_Interpreter_FOUND)
     add_test(NAME lab.rlss_tables_script

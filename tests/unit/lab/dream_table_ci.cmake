@@ -1,10 +1,11 @@
-# Short CI version of one Table 6.16 / 6.17 scenario: one run of SCENARIO with PLANNER for
+# Short CI version of one Table 6.x scenario (6.1-6.17): one run of SCENARIO with PLANNER for
 # DURATION simulated seconds (EXTRA: more --set assignments separated by ';'), then checks that
 # summary.json carries the nine Sec. 6.4.1.3 metrics (key table6 and the top-level rates), the
 # scenario's dynamic obstacles and ROBOTS robots, and that tools/experiment/dream_tables.py
 # prints the run as a lab row beside the dissertation's.
 # Arguments: EXE, SCENARIO, OUT, PLANNER, EXPERIMENT, DURATION, ROBOTS, OBSTACLES, PYTHON,
-# SCRIPT, EXTRA.
+# SCRIPT, EXTRA, NO_REPORT_ROW (ON: the printed report has no Table 6 row - runs without
+# dynamic obstacles and with perfect sensing - and only summary.json is checked).
 file(REMOVE_RECURSE "${OUT}")
 set(sets --set duration=${DURATION})
 foreach(assignment IN LISTS EXTRA)
@@ -18,7 +19,7 @@ execute_process(
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "mrnav-experiment exited with ${status}\nstdout:\n${stdout}\nstderr:\n${stderr}")
 endif()
-if(NOT stdout MATCHES "Table 6 row: ")
+if(NOT NO_REPORT_ROW AND NOT stdout MATCHES "Table 6 row: ")
   message(FATAL_ERROR "the printed report lacks the Table 6 row:\n${stdout}")
 endif()
 file(READ "${dir}/summary.json" summary)
