@@ -58,19 +58,72 @@ struct DreamSearch::Node {
   bool expanded{false};
 };
 
+CostVector orderKey(const CostVector& c) {
+  CostVector key = c;
+  for (std::size_t i = 0; i <= kTeam; ++i) {
+    key[i] = rounded(c[i]);
+  }
+  return key;
+}
+
 bool lexicographicLess(const CostVector& a, const CostVector& b) {
-  for (int i = 0; i < 6; ++i) {
-    const bool probability = i <= kTeam;
-    const double x = probability ? rounded(a[static_cast<std::size_t>(i)]) : a[static_cast<std::size_t>(i)];
-    const double y = probability ? rounded(b[static_cast<std::size_t>(i)]) : b[static_cast<std::size_t>(i)];
-    if (x < y) {
-      return true;
-    }
-    if (y < x) {
-      return false;
+  return orderKey(a) < orderKey(b);
+}
+
+void StateIndex::clear() {
+  std::fill(slots_.begin(), slots_.end(), Slot{});
+  size_ = 0;
+}
+
+std::size_t StateIndex::home(std::uint64_t key) const {
+  // The keys are FNV-style hashes already; a multiplicative mix spreads their high bits too.
+  return static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> 17) & (slots_.size() - 1);
+}
+
+void StateIndex::grow() {
+  std::vector<Slot> old = std::move(slots_);
+  slots_.assign(old.empty() ? 1024 : 2 * old.size(), Slot{});
+  for (const Slot& s : old) {
+    if (s.value >= 0) {
+      std::size_t i = home(s.key);
+      while (slots_[i].value >= 0) {
+        i = (i + 1) & (slots_.size() - 1);
+      }
+      slots_[i] = s;
     }
   }
-  return false;
+}
+
+int& StateIndex::findOrInsert(std::uint64_t key, int value, bool& inserted) {
+  if (2 * (size_ + 1) > slots_.size()) {
+    grow();
+  }
+  std::size_t i = home(key);
+  while (slots_[i].value >= 0) {
+    if (slots_[i].key == key) {
+      inserted = false;
+      return slots_[i].value;
+    }
+    i = (i + 1) & (slots_.size() - 1);
+  }
+  slots_[i] = Slot{key, value};
+  ++size_;
+  inserted = true;
+  return slots_[i].value;
+}
+
+int StateIndex::find(std::uint64_t key) const {
+  if (slots_.empty()) {
+    return -1;
+  }
+  std::size_t i = home(key);
+  while (slots_[i].value >= 0) {
+    if (slots_[i].key == key) {
+      return slots_[i].value;
+    }
+    i = (i + 1) & (slots_.size() - 1);
+  }
+  return -1;
 }
 
 ObstacleKey obstacleKey(const geometry::AlignedBox& box, double resolution) {
@@ -98,12 +151,13 @@ DreamSearch::DreamSearch() = default;
 DreamSearch::~DreamSearch() = default;
 
 bool DreamSearch::OpenGreater::operator()(const Open& a, const Open& b) const {
-  // std heap is a max-heap: "greater" sinks. Lower f first; on ties goal states first, then
-  // the deeper state (larger travelled distance).
-  if (lexicographicLess(a.f, b.f)) {
+  // std heap is a max-heap: "greater" sinks. Lower f first (lexicographicLess, through the
+  // precomputed orderKey); on ties goal states first, then the deeper state (larger travelled
+  // distance).
+  if (a.key < b.key) {
     return false;
   }
-  if (lexicographicLess(b.f, a.f)) {
+  if (b.key < a.key) {
     return true;
   }
   if (a.goal != b.goal) {
@@ -306,7 +360,7 @@ int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, 
     }
     const DynamicObstacle& o = (*input_->dynamic)[static_cast<std::size_t>(model.obstacle)];
     const BehaviorHypothesis& b = o.behaviors[static_cast<std::size_t>(model.behavior)];
-    const Vector3 desired = b.movement->desiredVelocity(entry.position);
+    const Vector3& desired = desired_[static_cast<std::size_t>(i)];
     const Vector3 v = b.interaction->velocity(entry.position, desired, from, velocity);
     const Vector3 end = entry.position + v * duration;
     const auto j = static_cast<std::size_t>(model.obstacle);
@@ -349,6 +403,18 @@ int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, 
   return static_cast<int>(nodes_.size()) - 1;
 }
 
+void DreamSearch::prepareDesired(int parent_index) {
+  const Node& parent = nodes_[static_cast<std::size_t>(parent_index)];
+  desired_.resize(static_cast<std::size_t>(parent.d_count));
+  for (int i = 0; i < parent.d_count; ++i) {
+    const ModelPosition& entry = dyn_[static_cast<std::size_t>(parent.d_begin + i)];
+    const BehaviorModel& model = models_[static_cast<std::size_t>(entry.model)];
+    const DynamicObstacle& o = (*input_->dynamic)[static_cast<std::size_t>(model.obstacle)];
+    desired_[static_cast<std::size_t>(i)] =
+        o.behaviors[static_cast<std::size_t>(model.behavior)].movement->desiredVelocity(entry.position);
+  }
+}
+
 CostVector DreamSearch::heuristic(const Node& n) const {
   CostVector h{};
   h[kDistance] = (n.p - input_->goal).norm();
@@ -369,8 +435,9 @@ void DreamSearch::push(int node) {
   const CostVector h = heuristic(n);
   Open o;
   for (std::size_t i = 0; i < 6; ++i) {
-    o.f[i] = n.g[i] + h[i];
+    o.key[i] = n.g[i] + h[i];
   }
+  o.key = orderKey(o.key);
   o.g_distance = n.g[kDistance];
   o.node = node;
   o.goal = n.action == Action::kReachGoal;
@@ -399,7 +466,8 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
   setUp(input);
   SearchResult result;
   const int start = makeStart();
-  index_[stateKey(nodes_[0].p, nodes_[0].dir, 0.0)] = start;
+  bool inserted = false;
+  index_.findOrInsert(stateKey(nodes_[0].p, nodes_[0].dir, 0.0), start, inserted);
   push(start);
   int best_goal = -1;
   int goal_found = -1;
@@ -407,9 +475,10 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
   const auto insert = [&](int child, std::size_t lists_mark, std::size_t dyn_mark) {
     const Node& c = nodes_[static_cast<std::size_t>(child)];
     const std::uint64_t key = stateKey(c.p, c.dir, c.t);
-    auto [it, fresh] = index_.try_emplace(key, child);
+    bool fresh = false;
+    int& stored = index_.findOrInsert(key, child, fresh);
     if (!fresh) {
-      const Node& existing = nodes_[static_cast<std::size_t>(it->second)];
+      const Node& existing = nodes_[static_cast<std::size_t>(stored)];
       if (!lexicographicLess(c.g, existing.g)) {
         nodes_.pop_back();  // dominated duplicate: rewind the arenas
         lists_.resize(lists_mark);
@@ -419,7 +488,7 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
       if (existing.expanded) {
         ++result.reopened;
       }
-      it->second = child;
+      stored = child;
     }
     ++result.generated;
     push(child);
@@ -438,7 +507,7 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
       break;
     }
     const Node n = nodes_[static_cast<std::size_t>(top.node)];
-    if (index_[stateKey(n.p, n.dir, n.t)] != top.node) {
+    if (index_.find(stateKey(n.p, n.dir, n.t)) != top.node) {
       continue;  // superseded by a re-opening
     }
     nodes_[static_cast<std::size_t>(top.node)].expanded = true;
@@ -448,6 +517,7 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
     // REACHGOAL and ROTATE successors are dominated by the parent's own (same state, lower
     // J_rotation) and are not generated; only its FORWARD successors are new.
     const bool rotated = n.action == Action::kRotate;
+    prepareDesired(top.node);
     // REACHGOAL: duration max(tau' - x.t, |g - x.p| / gamma~_1).
     const double distance = (input.goal - n.p).norm();
     const double duration = std::max(input.horizon - n.t, distance / input.max_speed);

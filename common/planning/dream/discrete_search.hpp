@@ -22,7 +22,6 @@
 
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 namespace mrnav::planning::dream {
@@ -36,6 +35,35 @@ enum CostTerm { kStatic = 0, kDynamic = 1, kTeam = 2, kDistance = 3, kDuration =
 /// probabilities does not outrank the distance term (docs/dream.md "Comparing costs").
 [[nodiscard]] bool lexicographicLess(const CostVector& a, const CostVector& b);
 inline constexpr double kCostResolution = 1e-9;
+
+/// The comparison key of lexicographicLess: the probability terms rounded to kCostResolution,
+/// the others as they are. lexicographicLess(a, b) == (orderKey(a) < orderKey(b)), so a key
+/// computed once per open-list entry replaces six roundings per heap comparison.
+[[nodiscard]] CostVector orderKey(const CostVector& c);
+
+/// Map from 64-bit state keys to node indices with open addressing (linear probing, capacity a
+/// power of two, at most half full). It keeps its capacity across clear(), so a search that
+/// reuses it allocates nothing once it has grown to the largest search so far.
+class StateIndex {
+ public:
+  void clear();
+  /// The value stored for `key`, inserting `value` when absent; `inserted` tells which.
+  int& findOrInsert(std::uint64_t key, int value, bool& inserted);
+  /// The value stored for `key`, or -1.
+  [[nodiscard]] int find(std::uint64_t key) const;
+  [[nodiscard]] std::size_t size() const { return size_; }
+  [[nodiscard]] std::size_t capacity() const { return slots_.size(); }
+
+ private:
+  struct Slot {
+    std::uint64_t key{0};
+    int value{-1};  // -1 = empty
+  };
+  void grow();
+  [[nodiscard]] std::size_t home(std::uint64_t key) const;
+  std::vector<Slot> slots_;
+  std::size_t size_{0};
+};
 
 enum class Action : std::uint8_t { kStart, kForward, kRotate, kReachGoal };
 
@@ -128,7 +156,7 @@ class DreamSearch {
     int prev;
   };
   struct Open {
-    CostVector f;
+    CostVector key;  // orderKey(g + h)
     double g_distance;
     int node;
     bool goal;
@@ -140,8 +168,11 @@ class DreamSearch {
   void setUp(const SearchInput& input);
   int makeStart();
   /// Appends the child of `parent` reached by moving to `to` in `duration` (FORWARD or
-  /// REACHGOAL); returns its index.
+  /// REACHGOAL); returns its index. Reads desired_, which prepareDesired(parent) must have set.
   int makeMove(int parent, const Vector3& to, double duration, Action action);
+  /// desired_[i] = the movement model's desired velocity at the parent's i-th D entry: it
+  /// depends on the obstacle position only, so all children of one expansion share it.
+  void prepareDesired(int parent);
   void push(int node);
   [[nodiscard]] CostVector heuristic(const Node& n) const;
   [[nodiscard]] bool inList(int head, std::uint64_t value) const;
@@ -160,13 +191,14 @@ class DreamSearch {
   std::vector<ListNode> lists_;
   std::vector<ModelPosition> dyn_;
   std::vector<Open> open_;
-  std::unordered_map<std::uint64_t, int> index_;
+  StateIndex index_;
   double resolution_{1.0};
   // Scratch.
   std::vector<map::ObstacleBox> boxes_;
   std::vector<std::pair<ObstacleKey, double>> hits_;
   std::vector<double> mass_before_;
   std::vector<double> mass_after_;
+  std::vector<Vector3> desired_;  // per D entry of the parent being expanded
 };
 
 }  // namespace mrnav::planning::dream

@@ -17,6 +17,8 @@ namespace {
 constexpr double kVerifyTolerance = 1e-6;
 /// Shortest piece the QP accepts [s].
 constexpr double kMinPieceDuration = 1e-6;
+/// Avoided regions handled before the rest is filtered by the planes found so far.
+constexpr std::size_t kNearRegions = 32;
 
 double weightOf(const std::vector<double>& weights, std::size_t piece) {
   if (weights.empty()) {
@@ -31,6 +33,18 @@ struct Region {
   bool dynamic{false};
   std::size_t index{0};  // map box index, or index into x_{l+1}.D
 };
+
+/// App. B's order: closest first; ties in the order the regions are listed (map boxes by index,
+/// then the dynamic sweeps by index).
+bool closerRegion(const Region& x, const Region& y) {
+  if (x.distance != y.distance) {
+    return x.distance < y.distance;
+  }
+  if (x.dynamic != y.dynamic) {
+    return !x.dynamic;
+  }
+  return x.index < y.index;
+}
 
 }  // namespace
 
@@ -178,20 +192,20 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
                                  0.5 * o.shape.size().norm(),
                              true, i});
   }
-  std::stable_sort(regions.begin(), regions.end(),
-                   [](const Region& x, const Region& y) { return x.distance < y.distance; });
 
   const geometry::ConvexPolytope robot_sweep = geometry::sweep(input.shape, a, b);
   // One region of A_l: skipped when a plane of H_l already has all of it on its other side
   // (`lowest(n)` = min over the region of n.x), else its snapped-and-shifted SVM is added.
-  const auto avoid = [&](const auto& region, const auto& lowest, PieceConstraint::Source source,
-                         const char* what) {
+  const auto isExcluded = [&](const auto& lowest) {
     const auto excludes = [&](const geometry::Hyperplane& h) {
       return h.offset() + lowest(h.normal()) >= 0.0;
     };
-    const bool excluded = std::any_of(excluding.begin(), excluding.end(), excludes) ||
-                          std::any_of(team_excluding.begin(), team_excluding.end(), excludes);
-    if (excluded) {
+    return std::any_of(excluding.begin(), excluding.end(), excludes) ||
+           std::any_of(team_excluding.begin(), team_excluding.end(), excludes);
+  };
+  const auto avoid = [&](const auto& region, const auto& lowest, PieceConstraint::Source source,
+                         const char* what) {
+    if (isExcluded(lowest)) {
       ++result.skipped_regions;
       return true;
     }
@@ -206,22 +220,55 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
     ++(source == PieceConstraint::Source::kStatic ? result.static_planes : result.dynamic_planes);
     return true;
   };
-  for (const Region& r : regions) {
+  const auto obstacleOf = [&](const ModelPosition& m) -> const DynamicObstacle& {
+    return (*input.dynamic)[static_cast<std::size_t>(
+        (*input.models)[static_cast<std::size_t>(m.model)].obstacle)];
+  };
+  const auto handle = [&](const Region& r) {
     if (!r.dynamic) {
       const geometry::AlignedBox& box = input.obstacles->boxes()[r.index].box;
-      if (!avoid(box, [&](const Vector3& n) { return -box.support(-n); },
-                 PieceConstraint::Source::kStatic, "static obstacle")) {
-        return false;
-      }
-    } else {
-      const ModelPosition& m = to.surviving[r.index];
-      const DynamicObstacle& o =
-          (*input.dynamic)[static_cast<std::size_t>((*input.models)[static_cast<std::size_t>(m.model)].obstacle)];
-      const geometry::ConvexPolytope region = geometry::sweep(o.shape, startOf(m.model)->position, m.position);
-      if (!avoid(region, [&](const Vector3& n) { return region.minAlong(n); },
-                 PieceConstraint::Source::kDynamic, "dynamic behaviour model")) {
-        return false;
-      }
+      return avoid(box, [&](const Vector3& n) { return -box.support(-n); },
+                   PieceConstraint::Source::kStatic, "static obstacle");
+    }
+    const ModelPosition& m = to.surviving[r.index];
+    const geometry::ConvexPolytope region =
+        geometry::sweep(obstacleOf(m).shape, startOf(m.model)->position, m.position);
+    return avoid(region, [&](const Vector3& n) { return region.minAlong(n); },
+                 PieceConstraint::Source::kDynamic, "dynamic behaviour model");
+  };
+  const auto excludedNow = [&](const Region& r) {
+    if (!r.dynamic) {
+      const geometry::AlignedBox& box = input.obstacles->boxes()[r.index].box;
+      return isExcluded([&](const Vector3& n) { return -box.support(-n); });
+    }
+    const ModelPosition& m = to.surviving[r.index];
+    const geometry::ConvexPolytope region =
+        geometry::sweep(obstacleOf(m).shape, startOf(m.model)->position, m.position);
+    return isExcluded([&](const Vector3& n) { return region.minAlong(n); });
+  };
+  // The regions in App. B's order (closerRegion) without sorting all of them: the nearest
+  // kNearRegions first; then the rest loses every region the planes found so far exclude (H_l
+  // only grows, so such a region is skipped at its turn too) and only the remainder is sorted.
+  // The planes, skip counts and the first failing region are those of one full sort.
+  const std::size_t near = std::min(regions.size(), kNearRegions);
+  std::nth_element(regions.begin(), regions.begin() + static_cast<std::ptrdiff_t>(near), regions.end(),
+                   closerRegion);
+  std::sort(regions.begin(), regions.begin() + static_cast<std::ptrdiff_t>(near), closerRegion);
+  for (std::size_t i = 0; i < near; ++i) {
+    if (!handle(regions[i])) {
+      return false;
+    }
+  }
+  const auto rest = std::remove_if(regions.begin() + static_cast<std::ptrdiff_t>(near), regions.end(),
+                                   [&](const Region& r) {
+                                     const bool excluded = excludedNow(r);
+                                     result.skipped_regions += excluded ? 1 : 0;
+                                     return excluded;
+                                   });
+  std::sort(regions.begin() + static_cast<std::ptrdiff_t>(near), rest, closerRegion);
+  for (auto it = regions.begin() + static_cast<std::ptrdiff_t>(near); it != rest; ++it) {
+    if (!handle(*it)) {
+      return false;
     }
   }
   return true;

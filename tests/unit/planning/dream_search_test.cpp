@@ -10,6 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+#include <unordered_map>
+
 namespace mrnav::planning::dream {
 namespace {
 
@@ -272,6 +275,93 @@ TEST(DreamSearch, LexicographicOrder) {
   const CostVector noise{1e-13, 0, 0, 4, 9, 9};
   EXPECT_FALSE(lexicographicLess(b, noise)) << "below kCostResolution the distance decides";
   EXPECT_TRUE(lexicographicLess(noise, a));
+}
+
+TEST(DreamSearch, OrderKeyGivesTheLexicographicOrder) {
+  // Probability terms near and below kCostResolution, equal and unequal distances.
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> pick(0, 4);
+  const std::array<double, 5> probability{0.0, 1e-13, 4e-10, 6e-10, 0.25};
+  const std::array<double, 5> other{0.0, 1.0, 1.0 + 1e-12, 2.5, 3.0};
+  for (int trial = 0; trial < 20000; ++trial) {
+    CostVector a{};
+    CostVector b{};
+    for (std::size_t i = 0; i < 6; ++i) {
+      const auto& values = i <= kTeam ? probability : other;
+      a[i] = values[static_cast<std::size_t>(pick(rng))];
+      b[i] = values[static_cast<std::size_t>(pick(rng))];
+    }
+    ASSERT_EQ(lexicographicLess(a, b), orderKey(a) < orderKey(b)) << trial;
+  }
+}
+
+TEST(DreamSearch, StateIndexMatchesAHashMapAcrossGrowthAndClear) {
+  StateIndex index;
+  std::unordered_map<std::uint64_t, int> reference;
+  std::mt19937_64 rng(11);
+  // Few distinct keys, so that lookups of present keys and overwrites are frequent.
+  std::uniform_int_distribution<std::uint64_t> key(0, 5000);
+  for (int round = 0; round < 3; ++round) {
+    for (int i = 0; i < 20000; ++i) {
+      const std::uint64_t k = key(rng) * 0x100000001b3ULL;
+      bool inserted = false;
+      int& stored = index.findOrInsert(k, i, inserted);
+      const auto [it, fresh] = reference.try_emplace(k, i);
+      ASSERT_EQ(inserted, fresh);
+      ASSERT_EQ(stored, it->second);
+      if (i % 3 == 0) {
+        stored = i + 1000000;  // overwrite through the returned reference
+        it->second = stored;
+      }
+      ASSERT_EQ(index.find(k), it->second);
+    }
+    ASSERT_EQ(index.size(), reference.size());
+    ASSERT_LE(2 * index.size(), index.capacity());
+    for (const auto& [k, v] : reference) {
+      ASSERT_EQ(index.find(k), v);
+    }
+    EXPECT_EQ(index.find(5001 * 0x100000001b3ULL), -1);
+    const std::size_t capacity = index.capacity();
+    index.clear();
+    reference.clear();
+    EXPECT_EQ(index.size(), 0U);
+    EXPECT_EQ(index.capacity(), capacity) << "clear keeps the capacity";
+    EXPECT_EQ(index.find(0), -1);
+  }
+}
+
+TEST(DreamSearch, ReusedSearchGivesTheSameResult) {
+  // The arenas and the state index are kept between calls: a search after another, larger one
+  // returns what a fresh search returns (moving obstacles, so D and the desired velocities of
+  // the expansions matter).
+  std::vector<DynamicObstacle> dynamic{movingObstacle(Vector3(4, -4, 2), Vector3(0, 2, 0)),
+                                       movingObstacle(Vector3(6, 3, 2), Vector3(0, -1, 0), 0.5)};
+  map::ObstacleMap map(0.5);
+  addWall(map, 3.0, 1.0, 0.7);
+  SearchInput in = baseInput(Vector3(0, 0, 2), Vector3(9, 0, 2));
+  in.dynamic = &dynamic;
+  in.obstacles = &map;
+  in.max_expansions = 400;
+  DreamSearch fresh;
+  const SearchResult expected = fresh.search(in, core::StopCondition());
+  DreamSearch reused;
+  SearchInput big = in;
+  big.goal = Vector3(-12, 8, 3);
+  big.max_expansions = 3000;
+  (void)reused.search(big, core::StopCondition());
+  const SearchResult again = reused.search(in, core::StopCondition());
+  ASSERT_EQ(again.path.size(), expected.path.size());
+  EXPECT_EQ(again.status, expected.status);
+  EXPECT_EQ(again.expansions, expected.expansions);
+  EXPECT_EQ(again.generated, expected.generated);
+  EXPECT_EQ(again.reopened, expected.reopened);
+  for (std::size_t i = 0; i < again.path.size(); ++i) {
+    EXPECT_EQ(again.path[i].p, expected.path[i].p) << i;
+    EXPECT_EQ(again.path[i].t, expected.path[i].t) << i;
+    EXPECT_EQ(again.path[i].cost, expected.path[i].cost) << i;
+    EXPECT_EQ(again.path[i].colliding, expected.path[i].colliding) << i;
+    ASSERT_EQ(again.path[i].surviving.size(), expected.path[i].surviving.size()) << i;
+  }
 }
 
 }  // namespace
