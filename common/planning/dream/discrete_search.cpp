@@ -20,6 +20,8 @@ constexpr double kKeyResolution = 1e-4;
 constexpr double kViolationTolerance = 1e-9;
 /// Longest sub-segment of one broadphase query [m] (keeps long REACHGOAL queries small).
 constexpr double kQueryChunk = 1.0;
+/// Smallest block of the D arena [entries] (32 B each).
+constexpr std::size_t kMinBlockEntries = 8192;
 
 std::uint64_t stateKey(const Vector3& p, int dir, double t) {
   // FNV-style mix of the rounded coordinates; a collision would merge two states, so the key
@@ -147,6 +149,40 @@ const char* toString(SearchStatus s) {
   return "unknown";
 }
 
+std::size_t RunArena::beginRun(std::size_t max_length) {
+  const std::size_t offset = size_ % block_entries_;
+  if (offset != 0 && offset + max_length > block_entries_) {
+    size_ += block_entries_ - offset;  // the run would cross the boundary: next block
+  }
+  return size_;
+}
+
+void RunArena::push(const ModelPosition& entry) {
+  const std::size_t block = size_ / block_entries_;
+  if (block == blocks_.size()) {
+    blocks_.emplace_back();
+    blocks_.back().resize(block_entries_);
+  }
+  blocks_[block][size_ % block_entries_] = entry;
+  ++size_;
+}
+
+void RunArena::clear(std::size_t block_entries) {
+  if (block_entries != block_entries_) {
+    blocks_.clear();
+    block_entries_ = std::max<std::size_t>(1, block_entries);
+  }
+  size_ = 0;
+}
+
+void RunArena::shrink(std::size_t keep) {
+  if (blocks_.size() > keep) {
+    blocks_.resize(keep);
+    blocks_.shrink_to_fit();
+  }
+  size_ = std::min(size_, keep * block_entries_);
+}
+
 DreamSearch::DreamSearch() = default;
 DreamSearch::~DreamSearch() = default;
 
@@ -170,7 +206,6 @@ void DreamSearch::setUp(const SearchInput& input) {
   input_ = &input;
   nodes_.clear();
   lists_.clear();
-  dyn_.clear();
   open_.clear();
   index_.clear();
   resolution_ = input.obstacles != nullptr ? input.obstacles->resolution() : 1.0;
@@ -220,6 +255,7 @@ void DreamSearch::setUp(const SearchInput& input) {
   }
   mass_before_.assign(obstacle_count, 0.0);
   mass_after_.assign(obstacle_count, 0.0);
+  dyn_.clear(std::max(kMinBlockEntries, 8 * models_.size()));
 }
 
 bool DreamSearch::inList(int head, std::uint64_t value) const {
@@ -283,7 +319,7 @@ int DreamSearch::makeStart() {
     n.not_static *= 1.0 - probability;
   }
   // x1.D: the models of the obstacles that do not collide initially.
-  n.d_begin = static_cast<int>(dyn_.size());
+  n.d_begin = static_cast<int>(dyn_.beginRun(models_.size()));
   if (input_->dynamic != nullptr) {
     for (std::size_t j = 0; j < input_->dynamic->size(); ++j) {
       const DynamicObstacle& o = (*input_->dynamic)[j];
@@ -295,7 +331,7 @@ int DreamSearch::makeStart() {
         }
         mass += models_[m].probability;
         if (!collides) {
-          dyn_.push_back(ModelPosition{static_cast<int>(m), o.position});
+          dyn_.push(ModelPosition{static_cast<int>(m), o.position});
         }
       }
       if (collides) {
@@ -339,7 +375,7 @@ int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, 
   // D: advance every surviving model by its movement and interaction models and keep those
   // whose sweep misses the robot's sweep (Sec. 6.3.3.2).
   const Vector3 velocity = (to - from) / duration;
-  n.d_begin = static_cast<int>(dyn_.size());
+  n.d_begin = static_cast<int>(dyn_.beginRun(static_cast<std::size_t>(parent.d_count)));
   int current_obstacle = -1;
   const auto closeGroup = [&]() {
     if (current_obstacle >= 0) {
@@ -367,7 +403,7 @@ int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, 
     mass_before_[j] += model.probability;
     if (!sweepsIntersect(input_->shape, from, to, o.shape, entry.position, end)) {
       mass_after_[j] += model.probability;
-      dyn_.push_back(ModelPosition{entry.model, end});
+      dyn_.push(ModelPosition{entry.model, end});
     }
   }
   closeGroup();
@@ -455,7 +491,10 @@ PathState DreamSearch::materialise(int node) const {
   s.static_probability = 1.0 - n.not_static;
   s.dynamic_probability = 1.0 - n.not_dynamic;
   s.colliding = listValues(n.o_head);
-  s.surviving.assign(dyn_.begin() + n.d_begin, dyn_.begin() + n.d_begin + n.d_count);
+  s.surviving.reserve(static_cast<std::size_t>(n.d_count));
+  for (int i = 0; i < n.d_count; ++i) {
+    s.surviving.push_back(dyn_[static_cast<std::size_t>(n.d_begin + i)]);
+  }
   for (std::uint64_t v : listValues(n.h_head)) {
     s.violated.push_back(static_cast<int>(v));
   }
@@ -482,7 +521,7 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
       if (!lexicographicLess(c.g, existing.g)) {
         nodes_.pop_back();  // dominated duplicate: rewind the arenas
         lists_.resize(lists_mark);
-        dyn_.resize(dyn_mark);
+        dyn_.truncate(dyn_mark);
         return;
       }
       if (existing.expanded) {
@@ -522,12 +561,20 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
     const double distance = (input.goal - n.p).norm();
     const double duration = std::max(input.horizon - n.t, distance / input.max_speed);
     if (!rotated && duration > 1e-9) {
+      const std::size_t dyn_mark = dyn_.size();
       const int child = makeMove(top.node, input.goal, duration, Action::kReachGoal);
       ++result.generated;
       push(child);
-      if (best_goal < 0 || lexicographicLess(nodes_[static_cast<std::size_t>(child)].g,
-                                             nodes_[static_cast<std::size_t>(best_goal)].g)) {
+      Node& c = nodes_[static_cast<std::size_t>(child)];
+      if (best_goal < 0 || lexicographicLess(c.g, nodes_[static_cast<std::size_t>(best_goal)].g)) {
         best_goal = child;
+      } else if (lexicographicLess(nodes_[static_cast<std::size_t>(best_goal)].g, c.g)) {
+        // A goal state is never expanded, and one costlier than the best goal so far can be
+        // neither returned (best effort) nor selected (its f = g sorts after the best's), so
+        // its D is never read: release it.
+        dyn_.truncate(dyn_mark);
+        c.d_begin = static_cast<int>(dyn_mark);
+        c.d_count = 0;
       }
     }
     // FORWARD(s, t) along x.Delta.

@@ -133,6 +133,38 @@ struct SearchResult {
   int reopened{0};
 };
 
+/// Storage of the D runs: blocks of a fixed number of ModelPosition entries, each run
+/// contiguous within one block (a run that would cross a block boundary starts the next block).
+/// Unlike one vector, growth never copies the stored runs nor over-allocates by the doubling
+/// factor: the memory is the entries used rounded up to a block, plus at most one longest run of
+/// slack per block. It keeps its blocks across clear(); shrink() releases those beyond a count.
+class RunArena {
+ public:
+  /// Starts a run of at most `max_length` entries; returns the index of its first entry.
+  std::size_t beginRun(std::size_t max_length);
+  /// Appends to the current run (at most the announced length).
+  void push(const ModelPosition& entry);
+  [[nodiscard]] const ModelPosition& operator[](std::size_t i) const {
+    return blocks_[i / block_entries_][i % block_entries_];
+  }
+  /// End index of the stored entries: the next run begins at or after it.
+  [[nodiscard]] std::size_t size() const { return size_; }
+  /// Drops every entry at index >= `size` (the blocks stay allocated).
+  void truncate(std::size_t size) { size_ = size; }
+  /// Empties the arena and sets the block size [entries] for the runs to come (a size change
+  /// releases the blocks).
+  void clear(std::size_t block_entries);
+  /// Releases the blocks beyond the first `keep`.
+  void shrink(std::size_t keep);
+  [[nodiscard]] std::size_t blockCount() const { return blocks_.size(); }
+  [[nodiscard]] std::size_t blockEntries() const { return block_entries_; }
+
+ private:
+  std::vector<std::vector<ModelPosition>> blocks_;
+  std::size_t block_entries_{1};
+  std::size_t size_{0};
+};
+
 /// The search as a reusable object: keeps its arenas between calls. Identity type, not
 /// thread-safe.
 class DreamSearch {
@@ -189,7 +221,7 @@ class DreamSearch {
   std::vector<BehaviorModel> models_;
   std::vector<Node> nodes_;
   std::vector<ListNode> lists_;
-  std::vector<ModelPosition> dyn_;
+  RunArena dyn_;
   std::vector<Open> open_;
   StateIndex index_;
   double resolution_{1.0};

@@ -364,5 +364,52 @@ TEST(DreamSearch, ReusedSearchGivesTheSameResult) {
   }
 }
 
+TEST(DreamSearch, RunArenaKeepsRunsContiguousAndStable) {
+  RunArena arena;
+  arena.clear(10);
+  const auto entry = [](int model) { return ModelPosition{model, Vector3(model, -model, 0.5 * model)}; };
+  struct Run {
+    std::size_t begin;
+    int first;
+    int length;
+  };
+  std::vector<Run> runs;
+  int next = 0;
+  for (int length : {4, 4, 3, 0, 7, 10, 1, 9}) {
+    const std::size_t begin = arena.beginRun(static_cast<std::size_t>(length));
+    EXPECT_LE(begin % 10 + static_cast<std::size_t>(length), 10U) << "a run never crosses a block";
+    for (int i = 0; i < length; ++i) {
+      arena.push(entry(next + i));
+    }
+    EXPECT_EQ(arena.size(), begin + static_cast<std::size_t>(length));
+    runs.push_back(Run{begin, next, length});
+    next += length;
+  }
+  // Earlier runs are untouched by later growth.
+  for (const Run& r : runs) {
+    for (int i = 0; i < r.length; ++i) {
+      const ModelPosition& e = arena[r.begin + static_cast<std::size_t>(i)];
+      EXPECT_EQ(e.model, r.first + i);
+      EXPECT_EQ(e.position, entry(r.first + i).position);
+    }
+  }
+  // Truncation rewinds; the next run reuses the space.
+  const std::size_t blocks = arena.blockCount();
+  arena.truncate(runs[4].first);
+  EXPECT_EQ(arena.beginRun(5), runs[4].first);
+  arena.push(entry(100));
+  EXPECT_EQ(arena[runs[4].first].model, 100);
+  EXPECT_EQ(arena.blockCount(), blocks);
+  // clear keeps the blocks for the same block size, shrink releases them.
+  arena.clear(10);
+  EXPECT_EQ(arena.size(), 0U);
+  EXPECT_EQ(arena.blockCount(), blocks);
+  arena.shrink(1);
+  EXPECT_EQ(arena.blockCount(), 1U);
+  arena.clear(20);
+  EXPECT_EQ(arena.blockCount(), 0U) << "a new block size drops the old blocks";
+  EXPECT_EQ(arena.blockEntries(), 20U);
+}
+
 }  // namespace
 }  // namespace mrnav::planning::dream
