@@ -375,6 +375,7 @@ int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, 
   // D: advance every surviving model by its movement and interaction models and keep those
   // whose sweep misses the robot's sweep (Sec. 6.3.3.2).
   const Vector3 velocity = (to - from) / duration;
+  const std::size_t dyn_mark = dyn_.size();
   n.d_begin = static_cast<int>(dyn_.beginRun(static_cast<std::size_t>(parent.d_count)));
   int current_obstacle = -1;
   const auto closeGroup = [&]() {
@@ -408,6 +409,24 @@ int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, 
   }
   closeGroup();
   n.d_count = static_cast<int>(dyn_.size()) - n.d_begin;
+  // Siblings often reach the same D (the interaction models see the robot's position, which
+  // siblings share, and equal durations move the models alike): share an equal earlier run.
+  if (sibling_begin_ >= 0 && sibling_count_ == n.d_count) {
+    bool same = true;
+    for (int i = 0; same && i < n.d_count; ++i) {
+      const ModelPosition& x = dyn_[static_cast<std::size_t>(sibling_begin_ + i)];
+      const ModelPosition& y = dyn_[static_cast<std::size_t>(n.d_begin + i)];
+      same = x.model == y.model && x.position == y.position;
+    }
+    if (same) {
+      dyn_.truncate(dyn_mark);
+      n.d_begin = sibling_begin_;
+    }
+  }
+  if (n.d_begin != sibling_begin_) {
+    sibling_begin_ = n.d_begin;
+    sibling_count_ = n.d_count;
+  }
 
   // H+: planes violated at x+.p (the half-spaces are convex, so the segment violates a plane
   // only if an end does).
@@ -441,6 +460,7 @@ int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, 
 
 void DreamSearch::prepareDesired(int parent_index) {
   const Node& parent = nodes_[static_cast<std::size_t>(parent_index)];
+  sibling_begin_ = -1;
   desired_.resize(static_cast<std::size_t>(parent.d_count));
   for (int i = 0; i < parent.d_count; ++i) {
     const ModelPosition& entry = dyn_[static_cast<std::size_t>(parent.d_begin + i)];
@@ -448,6 +468,13 @@ void DreamSearch::prepareDesired(int parent_index) {
     const DynamicObstacle& o = (*input_->dynamic)[static_cast<std::size_t>(model.obstacle)];
     desired_[static_cast<std::size_t>(i)] =
         o.behaviors[static_cast<std::size_t>(model.behavior)].movement->desiredVelocity(entry.position);
+  }
+}
+
+void DreamSearch::truncateDyn(std::size_t size) {
+  dyn_.truncate(size);
+  if (sibling_begin_ >= 0 && static_cast<std::size_t>(sibling_begin_) >= size) {
+    sibling_begin_ = -1;  // the run to share is gone
   }
 }
 
@@ -521,7 +548,7 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
       if (!lexicographicLess(c.g, existing.g)) {
         nodes_.pop_back();  // dominated duplicate: rewind the arenas
         lists_.resize(lists_mark);
-        dyn_.truncate(dyn_mark);
+        truncateDyn(dyn_mark);
         return;
       }
       if (existing.expanded) {
@@ -572,7 +599,7 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
         // A goal state is never expanded, and one costlier than the best goal so far can be
         // neither returned (best effort) nor selected (its f = g sorts after the best's), so
         // its D is never read: release it.
-        dyn_.truncate(dyn_mark);
+        truncateDyn(dyn_mark);
         c.d_begin = static_cast<int>(dyn_mark);
         c.d_count = 0;
       }

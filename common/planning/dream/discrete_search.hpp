@@ -205,6 +205,8 @@ class DreamSearch {
   /// desired_[i] = the movement model's desired velocity at the parent's i-th D entry: it
   /// depends on the obstacle position only, so all children of one expansion share it.
   void prepareDesired(int parent);
+  /// Drops the D entries at index >= size (and the sibling run if it was among them).
+  void truncateDyn(std::size_t size);
   void push(int node);
   [[nodiscard]] CostVector heuristic(const Node& n) const;
   [[nodiscard]] bool inList(int head, std::uint64_t value) const;
@@ -231,6 +233,8 @@ class DreamSearch {
   std::vector<double> mass_before_;
   std::vector<double> mass_after_;
   std::vector<Vector3> desired_;  // per D entry of the parent being expanded
+  int sibling_begin_{-1};         // D run of the last kept child of this expansion, -1 = none
+  int sibling_count_{0};
 };
 
 }  // namespace mrnav::planning::dream
