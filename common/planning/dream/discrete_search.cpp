@@ -150,27 +150,27 @@ const char* toString(SearchStatus s) {
 }
 
 std::size_t RunArena::beginRun(std::size_t max_length) {
-  const std::size_t offset = size_ % block_entries_;
-  if (offset != 0 && offset + max_length > block_entries_) {
-    size_ += block_entries_ - offset;  // the run would cross the boundary: next block
+  const std::size_t offset = size_ & mask_;
+  if (offset != 0 && offset + max_length > mask_ + 1) {
+    size_ += mask_ + 1 - offset;  // the run would cross the boundary: next block
   }
   return size_;
 }
 
-void RunArena::push(const ModelPosition& entry) {
-  const std::size_t block = size_ / block_entries_;
-  if (block == blocks_.size()) {
-    blocks_.emplace_back();
-    blocks_.back().resize(block_entries_);
-  }
-  blocks_[block][size_ % block_entries_] = entry;
-  ++size_;
+void RunArena::addBlock() {
+  blocks_.emplace_back();
+  blocks_.back().resize(mask_ + 1);
 }
 
-void RunArena::clear(std::size_t block_entries) {
-  if (block_entries != block_entries_) {
+void RunArena::clear(std::size_t min_block_entries) {
+  unsigned shift = 0;
+  while ((std::size_t{1} << shift) < min_block_entries) {
+    ++shift;
+  }
+  if (shift != shift_ || blocks_.empty()) {
     blocks_.clear();
-    block_entries_ = std::max<std::size_t>(1, block_entries);
+    shift_ = shift;
+    mask_ = (std::size_t{1} << shift) - 1;
   }
   size_ = 0;
 }
@@ -180,7 +180,7 @@ void RunArena::shrink(std::size_t keep) {
     blocks_.resize(keep);
     blocks_.shrink_to_fit();
   }
-  size_ = std::min(size_, keep * block_entries_);
+  size_ = std::min(size_, keep * (mask_ + 1));
 }
 
 DreamSearch::DreamSearch() = default;

@@ -143,25 +143,34 @@ class RunArena {
   /// Starts a run of at most `max_length` entries; returns the index of its first entry.
   std::size_t beginRun(std::size_t max_length);
   /// Appends to the current run (at most the announced length).
-  void push(const ModelPosition& entry);
+  void push(const ModelPosition& entry) {
+    const std::size_t block = size_ >> shift_;
+    if (block == blocks_.size()) {
+      addBlock();
+    }
+    blocks_[block][size_ & mask_] = entry;
+    ++size_;
+  }
   [[nodiscard]] const ModelPosition& operator[](std::size_t i) const {
-    return blocks_[i / block_entries_][i % block_entries_];
+    return blocks_[i >> shift_][i & mask_];
   }
   /// End index of the stored entries: the next run begins at or after it.
   [[nodiscard]] std::size_t size() const { return size_; }
   /// Drops every entry at index >= `size` (the blocks stay allocated).
   void truncate(std::size_t size) { size_ = size; }
-  /// Empties the arena and sets the block size [entries] for the runs to come (a size change
-  /// releases the blocks).
-  void clear(std::size_t block_entries);
+  /// Empties the arena and sets the block size for the runs to come to the smallest power of
+  /// two >= `min_block_entries` (a size change releases the blocks).
+  void clear(std::size_t min_block_entries);
   /// Releases the blocks beyond the first `keep`.
   void shrink(std::size_t keep);
   [[nodiscard]] std::size_t blockCount() const { return blocks_.size(); }
-  [[nodiscard]] std::size_t blockEntries() const { return block_entries_; }
+  [[nodiscard]] std::size_t blockEntries() const { return mask_ + 1; }
 
  private:
+  void addBlock();
   std::vector<std::vector<ModelPosition>> blocks_;
-  std::size_t block_entries_{1};
+  unsigned shift_{0};
+  std::size_t mask_{0};
   std::size_t size_{0};
 };
 

@@ -367,6 +367,7 @@ TEST(DreamSearch, ReusedSearchGivesTheSameResult) {
 TEST(DreamSearch, RunArenaKeepsRunsContiguousAndStable) {
   RunArena arena;
   arena.clear(10);
+  ASSERT_EQ(arena.blockEntries(), 16U) << "the block size is rounded up to a power of two";
   const auto entry = [](int model) { return ModelPosition{model, Vector3(model, -model, 0.5 * model)}; };
   struct Run {
     std::size_t begin;
@@ -375,9 +376,9 @@ TEST(DreamSearch, RunArenaKeepsRunsContiguousAndStable) {
   };
   std::vector<Run> runs;
   int next = 0;
-  for (int length : {4, 4, 3, 0, 7, 10, 1, 9}) {
+  for (int length : {4, 4, 3, 0, 7, 16, 1, 9, 15, 2}) {
     const std::size_t begin = arena.beginRun(static_cast<std::size_t>(length));
-    EXPECT_LE(begin % 10 + static_cast<std::size_t>(length), 10U) << "a run never crosses a block";
+    EXPECT_LE(begin % 16 + static_cast<std::size_t>(length), 16U) << "a run never crosses a block";
     for (int i = 0; i < length; ++i) {
       arena.push(entry(next + i));
     }
@@ -408,7 +409,7 @@ TEST(DreamSearch, RunArenaKeepsRunsContiguousAndStable) {
   EXPECT_EQ(arena.blockCount(), 1U);
   arena.clear(20);
   EXPECT_EQ(arena.blockCount(), 0U) << "a new block size drops the old blocks";
-  EXPECT_EQ(arena.blockEntries(), 20U);
+  EXPECT_EQ(arena.blockEntries(), 32U);
 }
 
 }  // namespace
