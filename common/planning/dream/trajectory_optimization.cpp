@@ -249,7 +249,8 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
   // The regions in App. B's order (closerRegion) without sorting all of them: the nearest
   // kNearRegions first; then the rest loses every region the planes found so far exclude (H_l
   // only grows, so such a region is skipped at its turn too) and only the remainder is sorted.
-  // The planes, skip counts and the first failing region are those of one full sort.
+  // The planes, the first failing region and (for a piece that succeeds) the skip count are
+  // those of one full sort.
   const std::size_t near = std::min(regions.size(), kNearRegions);
   std::nth_element(regions.begin(), regions.begin() + static_cast<std::ptrdiff_t>(near), regions.end(),
                    closerRegion);

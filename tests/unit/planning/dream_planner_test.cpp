@@ -114,6 +114,39 @@ TEST(DreamTrajectory, MeetsContinuityLimitsAndObstacleConstraints) {
   EXPECT_GT(d.skipped_regions, 0);
 }
 
+TEST(DreamTrajectory, EveryAvoidedRegionIsEitherSkippedOrSeparated) {
+  // Many more boxes than the 32 regions App. B handles before filtering the rest: columns on the
+  // way and a far row of boxes. Each (piece, box) region is either separated (a plane) or
+  // skipped, so the counts add up to boxes x pieces (no obstacle is hit: O is empty).
+  map::ObstacleMap map(0.5);
+  for (const Vector3& c : {Vector3(2.0, 0.0, 0.0), Vector3(3.5, 1.0, 0.0), Vector3(3.5, -1.0, 0.0),
+                           Vector3(5.0, 0.0, 0.0)}) {
+    map.addBox(AlignedBox(c + Vector3(-0.5, -0.5, 0.0), c + Vector3(0.5, 0.5, 5.0)));
+  }
+  for (int i = 0; i < 40; ++i) {
+    const Vector3 c(-4.0 + 0.5 * i, 6.0 + 0.25 * (i % 3), 1.0);
+    map.addBox(AlignedBox(c, c + Vector3(0.5, 0.5, 0.5)));
+  }
+  const Vector3 start(0, 0, 2);
+  RobotTask task = makeTask(start, Vector3(8, 0, 2));
+  task.max_derivative = {6.0, 8.0};
+  DreamConfig config = deterministicConfig();
+  config.max_expansions = 40000;
+  DreamPlanner planner(task, config);
+  Snapshot s = atRest(start, 2);
+  s.obstacles = &map;
+  const PlanResult r = planner.plan(s);
+  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+  const DreamDiagnostics& d = planner.lastDiagnostics();
+  ASSERT_EQ(d.path.back().static_probability, 0.0);
+  const int regions = static_cast<int>(map.size()) * static_cast<int>(r.trajectory.size());
+  ASSERT_GT(static_cast<int>(map.size()), 32);
+  EXPECT_EQ(d.static_planes + d.skipped_regions, regions);
+  EXPECT_GT(d.skipped_regions, 0);
+  EXPECT_TRUE(std::isnan(testing::firstObstacleHit(r.trajectory, task.shape, map, 0.0,
+                                                   r.trajectory.duration())));
+}
+
 TEST(DreamPlanner, AvoidsAMovingObstacleOverTime) {
   // An obstacle crossing the robot's line; the robot replans every 0.1 s while the obstacle
   // moves as predicted, and keeps executing its previous plan when a call fails (Sec. 6.3).
