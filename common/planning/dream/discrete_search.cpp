@@ -20,6 +20,8 @@ constexpr double kKeyResolution = 1e-4;
 constexpr double kViolationTolerance = 1e-9;
 /// Longest sub-segment of one broadphase query [m] (keeps long REACHGOAL queries small).
 constexpr double kQueryChunk = 1.0;
+/// Smallest block of the D arena [entries] (32 B each).
+constexpr std::size_t kMinBlockEntries = 8192;
 
 std::uint64_t stateKey(const Vector3& p, int dir, double t) {
   // FNV-style mix of the rounded coordinates; a collision would merge two states, so the key
@@ -58,19 +60,72 @@ struct DreamSearch::Node {
   bool expanded{false};
 };
 
+CostVector orderKey(const CostVector& c) {
+  CostVector key = c;
+  for (std::size_t i = 0; i <= kTeam; ++i) {
+    key[i] = rounded(c[i]);
+  }
+  return key;
+}
+
 bool lexicographicLess(const CostVector& a, const CostVector& b) {
-  for (int i = 0; i < 6; ++i) {
-    const bool probability = i <= kTeam;
-    const double x = probability ? rounded(a[static_cast<std::size_t>(i)]) : a[static_cast<std::size_t>(i)];
-    const double y = probability ? rounded(b[static_cast<std::size_t>(i)]) : b[static_cast<std::size_t>(i)];
-    if (x < y) {
-      return true;
-    }
-    if (y < x) {
-      return false;
+  return orderKey(a) < orderKey(b);
+}
+
+void StateIndex::clear() {
+  std::fill(slots_.begin(), slots_.end(), Slot{});
+  size_ = 0;
+}
+
+std::size_t StateIndex::home(std::uint64_t key) const {
+  // The keys are FNV-style hashes already; a multiplicative mix spreads their high bits too.
+  return static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> 17) & (slots_.size() - 1);
+}
+
+void StateIndex::grow() {
+  std::vector<Slot> old = std::move(slots_);
+  slots_.assign(old.empty() ? 1024 : 2 * old.size(), Slot{});
+  for (const Slot& s : old) {
+    if (s.value >= 0) {
+      std::size_t i = home(s.key);
+      while (slots_[i].value >= 0) {
+        i = (i + 1) & (slots_.size() - 1);
+      }
+      slots_[i] = s;
     }
   }
-  return false;
+}
+
+int& StateIndex::findOrInsert(std::uint64_t key, int value, bool& inserted) {
+  if (2 * (size_ + 1) > slots_.size()) {
+    grow();
+  }
+  std::size_t i = home(key);
+  while (slots_[i].value >= 0) {
+    if (slots_[i].key == key) {
+      inserted = false;
+      return slots_[i].value;
+    }
+    i = (i + 1) & (slots_.size() - 1);
+  }
+  slots_[i] = Slot{key, value};
+  ++size_;
+  inserted = true;
+  return slots_[i].value;
+}
+
+int StateIndex::find(std::uint64_t key) const {
+  if (slots_.empty()) {
+    return -1;
+  }
+  std::size_t i = home(key);
+  while (slots_[i].value >= 0) {
+    if (slots_[i].key == key) {
+      return slots_[i].value;
+    }
+    i = (i + 1) & (slots_.size() - 1);
+  }
+  return -1;
 }
 
 ObstacleKey obstacleKey(const geometry::AlignedBox& box, double resolution) {
@@ -94,16 +149,51 @@ const char* toString(SearchStatus s) {
   return "unknown";
 }
 
+std::size_t RunArena::beginRun(std::size_t max_length) {
+  const std::size_t offset = size_ & mask_;
+  if (offset != 0 && offset + max_length > mask_ + 1) {
+    size_ += mask_ + 1 - offset;  // the run would cross the boundary: next block
+  }
+  return size_;
+}
+
+void RunArena::addBlock() {
+  blocks_.emplace_back();
+  blocks_.back().resize(mask_ + 1);
+}
+
+void RunArena::clear(std::size_t min_block_entries) {
+  unsigned shift = 0;
+  while ((std::size_t{1} << shift) < min_block_entries) {
+    ++shift;
+  }
+  if (shift != shift_ || blocks_.empty()) {
+    blocks_.clear();
+    shift_ = shift;
+    mask_ = (std::size_t{1} << shift) - 1;
+  }
+  size_ = 0;
+}
+
+void RunArena::shrink(std::size_t keep) {
+  if (blocks_.size() > keep) {
+    blocks_.resize(keep);
+    blocks_.shrink_to_fit();
+  }
+  size_ = std::min(size_, keep * (mask_ + 1));
+}
+
 DreamSearch::DreamSearch() = default;
 DreamSearch::~DreamSearch() = default;
 
 bool DreamSearch::OpenGreater::operator()(const Open& a, const Open& b) const {
-  // std heap is a max-heap: "greater" sinks. Lower f first; on ties goal states first, then
-  // the deeper state (larger travelled distance).
-  if (lexicographicLess(a.f, b.f)) {
+  // std heap is a max-heap: "greater" sinks. Lower f first (lexicographicLess, through the
+  // precomputed orderKey); on ties goal states first, then the deeper state (larger travelled
+  // distance).
+  if (a.key < b.key) {
     return false;
   }
-  if (lexicographicLess(b.f, a.f)) {
+  if (b.key < a.key) {
     return true;
   }
   if (a.goal != b.goal) {
@@ -116,7 +206,6 @@ void DreamSearch::setUp(const SearchInput& input) {
   input_ = &input;
   nodes_.clear();
   lists_.clear();
-  dyn_.clear();
   open_.clear();
   index_.clear();
   resolution_ = input.obstacles != nullptr ? input.obstacles->resolution() : 1.0;
@@ -166,6 +255,7 @@ void DreamSearch::setUp(const SearchInput& input) {
   }
   mass_before_.assign(obstacle_count, 0.0);
   mass_after_.assign(obstacle_count, 0.0);
+  dyn_.clear(std::max(kMinBlockEntries, 8 * models_.size()));
 }
 
 bool DreamSearch::inList(int head, std::uint64_t value) const {
@@ -229,7 +319,7 @@ int DreamSearch::makeStart() {
     n.not_static *= 1.0 - probability;
   }
   // x1.D: the models of the obstacles that do not collide initially.
-  n.d_begin = static_cast<int>(dyn_.size());
+  n.d_begin = static_cast<int>(dyn_.beginRun(models_.size()));
   if (input_->dynamic != nullptr) {
     for (std::size_t j = 0; j < input_->dynamic->size(); ++j) {
       const DynamicObstacle& o = (*input_->dynamic)[j];
@@ -241,7 +331,7 @@ int DreamSearch::makeStart() {
         }
         mass += models_[m].probability;
         if (!collides) {
-          dyn_.push_back(ModelPosition{static_cast<int>(m), o.position});
+          dyn_.push(ModelPosition{static_cast<int>(m), o.position});
         }
       }
       if (collides) {
@@ -285,7 +375,8 @@ int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, 
   // D: advance every surviving model by its movement and interaction models and keep those
   // whose sweep misses the robot's sweep (Sec. 6.3.3.2).
   const Vector3 velocity = (to - from) / duration;
-  n.d_begin = static_cast<int>(dyn_.size());
+  const std::size_t dyn_mark = dyn_.size();
+  n.d_begin = static_cast<int>(dyn_.beginRun(static_cast<std::size_t>(parent.d_count)));
   int current_obstacle = -1;
   const auto closeGroup = [&]() {
     if (current_obstacle >= 0) {
@@ -306,18 +397,36 @@ int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, 
     }
     const DynamicObstacle& o = (*input_->dynamic)[static_cast<std::size_t>(model.obstacle)];
     const BehaviorHypothesis& b = o.behaviors[static_cast<std::size_t>(model.behavior)];
-    const Vector3 desired = b.movement->desiredVelocity(entry.position);
+    const Vector3& desired = desired_[static_cast<std::size_t>(i)];
     const Vector3 v = b.interaction->velocity(entry.position, desired, from, velocity);
     const Vector3 end = entry.position + v * duration;
     const auto j = static_cast<std::size_t>(model.obstacle);
     mass_before_[j] += model.probability;
     if (!sweepsIntersect(input_->shape, from, to, o.shape, entry.position, end)) {
       mass_after_[j] += model.probability;
-      dyn_.push_back(ModelPosition{entry.model, end});
+      dyn_.push(ModelPosition{entry.model, end});
     }
   }
   closeGroup();
   n.d_count = static_cast<int>(dyn_.size()) - n.d_begin;
+  // Siblings often reach the same D (the interaction models see the robot's position, which
+  // siblings share, and equal durations move the models alike): share an equal earlier run.
+  if (sibling_begin_ >= 0 && sibling_count_ == n.d_count) {
+    bool same = true;
+    for (int i = 0; same && i < n.d_count; ++i) {
+      const ModelPosition& x = dyn_[static_cast<std::size_t>(sibling_begin_ + i)];
+      const ModelPosition& y = dyn_[static_cast<std::size_t>(n.d_begin + i)];
+      same = x.model == y.model && x.position == y.position;
+    }
+    if (same) {
+      dyn_.truncate(dyn_mark);
+      n.d_begin = sibling_begin_;
+    }
+  }
+  if (n.d_begin != sibling_begin_) {
+    sibling_begin_ = n.d_begin;
+    sibling_count_ = n.d_count;
+  }
 
   // H+: planes violated at x+.p (the half-spaces are convex, so the segment violates a plane
   // only if an end does).
@@ -349,6 +458,26 @@ int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, 
   return static_cast<int>(nodes_.size()) - 1;
 }
 
+void DreamSearch::prepareDesired(int parent_index) {
+  const Node& parent = nodes_[static_cast<std::size_t>(parent_index)];
+  sibling_begin_ = -1;
+  desired_.resize(static_cast<std::size_t>(parent.d_count));
+  for (int i = 0; i < parent.d_count; ++i) {
+    const ModelPosition& entry = dyn_[static_cast<std::size_t>(parent.d_begin + i)];
+    const BehaviorModel& model = models_[static_cast<std::size_t>(entry.model)];
+    const DynamicObstacle& o = (*input_->dynamic)[static_cast<std::size_t>(model.obstacle)];
+    desired_[static_cast<std::size_t>(i)] =
+        o.behaviors[static_cast<std::size_t>(model.behavior)].movement->desiredVelocity(entry.position);
+  }
+}
+
+void DreamSearch::truncateDyn(std::size_t size) {
+  dyn_.truncate(size);
+  if (sibling_begin_ >= 0 && static_cast<std::size_t>(sibling_begin_) >= size) {
+    sibling_begin_ = -1;  // the run to share is gone
+  }
+}
+
 CostVector DreamSearch::heuristic(const Node& n) const {
   CostVector h{};
   h[kDistance] = (n.p - input_->goal).norm();
@@ -369,8 +498,9 @@ void DreamSearch::push(int node) {
   const CostVector h = heuristic(n);
   Open o;
   for (std::size_t i = 0; i < 6; ++i) {
-    o.f[i] = n.g[i] + h[i];
+    o.key[i] = n.g[i] + h[i];
   }
+  o.key = orderKey(o.key);
   o.g_distance = n.g[kDistance];
   o.node = node;
   o.goal = n.action == Action::kReachGoal;
@@ -388,7 +518,10 @@ PathState DreamSearch::materialise(int node) const {
   s.static_probability = 1.0 - n.not_static;
   s.dynamic_probability = 1.0 - n.not_dynamic;
   s.colliding = listValues(n.o_head);
-  s.surviving.assign(dyn_.begin() + n.d_begin, dyn_.begin() + n.d_begin + n.d_count);
+  s.surviving.reserve(static_cast<std::size_t>(n.d_count));
+  for (int i = 0; i < n.d_count; ++i) {
+    s.surviving.push_back(dyn_[static_cast<std::size_t>(n.d_begin + i)]);
+  }
   for (std::uint64_t v : listValues(n.h_head)) {
     s.violated.push_back(static_cast<int>(v));
   }
@@ -399,7 +532,8 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
   setUp(input);
   SearchResult result;
   const int start = makeStart();
-  index_[stateKey(nodes_[0].p, nodes_[0].dir, 0.0)] = start;
+  bool inserted = false;
+  index_.findOrInsert(stateKey(nodes_[0].p, nodes_[0].dir, 0.0), start, inserted);
   push(start);
   int best_goal = -1;
   int goal_found = -1;
@@ -407,19 +541,20 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
   const auto insert = [&](int child, std::size_t lists_mark, std::size_t dyn_mark) {
     const Node& c = nodes_[static_cast<std::size_t>(child)];
     const std::uint64_t key = stateKey(c.p, c.dir, c.t);
-    auto [it, fresh] = index_.try_emplace(key, child);
+    bool fresh = false;
+    int& stored = index_.findOrInsert(key, child, fresh);
     if (!fresh) {
-      const Node& existing = nodes_[static_cast<std::size_t>(it->second)];
+      const Node& existing = nodes_[static_cast<std::size_t>(stored)];
       if (!lexicographicLess(c.g, existing.g)) {
         nodes_.pop_back();  // dominated duplicate: rewind the arenas
         lists_.resize(lists_mark);
-        dyn_.resize(dyn_mark);
+        truncateDyn(dyn_mark);
         return;
       }
       if (existing.expanded) {
         ++result.reopened;
       }
-      it->second = child;
+      stored = child;
     }
     ++result.generated;
     push(child);
@@ -438,7 +573,7 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
       break;
     }
     const Node n = nodes_[static_cast<std::size_t>(top.node)];
-    if (index_[stateKey(n.p, n.dir, n.t)] != top.node) {
+    if (index_.find(stateKey(n.p, n.dir, n.t)) != top.node) {
       continue;  // superseded by a re-opening
     }
     nodes_[static_cast<std::size_t>(top.node)].expanded = true;
@@ -448,16 +583,25 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
     // REACHGOAL and ROTATE successors are dominated by the parent's own (same state, lower
     // J_rotation) and are not generated; only its FORWARD successors are new.
     const bool rotated = n.action == Action::kRotate;
+    prepareDesired(top.node);
     // REACHGOAL: duration max(tau' - x.t, |g - x.p| / gamma~_1).
     const double distance = (input.goal - n.p).norm();
     const double duration = std::max(input.horizon - n.t, distance / input.max_speed);
     if (!rotated && duration > 1e-9) {
+      const std::size_t dyn_mark = dyn_.size();
       const int child = makeMove(top.node, input.goal, duration, Action::kReachGoal);
       ++result.generated;
       push(child);
-      if (best_goal < 0 || lexicographicLess(nodes_[static_cast<std::size_t>(child)].g,
-                                             nodes_[static_cast<std::size_t>(best_goal)].g)) {
+      Node& c = nodes_[static_cast<std::size_t>(child)];
+      if (best_goal < 0 || lexicographicLess(c.g, nodes_[static_cast<std::size_t>(best_goal)].g)) {
         best_goal = child;
+      } else if (lexicographicLess(nodes_[static_cast<std::size_t>(best_goal)].g, c.g)) {
+        // A goal state is never expanded, and one costlier than the best goal so far can be
+        // neither returned (best effort) nor selected (its f = g sorts after the best's), so
+        // its D is never read: release it.
+        truncateDyn(dyn_mark);
+        c.d_begin = static_cast<int>(dyn_mark);
+        c.d_count = 0;
       }
     }
     // FORWARD(s, t) along x.Delta.
