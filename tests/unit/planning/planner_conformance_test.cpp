@@ -5,7 +5,9 @@
 /// says it does not avoid static obstacles (BVC, AsyncBVC: Ch. 5 is obstacle-free) skips the
 /// obstacle tests and gets no obstacles in the others. Teammates are given both ways, as sensed
 /// robots and as the teammate constraints a DSHT would hand out, so every planner sees them in
-/// the form it reads.
+/// the form it reads. Work limits given in wall-clock time are replaced by machine-independent
+/// ones (DREAM's T_search by an expansion budget, machineIndependent() below), so that a verdict,
+/// determinism in particular, does not depend on how loaded the machine running the tests is.
 
 #include "planner_conformance.hpp"
 
@@ -14,11 +16,22 @@
 namespace mrnav::planning::testing {
 namespace {
 
+/// The planner section of the suite: empty (the defaults) except for planners whose search
+/// stops at a wall-clock limit, which get an expansion budget and a limit that never binds.
+YAML::Node machineIndependent(const std::string& planner) {
+  if (planner == "dream") {
+    return YAML::Load("{search_time_limit: 1000.0, max_expansions: 5000}");
+  }
+  return YAML::Node();
+}
+
 class PlannerConformance : public ::testing::TestWithParam<std::string> {
  protected:
   [[nodiscard]] const PlannerEntry& entry() const { return plannerEntry(GetParam()); }
   [[nodiscard]] std::unique_ptr<Planner> make(RobotTask task) const {
-    return entry().load(YAML::Node(), "planner." + GetParam(), PlannerContext{})->create(std::move(task));
+    return entry()
+        .load(machineIndependent(GetParam()), "planner." + GetParam(), PlannerContext{})
+        ->create(std::move(task));
   }
   /// End of the part of a plan of length `duration` that must be collision-free.
   [[nodiscard]] double safeUntil(double duration) const {
