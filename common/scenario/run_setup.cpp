@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "map/generators.hpp"
+#include "comm/link_impairment.hpp"
 #include "scenario/desired.hpp"
 
 namespace mrnav::scenario {
@@ -132,6 +133,28 @@ RunSetup drawRun(const Scenario& scenario, std::uint64_t seed) {
     world.robots.push_back(std::move(robot));
   }
   return world;
+}
+
+PlanningSchedule drawPlanningSchedule(const Scenario& scenario, std::uint64_t seed) {
+  // Salt of the run seed for the schedule stream, so that it never disturbs drawRun's draws.
+  constexpr std::uint64_t kScheduleSalt = 0x5D5A11;
+  const auto uniform = [](std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  const std::size_t n = scenario.robotCount();
+  PlanningSchedule schedule;
+  schedule.period.assign(n, scenario.replanning_period);
+  schedule.phase.assign(n, 0.0);
+  const AsynchronyConfig& async = scenario.simulation.asynchrony;
+  if (!async.enabled) {
+    return schedule;
+  }
+  std::mt19937_64 rng(comm::mixSeed(seed, kScheduleSalt));
+  const double lo = async.period_min > 0.0 ? async.period_min : scenario.replanning_period;
+  const double hi = async.period_max > 0.0 ? async.period_max : scenario.replanning_period;
+  for (std::size_t i = 0; i < n; ++i) {
+    schedule.period[i] = lo + uniform(rng) * (hi - lo);
+    schedule.phase[i] = async.phase == PhaseKind::kRandom ? uniform(rng) * schedule.period[i] : 0.0;
+  }
+  return schedule;
 }
 
 }  // namespace mrnav::scenario

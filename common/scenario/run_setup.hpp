@@ -42,4 +42,19 @@ struct RunSetup {
 /// Draws the run with seed `seed`: real map, prior map, robots and desired trajectories.
 [[nodiscard]] RunSetup drawRun(const Scenario& scenario, std::uint64_t seed);
 
+/// When each robot plans (Sec. 5.6.5 "planning start/end time mismatch"): robot i starts its
+/// iterations at phase[i] + k * period[i], k = 0, 1, ...
+struct PlanningSchedule {
+  std::vector<double> period;  ///< robot i's planning period [s], > 0
+  std::vector<double> phase;   ///< robot i's first planning start [s], in [0, period[i])
+};
+
+/// The planning schedule of the run with seed `seed` (simulation.asynchrony): asynchrony off
+/// gives every robot replanning_period and phase 0; on, robot i's period is drawn uniformly from
+/// [period_min, period_max] (0 = replanning_period) and, with phase `random`, its phase uniformly
+/// from [0, period_i), from a stream of the run seed independent of drawRun's. The lab's
+/// asynchronous simulation and the stack's planner service use it, so a seed gives both the
+/// same schedule.
+[[nodiscard]] PlanningSchedule drawPlanningSchedule(const Scenario& scenario, std::uint64_t seed);
+
 }  // namespace mrnav::scenario

@@ -149,13 +149,15 @@
     </data_reader>
 
     <!--
-      SIGNALS: planning-success signals (j, tau) between planners. Every signal should arrive, so RELIABLE with a 100 ms heartbeat
-      (the 3 s default would leave a lost signal unrepaired for several planning periods) and
-      KEEP_LAST 32 per instance (a burst of events is not overwritten before it is
-      acknowledged). VOLATILE: a signal is an event in time; a planner that joins late starts
-      from the conservative T_ij of Sec. 5.5.3 and needs no history. The DSHT algorithm
-      tolerates lost signals (it over-constrains until the next one), so loss degrades liveness,
-      never safety. max_blocking_time bounds write() when a reliable history is full.
+      SIGNALS: planning-success signals (j, tau) between planners (Sec. 5.5.3). BEST_EFFORT: the
+      signals are cumulative under the max() rule (T_ij = max(T_ij, tau)), so a lost signal is
+      superseded by the robot's next one, and the DSHT safety argument needs no delivery at all
+      (loss and delay cost liveness, never safety; docs/dsht.md "Signals in the stack"). Under
+      RELIABLE, DDS would repair every drop over the same link, so a link's drop probability
+      would not act on the signals, and the repair traffic would add to the load of a lossy
+      radio. KEEP_LAST 32 per instance: a burst of signals is not overwritten before the reader
+      takes it. VOLATILE: a signal is an event in time; a planner that joins late starts from
+      the conservative T_ij of Sec. 5.5.3 and needs no history.
     -->
     <data_writer profile_name="mrnav_signal_writer">
       <topic>
@@ -172,11 +174,7 @@
       </topic>
       <qos>
         <reliability>
-          <kind>RELIABLE</kind>
-          <max_blocking_time>
-            <sec>0</sec>
-            <nanosec>100000000</nanosec>
-          </max_blocking_time>
+          <kind>BEST_EFFORT</kind>
         </reliability>
         <durability>
           <kind>VOLATILE</kind>
@@ -185,12 +183,6 @@
           <kind>SYNCHRONOUS</kind>
         </publishMode>
       </qos>
-      <times>
-        <heartbeatPeriod>
-          <sec>0</sec>
-          <nanosec>100000000</nanosec>
-        </heartbeatPeriod>
-      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
@@ -209,25 +201,20 @@
       </topic>
       <qos>
         <reliability>
-          <kind>RELIABLE</kind>
+          <kind>BEST_EFFORT</kind>
         </reliability>
         <durability>
           <kind>VOLATILE</kind>
         </durability>
       </qos>
-      <times>
-        <heartbeatResponseDelay>
-          <sec>0</sec>
-          <nanosec>5000000</nanosec>
-        </heartbeatResponseDelay>
-      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
     <!--
       EVENTS: lifecycle (configured / running / stopping / stopped), collision and goal events,
-      read by the recorder and the launcher. Like SIGNALS (RELIABLE, 100 ms heartbeat, KEEP_LAST
-      32 per instance) but TRANSIENT_LOCAL: a recorder that starts or rediscovers a process late
+      read by the recorder and the launcher. RELIABLE with a 100 ms heartbeat (the 3 s default
+      would leave a lost event unrepaired for seconds), KEEP_LAST 32 per instance and
+      TRANSIENT_LOCAL: a recorder that starts or rediscovers a process late
       still receives the events that process already published (the last 32 per instance), so
       a run's record never misses its "configured" or early collision events.
     -->

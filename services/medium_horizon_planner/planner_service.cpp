@@ -394,13 +394,19 @@ std::string PlannerService::statisticsDetail() const {
 }
 
 int PlannerService::run() {
-  lifecycle_.report(dds::LifecycleState::kRunning, "planning every " + std::to_string(scenario_.replanning_period) +
-                                                       " s on the " + toString(context_.options.clock) + " clock");
-  const double period = scenario_.replanning_period;
+  // Sec. 5.6.5: with simulation.asynchrony on, each robot plans with its own period and phase,
+  // drawn from the run seed exactly as in the lab (scenario::drawPlanningSchedule).
+  const scenario::PlanningSchedule schedule = scenario::drawPlanningSchedule(scenario_, context_.seed());
+  const double period = schedule.period.at(robot_.value);
+  const double phase = schedule.phase.at(robot_.value);
+  lifecycle_.report(dds::LifecycleState::kRunning, "planning every " + std::to_string(period) + " s from " +
+                                                       std::to_string(phase) + " s on the " +
+                                                       toString(context_.options.clock) + " clock");
+  spdlog::info("planning schedule: period {:.3f} s, phase {:.3f} s", period, phase);
   std::int64_t k = 0;
   bool waiting_logged = false;
   while (!context_.shutdown.requested()) {
-    const double start = double(k) * period;
+    const double start = phase + double(k) * period;
     if (!clock_->waitUntil(start, kWaitSlice)) {
       receive();
       if (dsht_) {
@@ -418,11 +424,12 @@ int PlannerService::run() {
         waiting_logged = true;
       }
       context_.shutdown.waitFor(std::chrono::milliseconds(20));
-      k = std::max<std::int64_t>(k, static_cast<std::int64_t>(std::floor(clock_->now() / period)));
+      k = std::max<std::int64_t>(k, static_cast<std::int64_t>(std::floor((clock_->now() - phase) / period)));
       continue;
     }
     planOnce(start);
-    k = std::max<std::int64_t>(k + 1, static_cast<std::int64_t>(std::ceil(clock_->now() / period - 1e-9)));
+    k = std::max<std::int64_t>(k + 1,
+                               static_cast<std::int64_t>(std::ceil((clock_->now() - phase) / period - 1e-9)));
   }
   lifecycle_.report(dds::LifecycleState::kStopping, "signal " + std::to_string(context_.shutdown.signalNumber()));
   spdlog::info("planning: {} iterations, {} failures ({} late), {} fallback plans, {:.3f} s planning",

@@ -29,6 +29,10 @@ dds::ParticipantOptions ServiceContext::participantOptions() const {
   p.domain_id = options.domain_id;
   p.name = options.robot ? spec.name + "/" + std::to_string(options.robot->value) : spec.name;
   p.seed_salt = options.robot ? std::uint64_t{options.robot->value} + 1 : 0;
+  if (options.seed) {
+    // --seed: every run draws its own loss and delay streams (docs/links.md).
+    p.seed_salt ^= *options.seed * 0x9E3779B97F4A7C15ULL;
+  }
   if (!options.security_dir.empty()) {
     // Identity names of deploy/security/make-team.sh: "<process>" or "robot_<id>.<process>".
     const std::string identity =

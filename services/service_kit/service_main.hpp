@@ -36,7 +36,8 @@ struct ServiceContext {
   /// --seed, or the scenario's seed.
   [[nodiscard]] std::uint64_t seed() const;
   /// Domain, participant name "<process>[/<robot>]" and link seed salt (robot id + 1, 0 for
-  /// global processes).
+  /// global processes, mixed with --seed when given so that every run seed draws its own link
+  /// streams).
   [[nodiscard]] dds::ParticipantOptions participantOptions() const;
   /// The served robot; throws UsageError for a global process.
   [[nodiscard]] RobotId robot() const;

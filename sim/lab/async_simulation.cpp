@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <random>
 
 #include "comm/medium.hpp"
 #include "core/stop_condition.hpp"
@@ -15,13 +14,9 @@
 namespace mrnav::lab::detail {
 namespace {
 
-/// Salts of the run seed for the lab's own random streams, so that they never disturb the world
-/// drawn by scenario::drawRun and stay independent of each other.
-constexpr std::uint64_t kScheduleSalt = 0x5D5A11;
+/// Salt of the run seed for the lab's signal medium, so that it never disturbs the world drawn by
+/// scenario::drawRun or the planning schedule (scenario::drawPlanningSchedule).
 constexpr std::uint64_t kMediumSalt = 0xC0111;
-
-/// Uniform in [0, 1) with 53 random bits (the same transform on every standard library).
-double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 /// A plan computed but not yet in effect.
 struct PendingPlan {
@@ -59,19 +54,10 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
 
   // Planning schedule: robot i plans at phase_i + k period_i; a plan started at t takes effect
   // at t + d (asynchrony off: the synchronized schedule with d = 0).
-  std::vector<double> periods(n, scenario.replanning_period);
-  std::vector<double> phases(n, 0.0);
-  double duration_d = 0.0;
-  if (async.enabled) {
-    std::mt19937_64 rng(comm::mixSeed(world.seed, kScheduleSalt));
-    const double lo = async.period_min > 0.0 ? async.period_min : scenario.replanning_period;
-    const double hi = async.period_max > 0.0 ? async.period_max : scenario.replanning_period;
-    for (std::size_t i = 0; i < n; ++i) {
-      periods[i] = lo + uniform(rng) * (hi - lo);
-      phases[i] = async.phase == scenario::PhaseKind::kRandom ? uniform(rng) * periods[i] : 0.0;
-    }
-    duration_d = async.planning_duration;
-  }
+  const scenario::PlanningSchedule schedule = scenario::drawPlanningSchedule(scenario, world.seed);
+  const std::vector<double>& periods = schedule.period;
+  const std::vector<double>& phases = schedule.phase;
+  const double duration_d = async.enabled ? async.planning_duration : 0.0;
   std::vector<std::size_t> starts(n, 0);
   const auto nextStart = [&](std::size_t i) {
     return phases[i] + static_cast<double>(starts[i]) * periods[i];

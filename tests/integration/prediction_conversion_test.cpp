@@ -81,8 +81,8 @@ TEST_F(PredictionConversion, FittedPredictionRoundTripsFaithfully) {
   const prediction::Prediction fitted = fittedPrediction();
   ASSERT_EQ(fitted.behaviors.size(), 3u);
   const std::string topic = uniqueTopic("prediction_roundtrip");
-  Reader<msgs::BehaviorPredictions> reader(receiver(), topic, qos::kSignalReader, context_);
-  Writer<msgs::BehaviorPredictions> writer(sender(), topic, qos::kSignalWriter);
+  Reader<msgs::BehaviorPredictions> reader(receiver(), topic, qos::kEventReader, context_);
+  Writer<msgs::BehaviorPredictions> writer(sender(), topic, qos::kEventWriter);
   ASSERT_TRUE(writer.waitForMatched(1, 20s));
   ASSERT_TRUE(reader.waitForMatched(1, 20s));
   ASSERT_TRUE(writer.write(sampleOf(fitted)));
@@ -118,8 +118,8 @@ TEST_F(PredictionConversion, FittedPredictionRoundTripsFaithfully) {
 
 TEST_F(PredictionConversion, MalformedPredictionsAreRejectedAndCounted) {
   const std::string topic = uniqueTopic("prediction_malformed");
-  Reader<msgs::BehaviorPredictions> reader(receiver(), topic, qos::kSignalReader, context_);
-  Writer<msgs::BehaviorPredictions> writer(sender(), topic, qos::kSignalWriter);
+  Reader<msgs::BehaviorPredictions> reader(receiver(), topic, qos::kEventReader, context_);
+  Writer<msgs::BehaviorPredictions> writer(sender(), topic, qos::kEventWriter);
   ASSERT_TRUE(writer.waitForMatched(1, 20s));
   ASSERT_TRUE(reader.waitForMatched(1, 20s));
   const msgs::BehaviorPredictions good = toMessage(sampleOf(fittedPrediction()));

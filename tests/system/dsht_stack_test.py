@@ -3,9 +3,9 @@
 own process, the planning-success signals over UDP with 50 % drops (deploy/qos/link_drop50.xml).
 Asserts no collision and every robot at its goal, on launch.json, processes.json, summary.json
 and the recording, with the checks of stack_test.py. Half of the radio's datagrams are dropped;
-the signal QoS class is RELIABLE (deploy/qos/qos_classes.xml), so DDS repairs most losses and the
-signals arrive late and re-ordered (repairs cross the same lossy link); signals lost for good are
-exercised in the lab (Table 5.2) and by the DSHT property test.
+the signal QoS class is BEST_EFFORT (deploy/qos/qos_classes.xml, docs/dsht.md "Signals in the
+stack"), so about half of the signals are lost for good and the rest arrive late and re-ordered:
+liveness must not rest on DDS repairs.
 
   dsht_stack_test.py --bin DIR --work DIR [--scenario FILE] [--domain N]
 
@@ -49,6 +49,10 @@ def case_async_bvc_drop50(args):
     received = sum(d["signals_received"] for d in details)
     sent = sum(d["signals_sent"] for d in details)
     check(sent > 0 and received > 0, f"planning-success signals were sent ({sent}) and received ({received})")
+    # Best effort: the drops act on the signals (no DDS repair), so well under the 3 deliveries
+    # per signal of a lossless link arrive (about 1.5 expected).
+    check(received < 0.8 * (ROBOTS - 1) * sent,
+          f"the link's drops act on the signals ({received} deliveries of {(ROBOTS - 1) * sent})")
     print(f"info: signals sent {sent}, received {received} (by {ROBOTS - 1} teammates each), "
           f"DSHT holds {sum(d['dsht_holds'] for d in details)}", flush=True)
 

@@ -39,3 +39,22 @@ simulation:
     planning_duration: 0.1 # the text's planning never took longer than 100 ms
   communication: {mean_delay: 0.0, drop_probability: 0.0}
   dsht: {detection_rate: 30.0, capacity_per_teammate: 900, max_success_interval: 0.0}
+stack:
+  # The multi-process stack (deploy/launch.sh, docs/results/dsht.md "Table 5.1 and 5.2 in the
+  # stack"): kinematic world (robots execute their plans exactly, as in the lab) in real time;
+  # planning at the row's rate with the lab's seeded random phases (simulation.asynchrony), plans
+  # in effect 0.1 s after they start (the lab's planning_duration); DSHT frames every second
+  # world publication (25 Hz; the lab's 30 Hz is not a divisor of the 50 Hz publications); the
+  # success signals on the radio (--link: the row's profile in deploy/qos/link_table5_2.xml).
+  world:
+    dynamics: kinematic
+    step_s: 0.01
+    real_time_factor: 1.0
+    odometry_period_s: 0.02
+    start_timeout_s: 60.0
+    trajectory_topic: reference
+    end_linger_s: 1.0
+  planner:
+    planning_lag_s: 0.1
+    projection_tolerance_m: 0.05
+    teammate_timeout_s: 2.0
