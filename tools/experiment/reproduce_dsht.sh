@@ -17,8 +17,22 @@
 #
 # Needs build/bin/mrnav-experiment. AsyncBVC rows with long delays carry hundreds of
 # hyperplanes per plan: exp6-exp8 take about 20 s of CPU per run.
+#
+#   tools/experiment/reproduce_dsht.sh --stack [--runs N] [--only LIST] [...]
+#       the same rows in the multi-process stack with deploy/launch.sh, one run at a time
+#       (tools/experiment/dsht_stack.py; its options: --stack --help)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
+
+# ---- stack mode (--stack): everything is in tools/experiment/dsht_stack.py ----
+for arg in "$@"; do
+  if [ "$arg" = "--stack" ]; then
+    args=()
+    for a in "$@"; do [ "$a" = "--stack" ] || args+=("$a"); done
+    exec "${MRNAV_PYTHON:-python3}" tools/experiment/dsht_stack.py "${args[@]+"${args[@]}"}"
+  fi
+done
+# ---- end of stack mode ----
 
 out="out/dsht"
 bin=build/bin/mrnav-experiment
