@@ -155,8 +155,11 @@ def table(a):
         d = Path(a.out) / f"{row}_{planner}"
         runs = row_stats(sorted(d.glob("seed_*")))
         text = ROWS[row][2][planner]
+        label = "AsyncBVC" if planner == "async_bvc" else "BVC"
+        if row == "exp9_bound":
+            label += f", U = {a.bound:g} s"
         if not runs:
-            lines.append(f"| {row} | {planner} | {ROWS[row][1]} | 0 | not run | | | | | | | | |")
+            lines.append(f"| {row} | {label} | {ROWS[row][1]} | 0 | not run | | | | | | | | |")
             continue
         finite = [r["makespan"] for r in runs if not math.isinf(r["makespan"])]
         span = "inf" if len(finite) < len(runs) and not finite else fmt(mean(finite), 2)
@@ -166,16 +169,15 @@ def table(a):
         for r in runs:
             key = f"{r['end']}/{r['status']}"
             ends[key] = ends.get(key, 0) + 1
-        label = "AsyncBVC" if planner == "async_bvc" else "BVC"
-        if row == "exp9_bound":
-            label += f", U = {a.bound:g} s"
+        # BVC's signals only report successes (no DSHT): nobody receives them.
+        signals = (f"{sum(r['received'] for r in runs)} / {sum(r['sent'] for r in runs)}"
+                   if planner != "bvc" else "-")
         lines.append(
             f"| {row} | {label} | {ROWS[row][1]} | {len(runs)} | {fmt(text[0])} / {fmt(mean(r['coll'] for r in runs))} | "
             f"{fmt(text[1])} / {fmt(mean(r['dead'] for r in runs))} ({fmt(mean(r['sync'] for r in runs))}) | "
             f"{fmt(text[2])} / {fmt(mean(r['goal'] for r in runs))} | {fmt(text[3], 2)} / {span} | "
             f"{fmt(mean(r['ms'] for r in runs), 1)} ({fmt(max(r['p99'] or 0 for r in runs), 0)}) | "
-            f"{sum(r['received'] for r in runs)} / {sum(r['sent'] for r in runs)} | "
-            f"{sum(r['holds'] for r in runs)} | {sum(r['late'] for r in runs)} | "
+            f"{signals} | {sum(r['holds'] for r in runs)} | {sum(r['late'] for r in runs)} | "
             f"{', '.join(f'{k} x{v}' for k, v in sorted(ends.items()))} |")
     return "\n".join(lines) + "\n"
 
