@@ -234,6 +234,9 @@ void PlannerService::releaseSignals(double now_s) {
   auto it = pending_signals_.begin();
   while (it != pending_signals_.end() && it->activation_s <= now_s) {
     const planning::dsht::OwnSuccess own = dsht_->onOwnPlanSuccess(it->stamp_s, it->activation_s);
+    if (own.bound_violated) {
+      ++stats_.bound_violations;
+    }
     if (own.accepted) {
       dds::PlanningSignalSample signal;
       signal.header.stamp_s = now_s;
@@ -382,6 +385,7 @@ std::string PlannerService::statisticsDetail() const {
                          {"rejected_samples", monitor_.rejectedTotal()},
                          {"radio", radioStatistics()},
                          {"dsht_holds", stats_.dsht_holds},
+                         {"dsht_bound_violations", stats_.bound_violations},
                          {"planner_exceptions", stats_.exceptions},
                          {"signals_sent", stats_.signals_sent},
                          {"signals_received", stats_.signals_received},

@@ -51,6 +51,9 @@ struct PlanningStatistics {
   std::uint64_t exceptions{0};     ///< plan() calls that threw (a bug; counted as failures)
   std::uint64_t signals_sent{0};   ///< own planning-success signals published
   std::uint64_t signals_received{0};  ///< teammates' signals applied or found stale
+  /// Own plans that took effect more than U after the previous one's stamp (the bound U of
+  /// docs/dsht.md "Upper bound U" broken by this robot; always 0 without U).
+  std::uint64_t bound_violations{0};
   /// Planning iterations whose newest own BehaviorPredictions was older than
   /// PlannerStackConfig::prediction_timeout_s (dropped: obstacles planned without hypotheses).
   std::uint64_t stale_predictions{0};

@@ -122,6 +122,25 @@ def fmt(v, digits=1):
     return f"{v:.{digits}f}" if isinstance(v, float) and not float(v).is_integer() else f"{v:g}"
 
 
+def start_infeasible(run_dir, summary):
+    """Deadlocked robots whose final position already violates a robot-robot plane of their
+    planner (sphere centres closer than twice the planner's robot radius: no buffered Voronoi
+    cell contains the sphere): the synchronization-induced deadlocks of Sec. 5.6.4. The stack's
+    report cannot count them as the lab does (it does not see when each plan failed), so they
+    are read off the final positions."""
+    scenario = yaml.safe_load((run_dir / "scenario.yaml").read_text())
+    radius = scenario["planner"][summary["planner"]]["robot_radius"]
+    robots = summary["per_robot"]
+    count = 0
+    for i, r in enumerate(robots):
+        if not r["deadlocked"]:
+            continue
+        p = r["final_position"]
+        if any(math.dist(p, o["final_position"]) < 2.0 * radius for j, o in enumerate(robots) if j != i):
+            count += 1
+    return count
+
+
 def row_stats(run_dirs):
     runs = []
     for d in run_dirs:
@@ -132,12 +151,13 @@ def row_stats(run_dirs):
         launch = json.loads((d / "launch.json").read_text()) if (d / "launch.json").is_file() else {}
         planners = s.get("stack", {}).get("planners", {})
         runs.append({
-            "coll": s["colliding_robots"], "dead": s["deadlocked_robots"], "sync": s.get("sync_deadlocked_robots"),
+            "coll": s["colliding_robots"], "dead": s["deadlocked_robots"], "sync": start_infeasible(d, s),
             "goal": s["reached_robots"],
             "makespan": s["makespan_s"] if s["reached_robots"] == s["robots"] else math.inf,
             "ms": s["avg_planning_ms"], "p99": s.get("p99_planning_ms"),
             "holds": sum(p.get("dsht_holds", 0) for p in planners.values()),
             "late": sum(p.get("late_plans", 0) for p in planners.values()),
+            "violations": sum(p.get("dsht_bound_violations", 0) for p in planners.values()),
             "sent": sum(p.get("signals_sent", 0) for p in planners.values()),
             "received": sum(p.get("signals_received", 0) for p in planners.values()),
             "end": s.get("stack", {}).get("world", {}).get("end_reason"),
@@ -169,6 +189,7 @@ def table(a):
         for r in runs:
             key = f"{r['end']}/{r['status']}"
             ends[key] = ends.get(key, 0) + 1
+        bound = (f"; U violations {sum(r['violations'] for r in runs)}" if row == "exp9_bound" else "")
         # BVC's signals only report successes (no DSHT): nobody receives them.
         signals = (f"{sum(r['received'] for r in runs)} / {sum(r['sent'] for r in runs)}"
                    if planner != "bvc" else "-")
@@ -178,7 +199,7 @@ def table(a):
             f"{fmt(text[2])} / {fmt(mean(r['goal'] for r in runs))} | {fmt(text[3], 2)} / {span} | "
             f"{fmt(mean(r['ms'] for r in runs), 1)} ({fmt(max(r['p99'] or 0 for r in runs), 0)}) | "
             f"{signals} | {sum(r['holds'] for r in runs)} | {sum(r['late'] for r in runs)} | "
-            f"{', '.join(f'{k} x{v}' for k, v in sorted(ends.items()))} |")
+            f"{', '.join(f'{k} x{v}' for k, v in sorted(ends.items()))}{bound} |")
     return "\n".join(lines) + "\n"
 
 
