@@ -423,5 +423,34 @@ TEST(ShippedScenarios, BadScenarioIsRejected) {
   }
 }
 
+TEST(PlanningSchedule, SynchronizedWithoutAsynchrony) {
+  const Scenario s = loadScenario(YAML::Load("name: x\nreplanning_period: 0.5"));
+  const PlanningSchedule schedule = drawPlanningSchedule(s, 7);
+  ASSERT_EQ(schedule.period.size(), s.robotCount());
+  for (std::size_t i = 0; i < s.robotCount(); ++i) {
+    EXPECT_DOUBLE_EQ(schedule.period[i], 0.5);
+    EXPECT_DOUBLE_EQ(schedule.phase[i], 0.0);
+  }
+}
+
+TEST(PlanningSchedule, RandomPhasesArePerSeedAndInsideThePeriod) {
+  const Scenario s = loadScenario(YAML::Load(
+      "name: x\nreplanning_period: 1.0\nsimulation: {asynchrony: {enabled: true, period_min: 0.8, "
+      "period_max: 1.2, phase: random, planning_duration: 0.1}}"));
+  const PlanningSchedule a = drawPlanningSchedule(s, 3);
+  const PlanningSchedule b = drawPlanningSchedule(s, 3);
+  const PlanningSchedule c = drawPlanningSchedule(s, 4);
+  EXPECT_EQ(a.period, b.period);  // the lab and every stack process draw the same schedule
+  EXPECT_EQ(a.phase, b.phase);
+  EXPECT_NE(a.phase, c.phase);
+  for (std::size_t i = 0; i < s.robotCount(); ++i) {
+    EXPECT_GE(a.period[i], 0.8);
+    EXPECT_LE(a.period[i], 1.2);
+    EXPECT_GE(a.phase[i], 0.0);
+    EXPECT_LT(a.phase[i], a.period[i]);
+  }
+  EXPECT_NE(*std::min_element(a.phase.begin(), a.phase.end()), *std::max_element(a.phase.begin(), a.phase.end()));
+}
+
 }  // namespace
 }  // namespace mrnav::scenario
