@@ -1,5 +1,6 @@
 #include "planning/bvc/integrator_mpc.hpp"
 
+#include "planning/teammate_plane_pruning.hpp"
 #include "splines/bezier.hpp"
 
 #include <algorithm>
@@ -82,6 +83,15 @@ void checkProblem(const IntegratorChain& chain, const MpcProblem& p) {
   }
 }
 
+/// Slack of the reach boxes [m] beyond the accepted residue (MpcProblem::tolerance on the speed
+/// and the position bounds), for the solver's iterate. Safety does not rest on it: the
+/// rolled-out solution is checked against every face.
+constexpr double kReachMargin = 1e-3;
+
+/// bindingFaces() prunes on the boxes of the instants q, floor(0.7 q), ... only (about 11 of
+/// the 80 instants of a 20-step horizon); the other instants reuse the next larger box's faces.
+constexpr double kCheckpointRatio = 0.7;
+
 // Describes the first constraint of the MPC that `state` (x_k) violates by more than `tol`.
 std::string violation(const MpcProblem& p, const std::vector<Vector3>& state, double tol) {
   std::ostringstream s;
@@ -142,6 +152,59 @@ std::string curveViolation(const MpcProblem& p, const splines::Bezier& piece, in
 }
 
 }  // namespace
+
+std::vector<std::vector<std::size_t>> bindingFaces(const MpcProblem& p, double dt) {
+  if (p.steps < 1 || p.derivative_limits.empty() || p.initial_state.empty()) {
+    throw std::invalid_argument("bindingFaces: needs steps >= 1, derivative limits and x_0");
+  }
+  const int last = kFirstStepSamples * p.steps;
+  std::vector<std::size_t> all(p.cell.size());
+  for (std::size_t f = 0; f < all.size(); ++f) {
+    all[f] = f;
+  }
+  std::vector<std::vector<std::size_t>> out(static_cast<std::size_t>(last) + 1);
+  const double speed = p.derivative_limits.front();
+  if (!p.skip_unreachable_faces || !std::isfinite(speed) || p.cell.empty()) {
+    std::fill(out.begin(), out.end(), all);
+    return out;
+  }
+  const Vector3& p0 = p.initial_state.front();
+  const geometry::AlignedBox bounds = p.position_bounds.inflated(p.tolerance + kReachMargin);
+  out[0] = all;
+  std::vector<geometry::Hyperplane> candidates;
+  PlanePruning pruning;
+  // Pruned at checkpoints q_0 = last > q_1 > ... > 1 (q_{j+1} = floor(0.7 q_j)); an instant
+  // between two checkpoints takes the faces kept at the larger one, whose box contains its own.
+  const std::vector<std::size_t>* previous = &all;
+  int upper = last;  // out[q] for q in (checkpoint, upper] is still to be filled
+  for (int q = last; q >= 1; q = std::min(q - 1, static_cast<int>(kCheckpointRatio * q))) {
+    const double t = q * dt / kFirstStepSamples;
+    const double reach = (speed + p.tolerance) * t + kReachMargin;
+    // The reach box within the bounds (solveMpc checks x_0 first; for an x_0 beyond the
+    // bounds, which no solution can satisfy, the plain reach box).
+    const geometry::AlignedBox reach_box(p0.array() - reach, p0.array() + reach);
+    const Vector3 lo = reach_box.min().cwiseMax(bounds.min());
+    const Vector3 hi = reach_box.max().cwiseMin(bounds.max());
+    const geometry::AlignedBox region =
+        (lo.array() <= hi.array()).all() ? geometry::AlignedBox(lo, hi) : reach_box;
+    candidates.clear();
+    for (const std::size_t f : *previous) {
+      candidates.push_back(p.cell[f]);
+    }
+    prunePlanes(candidates, region, pruning);
+    std::vector<std::size_t>& kept = out[static_cast<std::size_t>(q)];
+    kept.clear();
+    for (const std::size_t c : pruning.kept) {
+      kept.push_back((*previous)[c]);
+    }
+    for (int r = q + 1; r <= upper; ++r) {
+      out[static_cast<std::size_t>(r)] = *previous;
+    }
+    upper = q - 1;
+    previous = &kept;
+  }
+  return out;
+}
 
 IntegratorChain::IntegratorChain(int order, double time_step)
     : order_(order), time_step_(time_step) {
@@ -238,16 +301,10 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
 
   const Layout layout{n, m};
   qp::ProblemBuilder builder(layout.size());
-  // skip_unreachable_faces: whether `face` can be active anywhere in the reach box at time t.
-  const double speed_limit = problem.derivative_limits.front();
-  const bool prune = problem.skip_unreachable_faces && std::isfinite(speed_limit);
-  const Vector3& p0 = problem.initial_state.front();
-  const auto reachable = [&](const geometry::Hyperplane& face, double t) {
-    if (!prune) {
-      return true;
-    }
-    const double reach = speed_limit * t + 1e-3;
-    return face.signedDistance(p0) + reach * face.normal().lpNorm<1>() >= 0.0;
+  // The faces that can bind at the instant q dt / kFirstStepSamples after x_0.
+  const std::vector<std::vector<std::size_t>> binding = bindingFaces(problem, chain.timeStep());
+  const auto facesAt = [&](int quarter) -> const std::vector<std::size_t>& {
+    return binding[static_cast<std::size_t>(quarter)];
   };
   for (int k = 1; k <= m; ++k) {
     const double lambda = problem.goal_weights[static_cast<std::size_t>(k - 1)];
@@ -295,10 +352,8 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
     }
   }
   for (int k = 1; k <= m; ++k) {
-    for (const auto& face : problem.cell) {
-      if (!reachable(face, k * chain.timeStep())) {
-        continue;
-      }
+    for (const std::size_t f : facesAt(kFirstStepSamples * k)) {
+      const geometry::Hyperplane& face = problem.cell[f];
       index.assign({layout.state(k, 0, 0), layout.state(k, 1, 0), layout.state(k, 2, 0)});
       coeff.assign({face.normal().x(), face.normal().y(), face.normal().z()});
       builder.addRow(index, coeff, -kInf, -face.offset());
@@ -341,10 +396,8 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
             }
           };
           if (d == 0) {
-            for (const auto& face : problem.cell) {
-              if (!reachable(face, (k + 1) * dt)) {
-                continue;
-              }
+            for (const std::size_t f : facesAt(kFirstStepSamples * (k + 1))) {
+              const geometry::Hyperplane& face = problem.cell[f];
               index.clear();
               coeff.clear();
               for (int axis = 0; axis < 3; ++axis) {
@@ -369,7 +422,6 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
     // The first step's inner control points are fixed by x_0; its curve is constrained at
     // kFirstStepSamples - 1 inner instants instead, where it is linear in u_0:
     // x^(d)(t) = sum_{i < n-d} x_{d+i} t^i / i! + u_0 t^(n-d) / (n-d)!.
-    constexpr int kFirstStepSamples = 4;
     for (int j = 1; j < kFirstStepSamples; ++j) {
       const double t = chain.timeStep() * j / kFirstStepSamples;
       for (int d = 0; d < n; ++d) {
@@ -385,10 +437,8 @@ MpcSolution solveMpc(const IntegratorChain& chain, const MpcProblem& problem,
                    (std::pow(t, i) / factorial(i));
         }
         if (d == 0) {
-          for (const auto& face : problem.cell) {
-            if (!reachable(face, t)) {
-              continue;
-            }
+          for (const std::size_t f : facesAt(j)) {
+            const geometry::Hyperplane& face = problem.cell[f];
             index.assign({layout.input(0, 0), layout.input(0, 1), layout.input(0, 2)});
             coeff.assign({w_input * face.normal().x(), w_input * face.normal().y(),
                           w_input * face.normal().z()});

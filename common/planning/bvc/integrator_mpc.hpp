@@ -74,10 +74,10 @@ struct MpcProblem {
   /// instants dt/4, dt/2 and 3 dt/4 instead. false: at the step instants only, as the text's
   /// discrete-time MPC (Sec. 4.6.3.1).
   bool continuous_constraints{false};
-  /// Leave out the cell rows of every step that the step cannot reach: with the per-axis speed
-  /// bound v, p_k stays in the box x_0 +- v k dt, and a face that holds on the whole box is
-  /// redundant there. The optimum is unchanged; the QP shrinks when the cell has many far faces
-  /// (AsyncBVC's hyperplane trajectories).
+  /// Leave out the cell rows that cannot bind (bindingFaces()): with the per-axis speed bound v,
+  /// p(t) stays in the box x_0 +- v t, and a face that holds on the whole box, or that a kept
+  /// face implies there, is redundant at t. The optimum is unchanged; the QP shrinks when the
+  /// cell has many far or near-parallel faces (AsyncBVC's hyperplane trajectories).
   bool skip_unreachable_faces{false};
 };
 
@@ -101,6 +101,23 @@ struct MpcSolution {
   int num_constraints{0};
   double build_seconds{0.0};  ///< QP assembly wall time
 };
+
+/// The first step's curve is constrained at the instants j dt / kFirstStepSamples, j = 1..3
+/// (MpcProblem::continuous_constraints).
+inline constexpr int kFirstStepSamples = 4;
+
+/// The cell faces that can bind at every instant q dt / kFirstStepSamples, q = 0..M
+/// kFirstStepSamples, after x_0 (entry q: indices into problem.cell, ascending). With
+/// skip_unreachable_faces (not in the text) and a finite per-axis speed bound v, a position
+/// at time t lies in the box x_0 +- v t within the position bounds; on that box (grown by the
+/// tolerance and 1 mm) prunePlanes() (planning/teammate_plane_pruning.hpp) drops every face
+/// that holds on the whole box or is implied there by a kept face, so every point of the box
+/// that satisfies the kept faces satisfies them all: the QP's feasible set and optimum are
+/// unchanged (docs/ebvc.md "BVC and AsyncBVC"). Entry 0 and every entry without the option:
+/// all faces. The boxes are nested, so the faces kept at q are pruned again at q - 1. Throws
+/// std::invalid_argument without steps, derivative limits or x_0.
+[[nodiscard]] std::vector<std::vector<std::size_t>> bindingFaces(const MpcProblem& problem,
+                                                                 double time_step);
 
 /// Builds and solves the MPC QP (sparse form: states and inputs are both variables, the
 /// dynamics are equality rows). Throws std::invalid_argument when the problem's sizes or values
