@@ -3,7 +3,7 @@
 # docs/results/dsht.md (lab rows beside the dissertation's) to OUT/tables.md.
 #
 #   tools/experiment/reproduce_dsht.sh [--out DIR] [--runs N] [--jobs J] [--only LIST]
-#                                      [--planners LIST] [--bound U] [--bin PATH]
+#                                      [--planners LIST] [--bound U] [--seed S] [--bin PATH]
 #
 #   --out DIR        output root (default out/dsht); one sub-directory per row and planner
 #   --runs N         seeds per row (default 100; the dissertation ran 5)
@@ -13,6 +13,7 @@
 #   --planners LIST  comma-separated subset of bvc, async_bvc, async_rlss (default all; BVC only
 #                    runs the Table 5.1 rows, as in the text)
 #   --bound U        U [s] of the exp9_bound row (all messages lost, bound set; default 3)
+#   --seed S         base seed: run r uses seed S + r (default: the scenarios' seed, 0)
 #   --bin PATH       mrnav-experiment to run (default build/bin/mrnav-experiment)
 #
 # Needs build/bin/mrnav-experiment. AsyncBVC rows with long delays carry hundreds of
@@ -25,11 +26,12 @@ bin=build/bin/mrnav-experiment
 runs=100
 jobs=2
 bound=3
+seed=()
 only="t51_2hz,t51_1hz,t51_05hz,exp1,exp2,exp3,exp4,exp5,exp6,exp7,exp8,exp9,exp9_bound"
 planners="bvc,async_bvc,async_rlss"
 while [ $# -gt 0 ]; do
   case "$1" in
-    --out|--runs|--jobs|--only|--planners|--bound|--bin)
+    --out|--runs|--jobs|--only|--planners|--bound|--seed|--bin)
       if [ $# -lt 2 ]; then
         echo "reproduce_dsht.sh: $1 needs a value (see --help)" >&2
         exit 2
@@ -42,8 +44,9 @@ while [ $# -gt 0 ]; do
     --only) only="$2"; shift 2 ;;
     --planners) planners="$2"; shift 2 ;;
     --bound) bound="$2"; shift 2 ;;
+    --seed) seed=(--seed "$2"); shift 2 ;;
     --bin) bin="$2"; shift 2 ;;
-    -h|--help) sed -n 2,20p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,21p "$0"; exit 0 ;;
     *) echo "reproduce_dsht.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -59,8 +62,8 @@ registered() { "$bin" run --help 2>/dev/null | grep -q "$1"; }
 run() {  # run NAME SCENARIO PLANNER [flags...]
   local name="$1" scenario="$2" planner="$3"
   shift 3
-  echo "== $name: $bin run $scenario --planner $planner --runs $runs --jobs $jobs $*" >&2
-  "$bin" run "$scenario" --planner "$planner" --runs "$runs" --jobs "$jobs" --no-trajectories \
+  echo "== $name: $bin run $scenario --planner $planner --runs $runs --jobs $jobs ${seed[*]} $*" >&2
+  "$bin" run "$scenario" --planner "$planner" --runs "$runs" --jobs "$jobs" "${seed[@]}" --no-trajectories \
     --out "$out/$name" --progress-interval 60 "$@" >"$out/$name.log" 2>&1 ||
     { echo "reproduce_dsht.sh: $name failed, see $out/$name.log" >&2; exit 1; }
   tail -n 4 "$out/$name.log" >&2

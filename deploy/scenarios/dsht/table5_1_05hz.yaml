@@ -24,7 +24,9 @@ planner:
   bvc: {robot_radius: 0.4, right_hand_offset: 2.0}
   async_bvc: {robot_radius: 0.4, right_hand_offset: 3.0, relax_violated_buffers: true}
   rlss: {safety_duration: 2.2}        # RLSS needs >= replanning_period
-  async_rlss: {safety_duration: 2.2}
+  # no route reuse while stalled: with the first piece covering the whole period, a reused
+  # route can hold a late robot in a fixed point of the replanning (docs/results/dsht.md)
+  async_rlss: {safety_duration: 2.2, stall_path_hysteresis: 0.0}
 metrics:
   goal_reach_distance: 0.25
   deadlock_window: 1.0
