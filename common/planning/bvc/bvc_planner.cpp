@@ -188,7 +188,7 @@ PlanResult BvcPlanner::doPlan(const Snapshot& snapshot, const core::StopConditio
   problem.derivative_limits = derivative_limits_;
   problem.tolerance = config_.constraint_tolerance;
   problem.continuous_constraints = config_.continuous_constraints;
-  problem.skip_unreachable_faces = config_.continuous_constraints;
+  problem.skip_unreachable_faces = config_.continuous_constraints && config_.prune_faces;
 
   MpcSolution solution = solveMpc(chain_, problem, *solver_, stop);
   std::ostringstream detail;

@@ -55,6 +55,11 @@ struct BvcConfig {
   /// kinematic lab executes plans exactly); false = at the step instants only, as the text's
   /// discrete-time MPC.
   bool continuous_constraints{true};
+  /// With continuous_constraints, leave out the face rows that cannot bind at an instant: the
+  /// faces that hold on the instant's reach box, or that a kept face implies there
+  /// (bindingFaces(), not in the text; exact: the optimum does not change). false = every face
+  /// at every instant.
+  bool prune_faces{true};
   /// Accepted violation of a constraint by the current state and by the rolled-out MPC solution
   /// (solver residue) [m, m/s^k], in [0, 1e-2].
   double constraint_tolerance{1e-5};
@@ -76,6 +81,8 @@ struct BvcConfig {
       "shrink a violated plane buffer down to the true shape's radius (not in the text)");
     v("continuous_constraints", continuous_constraints,
       "constraints hold between the steps too (control points); false = at the steps only");
+    v("prune_faces", prune_faces,
+      "drop face rows that cannot bind on the reach box of their instant (exact; not in the text)");
     v("constraint_tolerance", constraint_tolerance,
       "accepted constraint residue [m, m/s^k], in [0, 1e-2]");
     v("qp", qp, "MPC solver");
