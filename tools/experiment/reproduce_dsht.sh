@@ -17,7 +17,8 @@
 #   --bin PATH       mrnav-experiment to run (default build/bin/mrnav-experiment)
 #
 # Needs build/bin/mrnav-experiment. AsyncBVC rows with long delays carry hundreds of
-# hyperplanes per plan: exp6-exp8 take about 20 s of CPU per run.
+# hyperplanes per plan: an exp8 run takes about 6 s of CPU with AsyncBVC and minutes with
+# async RLSS.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 
@@ -46,7 +47,7 @@ while [ $# -gt 0 ]; do
     --bound) bound="$2"; shift 2 ;;
     --seed) seed=(--seed "$2"); shift 2 ;;
     --bin) bin="$2"; shift 2 ;;
-    -h|--help) sed -n 2,21p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,22p "$0"; exit 0 ;;
     *) echo "reproduce_dsht.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
