@@ -47,7 +47,7 @@ while [ $# -gt 0 ]; do
     --bound) bound="$2"; shift 2 ;;
     --seed) seed=(--seed "$2"); shift 2 ;;
     --bin) bin="$2"; shift 2 ;;
-    -h|--help) sed -n 2,22p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,21p "$0"; exit 0 ;;
     *) echo "reproduce_dsht.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
