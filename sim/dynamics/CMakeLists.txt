@@ -11,5 +11,7 @@ mrnav_library(NAME dynamics
     box_merge.cpp
     rigid_body_dynamics.cpp
     make_dynamics.cpp
+    checkpoint.cpp
   PUBLIC_DEPS mrnav::scenario mrnav::planning mrnav::splines mrnav::geometry mrnav::map mrnav::core
+    nlohmann_json::nlohmann_json
   PRIVATE_DEPS mrnav::prediction PkgConfig::BULLET)

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "core/config.hpp"
 #include "dynamics/dynamics.hpp"
 #include "planning/planner.hpp"
@@ -43,6 +45,12 @@ class ObstacleSwarm {
   [[nodiscard]] std::size_t size() const { return states_.size(); }
   /// The behaviour model obstacle i executes (probability 1).
   [[nodiscard]] planning::BehaviorHypothesis behavior(std::size_t i) const;
+  /// Checkpoint state: time, the random engine, per obstacle position, velocity and next
+  /// decision instant (dynamics/checkpoint.hpp, which defines these two). The behaviour models
+  /// are not part of it: a swarm drawn from the same config and seed has them.
+  [[nodiscard]] nlohmann::json saveState() const;
+  /// Throws CheckpointError and leaves the swarm unchanged on a bad `state`.
+  void restoreState(const nlohmann::json& state);
 
  private:
   struct Agent {

@@ -7,6 +7,8 @@
 
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "dynamics/dynamic_obstacles.hpp"
 #include "dynamics/dynamics.hpp"
 #include "dynamics/robot_motion.hpp"
@@ -27,6 +29,10 @@ class KinematicDynamics final : public Dynamics {
   [[nodiscard]] bool commandsTimedOut(std::size_t /*i*/) const override { return false; }
   /// The motion of robot i (throws std::out_of_range).
   [[nodiscard]] const RobotMotion& motion(std::size_t i) const { return motions_.at(i); }
+  /// Checkpoint state (dynamics/checkpoint.hpp, which defines these two).
+  [[nodiscard]] nlohmann::json saveState() const;
+  /// Throws CheckpointError and leaves the state unchanged on a bad `state`.
+  void restoreState(const nlohmann::json& state);
 
  protected:
   /// A trajectory with activation_s < time() - 1e-9 is late; otherwise it is queued and, when

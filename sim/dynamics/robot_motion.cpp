@@ -9,6 +9,15 @@ namespace {
 constexpr double kTimeEpsilon = 1e-9;
 }  // namespace
 
+RobotMotion::RobotMotion(const Vector3& hold, std::optional<planning::TimedTrajectory> active,
+                         std::vector<planning::TimedTrajectory> pending)
+    : hold_(hold), active_(std::move(active)), pending_(std::move(pending)) {
+  std::stable_sort(pending_.begin(), pending_.end(),
+                   [](const planning::TimedTrajectory& a, const planning::TimedTrajectory& b) {
+                     return a.activation_s < b.activation_s;
+                   });
+}
+
 void RobotMotion::enqueue(planning::TimedTrajectory trajectory) {
   pending_.erase(std::remove_if(pending_.begin(), pending_.end(),
                                 [&](const planning::TimedTrajectory& p) {

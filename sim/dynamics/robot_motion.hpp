@@ -16,6 +16,10 @@ class RobotMotion {
  public:
   /// A robot at rest at `start`.
   explicit RobotMotion(const Vector3& start) : hold_(start) {}
+  /// A robot restored from its parts (a world checkpoint, dynamics/checkpoint.hpp): the rest
+  /// position before the first activation, the active trajectory and the queue (any order).
+  RobotMotion(const Vector3& hold, std::optional<planning::TimedTrajectory> active,
+              std::vector<planning::TimedTrajectory> pending);
   /// Queues a trajectory; drops the queued ones it supersedes (activation at or after its own,
   /// up to 1e-9 s): a newer plan for the same or an earlier instant replaces them.
   void enqueue(planning::TimedTrajectory trajectory);
@@ -30,6 +34,8 @@ class RobotMotion {
   [[nodiscard]] double speedBound(double until) const;
   /// The active trajectory; empty before the first activation.
   [[nodiscard]] const std::optional<planning::TimedTrajectory>& active() const { return active_; }
+  /// The rest position held before the first activation.
+  [[nodiscard]] const Vector3& hold() const { return hold_; }
   /// Queued trajectories, by activation time.
   [[nodiscard]] const std::vector<planning::TimedTrajectory>& pending() const { return pending_; }
 
