@@ -459,6 +459,7 @@ msgs::CollisionEvent toMessage(const CollisionEventSample& s) {
   m.other_id(s.other_id);
   m.position(toMessage(s.position));
   m.penetration_depth(s.penetration_depth);
+  m.ended(s.ended);
   return m;
 }
 
@@ -773,6 +774,7 @@ Decoded<CollisionEventSample> fromMessage(const msgs::CollisionEvent& m,
     s.other_id = m.other_id();
     s.position = fromMessage(m.position());
     s.penetration_depth = m.penetration_depth();
+    s.ended = m.ended();
     return s;
   });
 }

@@ -167,6 +167,9 @@ struct CollisionEventSample {
   std::uint32_t other_id{kNoRobot.value};
   Vector3 position{Vector3::Zero()};  ///< [m], world
   double penetration_depth{0.0};      ///< [m], >= 0
+  /// false: the contact of this kind began at header.stamp_s; true: it ended then (the first
+  /// sample out of contact).
+  bool ended{false};
 };
 
 /// Goal reached (msgs::GoalReachedEvent).

@@ -116,7 +116,8 @@ json toJson(const dds::CollisionEventSample& s) {
               {"kind", dds::toString(s.kind)},
               {"other_id", s.other_id},
               {"position", toJson(s.position)},
-              {"penetration_depth", s.penetration_depth}};
+              {"penetration_depth", s.penetration_depth},
+              {"ended", s.ended}};
 }
 
 json toJson(const dds::GoalReachedEventSample& s) {

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <tuple>
 #include <set>
 #include <stdexcept>
 
@@ -65,6 +66,57 @@ bool tracked(const std::string& topic) {
 
 }  // namespace
 
+std::vector<ContactInterval> contactIntervals(std::vector<RecordedCollision> events, double end_time_s) {
+  std::stable_sort(events.begin(), events.end(), [](const RecordedCollision& a, const RecordedCollision& b) {
+    return std::tie(a.robot, a.kind, a.stamp_s) < std::tie(b.robot, b.kind, b.stamp_s);
+  });
+  std::vector<ContactInterval> out;
+  ContactInterval current;
+  bool open = false;
+  auto close = [&](double at) {
+    current.end_s = std::max(current.start_s, at);
+    out.push_back(current);
+    open = false;
+  };
+  for (const RecordedCollision& e : events) {
+    if (open && (current.robot != e.robot || current.kind != e.kind)) {
+      close(end_time_s);
+    }
+    if (!e.ended && !open) {
+      current = ContactInterval{e.robot, e.kind, e.stamp_s, e.stamp_s};
+      open = true;
+    } else if (e.ended && open) {
+      close(e.stamp_s);
+    }
+  }
+  if (open) {
+    close(end_time_s);
+  }
+  return out;
+}
+
+double unionLength(std::vector<std::pair<double, double>> intervals) {
+  std::sort(intervals.begin(), intervals.end());
+  double total = 0.0;
+  double start = 0.0;
+  double end = 0.0;
+  bool any = false;
+  for (const auto& [a, b] : intervals) {
+    if (!(b >= a)) {
+      continue;  // NaN or reversed
+    }
+    if (!any || a > end) {
+      total += any ? end - start : 0.0;
+      start = a;
+      end = b;
+      any = true;
+    } else {
+      end = std::max(end, b);
+    }
+  }
+  return any ? total + end - start : 0.0;
+}
+
 Recording readRecording(const std::string& file) {
   std::ifstream in(file);
   if (!in) {
@@ -90,7 +142,11 @@ Recording readRecording(const std::string& file) {
     }
     r.last_wall_s = std::max(r.last_wall_s, wall);
     if (topic == "mrnav/recorder") {
-      r.recorder_statistics = j.at("statistics");
+      if (j.contains("restart")) {
+        ++r.recorder_restarts;
+      } else if (j.contains("statistics")) {
+        r.recorder_statistics = j.at("statistics");
+      }
       continue;
     }
     ++r.samples_per_topic[topic];
@@ -105,9 +161,21 @@ Recording readRecording(const std::string& file) {
       r.receive_wall_s.emplace(std::make_tuple(topic, robot, h.at("seq").get<std::uint64_t>()), wall);
     }
     if (topic == dds::topics::kOdometry) {
-      r.odometry[robot].emplace_back(stamp, record::vectorFromJson(s.at("position")));
+      auto& samples = r.odometry[robot];
+      // A world resumed from a checkpoint republishes from the checkpoint's time: what the
+      // previous incarnation recorded from there on did not happen in the resumed run.
+      // (A sample at the same stamp replaces the earlier one too; repeats of an unchanged state,
+      // like the start state published until the clock starts, are not counted.)
+      const Vector3 position = record::vectorFromJson(s.at("position"));
+      while (!samples.empty() && samples.back().first > stamp - kTimeEpsilon) {
+        if (samples.back().first > stamp + kTimeEpsilon || samples.back().second != position) {
+          ++r.odometry_superseded;
+        }
+        samples.pop_back();
+      }
+      samples.emplace_back(stamp, position);
     } else if (topic == dds::topics::kCollisions) {
-      r.collisions.emplace_back(robot, s.at("kind").get<std::string>(), stamp);
+      r.collisions.push_back(RecordedCollision{robot, s.at("kind").get<std::string>(), stamp, s.value("ended", false)});
     } else if (topic == dds::topics::kGoals) {
       r.goals.emplace_back(robot, stamp);
     } else if (topic == dds::topics::kLifecycle) {
@@ -269,21 +337,48 @@ json summarize(const service_kit::StackScenario& config, std::uint64_t seed, con
   run.collision_events = metrics.collisionEvents();
   std::map<std::string, std::size_t> statuses;
   std::map<std::string, lab::StageStats> stages;
+  const std::vector<ContactInterval> world_contacts = contactIntervals(recording.collisions, end_time);
+  std::map<std::uint32_t, std::set<std::string>> world_kinds;
+  for (const RecordedCollision& c : recording.collisions) {
+    world_kinds[c.robot].insert(c.kind);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     metrics::RobotOutcome& o = run.robots[i];
     o.id = world.robots[i].task.id;
     o.desired_fallback = world.robots[i].desired_fallback;
     const auto id = static_cast<std::uint32_t>(i);
     // The world samples collisions more densely than odometry is published: its events win.
-    for (const auto& [robot, kind, t] : recording.collisions) {
-      if (robot != id) {
+    for (const RecordedCollision& c : recording.collisions) {
+      if (c.robot != id || c.ended) {
         continue;
       }
       o.collided = true;
-      o.static_collision = o.static_collision || kind == "static_obstacle";
-      o.dynamic_collision = o.dynamic_collision || kind == "dynamic_obstacle";
-      o.teammate_collision = o.teammate_collision || kind == "teammate";
+      o.static_collision = o.static_collision || c.kind == "static_obstacle";
+      o.dynamic_collision = o.dynamic_collision || c.kind == "dynamic_obstacle";
+      o.teammate_collision = o.teammate_collision || c.kind == "teammate";
     }
+    // Durations: the world's contacts for every kind it reported (it samples densely and is the
+    // only one to see the dynamic obstacles), the odometry's episodes for the other kinds.
+    std::map<std::string, std::vector<std::pair<double, double>>> by_kind;
+    for (const ContactInterval& c : world_contacts) {
+      if (c.robot == id) {
+        by_kind[c.kind].emplace_back(c.start_s, c.end_s);
+      }
+    }
+    for (const metrics::CollisionEpisode& e : metrics.episodes()) {
+      const std::string kind = metrics::toString(e.kind);
+      if (e.robot == i && world_kinds[id].count(kind) == 0) {
+        by_kind[kind].emplace_back(e.start_s, e.ongoing() ? end_time : e.end_s);
+      }
+    }
+    std::vector<std::pair<double, double>> all;
+    for (const auto& [kind, intervals] : by_kind) {
+      all.insert(all.end(), intervals.begin(), intervals.end());
+    }
+    o.collision_duration_s = unionLength(all);
+    o.static_collision_duration_s = unionLength(by_kind["static_obstacle"]);
+    o.dynamic_collision_duration_s = unionLength(by_kind["dynamic_obstacle"]);
+    o.teammate_collision_duration_s = unionLength(by_kind["teammate"]);
     if (o.reached_goal) {
       for (const auto& [robot, t] : recording.goals) {
         if (robot == id) {
@@ -335,8 +430,12 @@ json summarize(const service_kit::StackScenario& config, std::uint64_t seed, con
   j.erase("files");
 
   std::map<std::string, std::uint64_t> collisions_by_kind;
-  for (const auto& [robot, kind, t] : recording.collisions) {
-    ++collisions_by_kind[kind];
+  std::size_t collision_begins = 0;
+  for (const RecordedCollision& c : recording.collisions) {
+    if (!c.ended) {
+      ++collisions_by_kind[c.kind];
+      ++collision_begins;
+    }
   }
   json lifecycle = json::array();
   for (const RecordedLifecycle& l : recording.lifecycle) {
@@ -353,7 +452,8 @@ json summarize(const service_kit::StackScenario& config, std::uint64_t seed, con
     robots_with_odometry += recording.odometry.count(static_cast<std::uint32_t>(i));
   }
   j["stack"] = json{{"world", world_detail},
-                    {"collision_events", recording.collisions.size()},
+                    {"collision_events", collision_begins},
+                    {"collision_end_events", recording.collisions.size() - collision_begins},
                     {"collision_events_by_kind", collisions_by_kind},
                     {"goal_events", recording.goals.size()},
                     {"robots_with_odometry", robots_with_odometry},
@@ -362,6 +462,8 @@ json summarize(const service_kit::StackScenario& config, std::uint64_t seed, con
                     {"samples_per_topic", recording.samples_per_topic},
                     {"recorder", recording.recorder_statistics},
                     {"malformed_lines", recording.malformed_lines},
+                    {"recorder_restarts", recording.recorder_restarts},
+                    {"odometry_superseded", recording.odometry_superseded},
                     {"lifecycle", lifecycle},
                     {"latency", latency_json},
                     {"processes", processes}};

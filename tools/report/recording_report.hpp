@@ -26,12 +26,36 @@ struct RecordedLifecycle {
   nlohmann::json detail;  ///< parsed when the detail is JSON, the text otherwise
 };
 
+/// One collision event of the world as recorded: a contact of `kind` began (or ended) at `stamp_s`.
+struct RecordedCollision {
+  std::uint32_t robot{0};
+  std::string kind;   ///< static_obstacle | dynamic_obstacle | teammate | workspace
+  double stamp_s{0.0};
+  bool ended{false};  ///< false: the contact began; true: it ended
+};
+
+/// One contact of a robot with something of `kind` over [start_s, end_s] [s].
+struct ContactInterval {
+  std::uint32_t robot{0};
+  std::string kind;
+  double start_s{0.0};
+  double end_s{0.0};
+};
+
+/// The contacts the world's begin/end events describe: per (robot, kind) in stamp order, a begin
+/// opens a contact unless one is open, an end closes the open one (an end without one is
+/// ignored), a contact still open runs to `end_time_s`.
+[[nodiscard]] std::vector<ContactInterval> contactIntervals(std::vector<RecordedCollision> events, double end_time_s);
+
+/// Length of the union of [start, end] intervals [s].
+[[nodiscard]] double unionLength(std::vector<std::pair<double, double>> intervals);
+
 /// What the report needs from a recording.
 struct Recording {
   /// Per robot id: (stamp, position) of every odometry sample, in file order.
   std::map<std::uint32_t, std::vector<std::pair<double, Vector3>>> odometry;
-  /// (robot, kind, stamp) of every collision event.
-  std::vector<std::tuple<std::uint32_t, std::string, double>> collisions;
+  /// Every collision event (begin and end), in file order.
+  std::vector<RecordedCollision> collisions;
   /// (robot, stamp) of every goal event.
   std::vector<std::pair<std::uint32_t, double>> goals;
   std::vector<RecordedLifecycle> lifecycle;
@@ -46,6 +70,11 @@ struct Recording {
   double first_wall_s{0.0};
   double last_wall_s{0.0};
   std::uint64_t malformed_lines{0};
+  /// Restart markers of a restarted recorder (record/sinks.hpp, makeJsonlSink with append).
+  std::uint64_t recorder_restarts{0};
+  /// Odometry samples of a world incarnation that a restarted world, resumed from an earlier
+  /// checkpoint, recorded again: the resumed world's samples replace them.
+  std::uint64_t odometry_superseded{0};
 };
 
 /// Reads a JSON-lines recording; throws std::runtime_error when the file cannot be read.

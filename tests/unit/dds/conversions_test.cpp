@@ -279,9 +279,11 @@ TEST(Conversions, SignalsClockAndEventsRoundTrip) {
   col.header = header(1);
   col.kind = CollisionKind::kTeammate;
   col.other_id = 2;
+  col.ended = true;
   const auto c = fromMessage(toMessage(col), threeRobots());
   ASSERT_TRUE(c.ok()) << c.detail;
   EXPECT_EQ(c.value->kind, CollisionKind::kTeammate);
+  EXPECT_TRUE(c.value->ended);
 
   LifecycleEventSample life;
   life.header.stamp_s = 1.7e9;
