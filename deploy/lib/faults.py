@@ -5,6 +5,8 @@ A fault spec (`--fault`, repeatable) is KIND:TARGET@AT[+FOR]:
   kill:MODULE:ROBOT@AT         SIGKILL to the robot's MODULE process when the world clock reaches AT
   stop:MODULE:ROBOT@AT+FOR     SIGSTOP, then SIGCONT FOR seconds later (a frozen process)
   partition:robot:ROBOT@AT+FOR every link of the robot's network namespace down for FOR seconds
+  kill:world@AT, kill:recorder@AT, stop:world@AT+FOR, stop:recorder@AT+FOR
+                               the same for the world or the recorder process (no robot)
 
 MODULE is `planner` (medium_horizon_planner) or `controller` (safe_controller); ROBOT is the
 robot id. AT is sim time [s] (the world clock, as the recorder last received it, suffix `s`
@@ -17,8 +19,12 @@ import json
 import re
 
 MODULES = {"planner": "medium_horizon_planner", "controller": "safe_controller"}
-OUTPUT_TOPIC = {"medium_horizon_planner": "mrnav/reference_trajectory", "safe_controller": "mrnav/motor_speeds"}
-_SPEC = re.compile(r"^(kill|stop|partition):([a-z_]+):(\d+)@([0-9.]+)s?(?:\+([0-9.]+)s?)?$")
+GLOBAL = ("world", "recorder")  # processes of no robot
+# A fault's process produced output again: the robot's next plan or motor command; for the world
+# its next odometry (any robot), for the recorder its next recorded clock tick.
+OUTPUT_TOPIC = {"medium_horizon_planner": "mrnav/reference_trajectory", "safe_controller": "mrnav/motor_speeds",
+                "world": "mrnav/odometry", "recorder": "mrnav/clock"}
+_SPEC = re.compile(r"^(kill|stop|partition):([a-z_]+)(?::(\d+))?@([0-9.]+)s?(?:\+([0-9.]+)s?)?$")
 
 
 class FaultError(Exception):
@@ -45,6 +51,13 @@ class Fault:
         self.netns = None  # partition: the robot's network namespace
         self.links = []    # partition: the links set down
 
+    @property
+    def unit(self):
+        """The launcher unit the fault hits (None for a partition)."""
+        if self.module in GLOBAL:
+            return self.module
+        return f"robot_{self.robot}.{self.module}" if self.module else None
+
     def record(self):
         return {"fault": self.spec, "kind": self.kind, "process": self.module, "robot": self.robot,
                 "at_sim_s": self.at_s, "for_s": self.for_s, "injected_sim_s": self.injected_sim_s,
@@ -57,16 +70,29 @@ def parse(spec, robots, modules):
     if not m:
         raise FaultError(f"--fault {spec!r}: expected KIND:TARGET:ROBOT@AT[+FOR], e.g. kill:planner:2@8s "
                          "or stop:planner:2@8s+2s or partition:robot:2@8s+3s")
-    kind, target, robot, at_s, for_s = m.group(1), m.group(2), int(m.group(3)), float(m.group(4)), m.group(5)
-    if robot >= robots:
+    kind, target, at_s, for_s = m.group(1), m.group(2), float(m.group(4)), m.group(5)
+    if target in GLOBAL:
+        if kind == "partition":
+            raise FaultError(f"--fault {spec!r}: a partition targets a robot (partition:robot:ID@AT+FOR)")
+        if m.group(3) is not None:
+            raise FaultError(f"--fault {spec!r}: the {target} is no robot's process: {kind}:{target}@AT"
+                             + ("" if kind == "kill" else "+FOR"))
+        robot = None
+    elif m.group(3) is None:
+        raise FaultError(f"--fault {spec!r}: {target} needs a robot id, e.g. {kind}:{target}:2@8s")
+    else:
+        robot = int(m.group(3))
+    if robot is not None and robot >= robots:
         raise FaultError(f"--fault {spec!r}: robot {robot}: the scenario has {robots} robots")
     if kind == "partition":
         if target != "robot":
             raise FaultError(f"--fault {spec!r}: a partition targets a robot (partition:robot:ID@AT+FOR)")
         module = None
+    elif target in GLOBAL:
+        module = target
     else:
         if target not in MODULES:
-            raise FaultError(f"--fault {spec!r}: target {target!r}: expected one of {sorted(MODULES)}")
+            raise FaultError(f"--fault {spec!r}: target {target!r}: expected one of {sorted(MODULES) + list(GLOBAL)}")
         module = MODULES[target]
         if module not in modules:
             raise FaultError(f"--fault {spec!r}: this scenario runs no {module} (modules: {modules})")
@@ -135,17 +161,21 @@ def analyse(faults, restarts, unplanned, recording):
     controller); its recovery time from the fault's end (restart, SIGCONT, links up) to that
     output. Times are sim time [s] as the recorder received the samples."""
     outputs = {}
-    if recording is not None:
+    topics = {OUTPUT_TOPIC[f.module or "medium_horizon_planner"] for f in faults}
+    if recording is not None and topics:
         with open(recording) as fh:
             for line in fh:
-                if '"mrnav/reference_trajectory"' not in line and '"mrnav/motor_speeds"' not in line:
+                if not any(f'"{t}"' in line for t in topics):
                     continue
                 try:
                     j = json.loads(line)
                 except ValueError:
                     continue
+                if j.get("topic") not in topics or "recv_sim_s" not in j:
+                    continue
                 robot = j.get("sample", {}).get("header", {}).get("robot")
-                outputs.setdefault((j["topic"], robot), []).append(j.get("recv_sim_s", 0.0))
+                outputs.setdefault((j["topic"], robot), []).append(j["recv_sim_s"])
+                outputs.setdefault((j["topic"], None), []).append(j["recv_sim_s"])  # any robot
     events = []
     for f in faults:
         e = f.record()

@@ -216,11 +216,14 @@ def sample_proc(pid):
 
 class Unit:
     """One process group started by the launcher (the recorder, the world, or one module of a
-    robot: name robot_<id>.<module>), restartable: start() again after it ended."""
+    robot: name robot_<id>.<module>), restartable: start() again after it ended, with
+    `restart_cmd` when given (the world resumes from its checkpoint, the recorder appends)."""
 
-    def __init__(self, name, cmd, log_path, env, netns, pid_file=None):
+    def __init__(self, name, cmd, log_path, env, netns, pid_file=None, restart_cmd=None):
         self.name = name
-        self.cmd = (["ip", "netns", "exec", netns] if netns else []) + cmd
+        prefix = ["ip", "netns", "exec", netns] if netns else []
+        self.cmd = prefix + cmd
+        self.restart_cmd = prefix + restart_cmd if restart_cmd else self.cmd
         self.netns = netns
         self.env = env
         self.log_path = log_path
@@ -237,7 +240,7 @@ class Unit:
         if self.restarts:
             self.log.write(f"\n===== launch: restart {self.restarts} =====\n".encode())
             self.log.flush()
-        self.proc = subprocess.Popen(self.cmd, stdout=self.log, stderr=subprocess.STDOUT,
+        self.proc = subprocess.Popen(self.restart_cmd if self.restarts else self.cmd, stdout=self.log, stderr=subprocess.STDOUT,
                                      stdin=subprocess.DEVNULL, env=self.env, start_new_session=True)
         if self.pid_file is not None:
             self.pid_file.write_text(str(self.proc.pid))
@@ -253,6 +256,15 @@ class Unit:
     @property
     def module(self):
         return self.name.partition(".")[2]
+
+    @property
+    def kind(self):
+        """The restart policy's key: the module of a robot's process, else the unit name."""
+        return self.module or self.name
+
+    @property
+    def robot_id(self):
+        return int(self.robot[len("robot_"):]) if self.module else None
 
     def poll(self):
         if self.rc is None:
@@ -330,14 +342,16 @@ def main(argv):
         return 2
     count = int(described["robots"])
     modules = list(described["robot_modules"])
-    policies = {m: faultlib.RestartPolicy(described.get("restart", {}).get(m, {})) for m in modules}
+    policies = {m: faultlib.RestartPolicy(described.get("restart", {}).get(m, {}))
+                for m in modules + ["world", "recorder"]}
     try:
         scripted = [faultlib.parse(f, count, modules) for f in a.fault]
     except faultlib.FaultError as e:
         log(str(e))
         return 2
-    if a.no_record and scripted:
-        log("--fault needs the recording (the world clock is read from it): drop --no-record")
+    if a.no_record and (scripted or policies["recorder"].policy != "never"):
+        log("--fault and stack.restart.recorder need the recording (the world clock is read from it): "
+            "drop --no-record")
         return 2
     for f in scripted:
         if f.kind == "partition":
@@ -384,15 +398,22 @@ def main(argv):
     t0 = time.monotonic()
     try:
         if not a.no_record:
-            units["recorder"] = Unit("recorder", [str(bindir / "mrnav-record"), "--scenario", str(scenario),
-                                                  "--out", str(out / "recording.jsonl"),
-                                                  "--format", a.record_format] + common,
-                                     out / "logs" / "recorder.log", env, a.world_netns)
-            (out / "pids" / "recorder.recorder.pid").write_text(str(units["recorder"].proc.pid))
+            record = [str(bindir / "mrnav-record"), "--scenario", str(scenario), "--out", str(out / "recording.jsonl")]
+            # A restarted recorder appends to recording.jsonl (an MCAP file cannot be continued).
+            units["recorder"] = Unit("recorder", record + ["--format", a.record_format] + common,
+                                     out / "logs" / "recorder.log", env, a.world_netns,
+                                     pid_file=out / "pids" / "recorder.recorder.pid",
+                                     restart_cmd=record + ["--format", "jsonl", "--append"] + common)
         trace = (lambda name: ["--trace", str(out / "traces" / f"{name}.jsonl")]) if a.trace else (lambda name: [])
-        units["world"] = Unit("world", [str(DEPLOY / "world.sh"), str(scenario), "--expect-readers",
-                                        "0" if a.no_record else "1"] + common + trace("world"),
-                              out / "logs" / "world.log", env, a.world_netns)
+        world = [str(DEPLOY / "world.sh"), str(scenario), "--expect-readers", "0" if a.no_record else "1"] + common
+        checkpoint = out / "world.checkpoint.json"
+        if checkpoint.exists():
+            checkpoint.unlink()
+        if policies["world"].policy != "never":
+            # A restartable world checkpoints its state; restarted, it resumes from the last one.
+            world += ["--checkpoint", str(checkpoint)]
+        units["world"] = Unit("world", world + trace("world"), out / "logs" / "world.log", env, a.world_netns,
+                              restart_cmd=world + ["--resume", str(checkpoint)] + trace("world"))
         # Every module of every robot on its own (deploy/robot.sh's process set), so that each can
         # be restarted alone.
         for i in range(count):
@@ -503,7 +524,7 @@ class Supervision:
                     f.links = set_links(f.netns, "down")
                     f.detail = f"links {f.links} of {f.netns} down"
                 else:
-                    u = units[f"robot_{f.robot}.{f.module}"]
+                    u = units[f.unit]
                     f.pid = u.proc.pid
                     u.signal(signal.SIGKILL if f.kind == "kill" else signal.SIGSTOP)
                     f.detail = f"pid {f.pid}"
@@ -513,7 +534,7 @@ class Supervision:
                 if f.kind == "partition":
                     set_links(f.netns, "up", f.links)
                 else:
-                    units[f"robot_{f.robot}.{f.module}"].signal(signal.SIGCONT)
+                    units[f.unit].signal(signal.SIGCONT)
                 f.ended_sim_s, f.ended_wall_s = sim, self.wall()
                 f.state = "done"
                 log(f"fault {f.spec}: ended at sim {sim:.2f} s")
@@ -523,9 +544,9 @@ class Supervision:
         rc = exit_code(u.rc)
         killed = next((f for f in self.faults if f.kind == "kill" and getattr(f, "pid", None) == u.proc.pid), None)
         if killed is None:
-            self.unplanned.append({"process": u.module, "robot": int(u.robot[len("robot_"):]), "exit_code": rc,
+            self.unplanned.append({"process": u.kind, "robot": u.robot_id, "exit_code": rc,
                                    "sim_s": self.clock.read(), "wall_s": self.wall()})
-        policy = self.policies.get(u.module)
+        policy = self.policies.get(u.kind)
         if policy is None or not policy.restarts(rc, u.restarts):
             return False
         u.restarts += 1
@@ -539,7 +560,7 @@ class Supervision:
     def restart_due(self, u):
         sim = self.clock.read()
         u.start()
-        entry = {"unit": u.name, "process": u.module, "robot": int(u.robot[len("robot_"):]), "restart": u.restarts,
+        entry = {"unit": u.name, "process": u.kind, "robot": u.robot_id, "restart": u.restarts,
                  "exit_code": u.ended_rc, "sim_s": sim, "wall_s": self.wall(), "pid": u.proc.pid,
                  "fault": u.ended_by.spec if u.ended_by else None}
         self.restarts.append(entry)
@@ -577,15 +598,18 @@ def supervise(a, units, samples, failures, out, interrupted, t0, sup):
         if interrupted["signal"]:
             log(f"signal {interrupted['signal']}: stopping")
             return "interrupted"
-        world = units["world"].poll()
-        if world is not None:
-            if world == 0:
+        w = units["world"]
+        if w.restart_at is None and w.poll() is not None:
+            if w.rc == 0:
                 return "world_finished"
-            failures.append({"unit": "world", "exit_code": exit_code(world), "reason": "world exited with an error"})
-            return "world_failed"
+            sample_all(units, samples, out)
+            if not sup.handle_end(w):
+                failures.append({"unit": "world", "exit_code": exit_code(w.rc),
+                                 "reason": "world exited with an error"})
+                return "world_failed"
         sup.inject(units)
         for name, u in units.items():
-            if name == "world":
+            if name == "world" and u.restart_at is None:
                 continue
             if u.restart_at is not None:
                 if now >= u.restart_at:
@@ -594,7 +618,7 @@ def supervise(a, units, samples, failures, out, interrupted, t0, sup):
             if u.poll() is None:
                 continue
             sample_all(units, samples, out)
-            if u.module and sup.handle_end(u):
+            if sup.handle_end(u):
                 continue
             rc = exit_code(u.rc)
             died = {u.module: rc} if u.module else {}
@@ -679,7 +703,7 @@ def process_table(units, samples, out):
             rc = int(exit_file.read_text().strip() or -1)
         else:
             rc = exit_code(units[key].rc) if key in units else exit_code(units[unit].rc) if unit in units else None
-        u = units.get(key)
+        u = units.get(key) or units.get(unit)  # a robot's module, or the world / recorder unit
         last = by_pid[u.proc.pid] if u is not None and u.proc.pid in by_pid else list(by_pid.values())[-1]
         # CPU over every incarnation; memory figures of the largest one.
         table.append({"unit": unit, "process": process, "pid": last["pid"], "exit_code": rc,

@@ -71,7 +71,8 @@ nlohmann::json restartPolicies(const RestartStackConfig& restart) {
   auto one = [](const RestartPolicy& p) {
     return nlohmann::json{{"policy", p.policy}, {"max_restarts", p.max_restarts}, {"backoff_s", p.backoff_s}};
   };
-  return {{"medium_horizon_planner", one(restart.planner)}, {"safe_controller", one(restart.controller)}};
+  return {{"medium_horizon_planner", one(restart.planner)}, {"safe_controller", one(restart.controller)},
+          {"world", one(restart.world)}, {"recorder", one(restart.recorder)}};
 }
 
 }  // namespace

@@ -21,6 +21,8 @@ void WorldStackConfig::validate(core::Violations& out, const std::string& path) 
   out.require(trajectory_topic == "reference" || trajectory_topic == "active",
               core::joinPath(path, "trajectory_topic"), "reference or active", trajectory_topic);
   out.require(end_linger_s >= 0.0, core::joinPath(path, "end_linger_s"), ">= 0", end_linger_s);
+  out.require(checkpoint_period_s >= odometry_period_s && std::isfinite(checkpoint_period_s),
+              core::joinPath(path, "checkpoint_period_s"), ">= odometry_period_s", checkpoint_period_s);
 }
 
 sim::DynamicsSetup WorldStackConfig::dynamicsSetup() const {
@@ -97,6 +99,12 @@ StackScenario loadStackScenario(const std::string& file) {
   if (violations.empty() && vehicles != 0 && vehicles != result.scenario.robotCount()) {
     violations.push_back(file + ": stack.world.rigid_body.vehicles: must have one entry per robot (" +
                          std::to_string(result.scenario.robotCount()) + "), got " + std::to_string(vehicles));
+  }
+  if (violations.empty() && result.stack.restart.world.policy != "never" &&
+      result.stack.world.dynamics != sim::DynamicsKind::kKinematic) {
+    violations.push_back(file + ": stack.restart.world.policy: " + result.stack.restart.world.policy +
+                         ": only the kinematic world can be restarted (it resumes from a checkpoint, "
+                         "docs/faults.md); the rigid-body world's Bullet state is not checkpointed");
   }
   if (!violations.empty()) {
     throw core::ConfigError(violations);

@@ -36,6 +36,10 @@ struct WorldStackConfig {
   /// until the commander exists) or `active` (commander output).
   std::string trajectory_topic{"reference"};
   double end_linger_s{1.0};          ///< wall time the world keeps running after the end [s], >= 0
+  /// Sim time between two checkpoints of a world run with --checkpoint (a restartable world,
+  /// docs/faults.md) [s], >= odometry_period_s; a checkpoint is written with an odometry
+  /// publication, so a restarted world repeats at most this much sim time.
+  double checkpoint_period_s{0.1};
   sim::RigidBodyConfig rigid_body;   ///< rigid_body dynamics parameters and vehicles
   sim::DynamicObstaclesConfig dynamic_obstacles;  ///< simulated dynamic obstacles (both dynamics)
 
@@ -50,6 +54,7 @@ struct WorldStackConfig {
     v("start_timeout_s", start_timeout_s, "wall time to wait for every planner [s], > 0");
     v("trajectory_topic", trajectory_topic, "reference | active");
     v("end_linger_s", end_linger_s, "wall time to keep publishing after the end [s], >= 0");
+    v("checkpoint_period_s", checkpoint_period_s, "sim time between world checkpoints [s], >= odometry_period_s");
     v("rigid_body", rigid_body, "rigid-body dynamics (dynamics rigid_body)");
     v("dynamic_obstacles", dynamic_obstacles, "simulated dynamic obstacles");
   }
@@ -128,7 +133,7 @@ struct PredictorStackConfig {
   void validate(core::Violations& out, const std::string& path) const;
 };
 
-/// How the launcher (deploy/launch.sh, which reads it from --describe-config) restarts one kind of per-robot process that ends during a
+/// How the launcher (deploy/launch.sh, which reads it from --describe-config) restarts one kind of process that ends during a
 /// run (docs/faults.md, "Restart policy").
 struct RestartPolicy {
   /// `never`: an ended process stops the whole run (exit 1, end_reason process_died);
@@ -150,17 +155,20 @@ struct RestartPolicy {
   void validate(core::Violations& out, const std::string& path) const;
 };
 
-/// Restart policies per process kind. The world and the recorder are not restartable: the world
-/// holds the simulated state and the clock, the recorder the run's one recording; either ending
-/// stops the run.
+/// Restart policies per process kind. A restarted world resumes from its last checkpoint
+/// (kinematic dynamics only), a restarted recorder appends to the recording (docs/faults.md).
 struct RestartStackConfig {
   RestartPolicy planner;     ///< medium_horizon_planner processes
   RestartPolicy controller;  ///< safe_controller processes
+  RestartPolicy world;       ///< the world process (resumes from stack.world's checkpoint)
+  RestartPolicy recorder;    ///< the recorder (appends to recording.jsonl)
 
   template <class V>
   void visitFields(V& v) {
     v("planner", planner, "medium_horizon_planner restart policy");
     v("controller", controller, "safe_controller restart policy");
+    v("world", world, "world restart policy (kinematic dynamics)");
+    v("recorder", recorder, "recorder restart policy");
   }
 };
 

@@ -1,6 +1,7 @@
 #include "world/world_service.hpp"
 
 #include "dds/topics.hpp"
+#include "dynamics/checkpoint.hpp"
 #include "dynamics/make_dynamics.hpp"
 
 #include <nlohmann/json.hpp>
@@ -100,9 +101,102 @@ WorldService::WorldService(service_kit::ServiceContext& context, const WorldOpti
                run_.seed, run_.robots.size(), run_.obstacles->boxes().size(), dynamics_->obstacles().size(),
                sim::toString(dynamics_->kind()), config_.step_s, config_.real_time_factor,
                config_.lock_step ? ", lock-step" : "");
-  lifecycle_.report(dds::LifecycleState::kConfigured, std::string(sim::toString(dynamics_->kind())) + " world, " +
-                                                          std::to_string(run_.robots.size()) + " robots, seed " +
-                                                          std::to_string(run_.seed));
+  if (!options_.checkpoint.empty() && !sim::checkpointable(*dynamics_)) {
+    throw service_kit::UsageError(std::string("--checkpoint: the ") + sim::toString(dynamics_->kind()) +
+                                  " dynamics cannot be checkpointed (kinematic only)");
+  }
+  if (!options_.resume.is_null()) {
+    restore(options_.resume);
+  }
+  lifecycle_.report(dds::LifecycleState::kConfigured,
+                    std::string(sim::toString(dynamics_->kind())) + " world, " + std::to_string(run_.robots.size()) +
+                        " robots, seed " + std::to_string(run_.seed) +
+                        (options_.resume.is_null() ? std::string()
+                                                   : fmt::format(", resumed at t = {:.3f} s", dynamics_->time())));
+}
+
+nlohmann::json WorldService::checkpointContent(std::int64_t step, double t) const {
+  nlohmann::json collisions = nlohmann::json::array();
+  for (const metrics::CollisionState& c : last_collisions_) {
+    collisions.push_back({c.static_obstacle, c.dynamic_obstacle, c.teammate});
+  }
+  return nlohmann::json{{"scenario", scenario_.name},
+                        {"seed", run_.seed},
+                        {"robots", run_.robots.size()},
+                        {"step", step},
+                        {"time_s", t},
+                        {"dynamics", sim::saveDynamics(*dynamics_)},
+                        {"world", {{"plans_received", plans_received_},
+                                   {"commands_rejected", commands_rejected_},
+                                   {"collision_events", collision_events_},
+                                   {"goal_events", goal_events_},
+                                   {"in_collision", collisions},
+                                   {"at_goal", last_at_goal_},
+                                   {"goals_reached", goals_reached_}}}};
+}
+
+void WorldService::restore(const nlohmann::json& checkpoint) {
+  auto bad = [](const std::string& what) { return service_kit::UsageError("--resume: " + what); };
+  try {
+    if (checkpoint.value("scenario", std::string()) != scenario_.name ||
+        checkpoint.value("seed", std::uint64_t{0}) != run_.seed ||
+        checkpoint.value("robots", std::size_t{0}) != run_.robots.size()) {
+      throw bad(fmt::format("the checkpoint is of scenario '{}' seed {} with {} robots, this world runs '{}' seed {} "
+                            "with {} robots",
+                            checkpoint.value("scenario", std::string("?")), checkpoint.value("seed", std::uint64_t{0}),
+                            checkpoint.value("robots", std::size_t{0}), scenario_.name, run_.seed,
+                            run_.robots.size()));
+    }
+    const auto step = checkpoint.at("step").get<std::int64_t>();
+    const nlohmann::json& w = checkpoint.at("world");
+    const auto at_goal = w.at("at_goal").get<std::vector<bool>>();
+    const auto reached = w.at("goals_reached").get<std::vector<std::uint32_t>>();
+    const nlohmann::json& collisions = w.at("in_collision");
+    if (step < 0 || at_goal.size() != run_.robots.size() || reached.size() != run_.robots.size() ||
+        collisions.size() != run_.robots.size()) {
+      throw bad("the checkpoint's step or per-robot world state does not fit the scenario");
+    }
+    std::vector<metrics::CollisionState> in_collision(run_.robots.size());
+    for (std::size_t i = 0; i < in_collision.size(); ++i) {
+      in_collision[i] = {collisions.at(i).at(0).get<bool>(), collisions.at(i).at(1).get<bool>(),
+                         collisions.at(i).at(2).get<bool>()};
+    }
+    sim::restoreDynamics(*dynamics_, checkpoint.at("dynamics"));
+    if (std::abs(dynamics_->time() - double(step) * config_.step_s) > 1e-6) {
+      throw bad(fmt::format("the checkpoint's step {} is not at its time {} s with step_s {}", step,
+                            dynamics_->time(), config_.step_s));
+    }
+    resume_step_ = step;
+    plans_received_ = w.at("plans_received").get<std::uint64_t>();
+    commands_rejected_ = w.at("commands_rejected").get<std::uint64_t>();
+    collision_events_ = w.at("collision_events").get<std::uint64_t>();
+    goal_events_ = w.at("goal_events").get<std::uint64_t>();
+    last_collisions_ = std::move(in_collision);
+    last_at_goal_ = at_goal;
+    goals_reached_ = reached;
+    last_checkpoint_s_ = dynamics_->time();
+  } catch (const sim::CheckpointError& e) {
+    throw bad(e.what());
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(std::string("malformed world state: ") + e.what());
+  }
+  spdlog::info("resumed from the checkpoint at t = {:.3f} s (step {}): {} robots, {} dynamic obstacles",
+               dynamics_->time(), resume_step_, run_.robots.size(), dynamics_->obstacles().size());
+}
+
+void WorldService::writeCheckpoint(std::int64_t step, double t) {
+  if (options_.checkpoint.empty() || t < last_checkpoint_s_ + config_.checkpoint_period_s - kTimeEpsilon) {
+    return;
+  }
+  last_checkpoint_s_ = t;
+  try {
+    sim::writeCheckpointFile(options_.checkpoint, checkpointContent(step, t));
+    ++checkpoints_written_;
+  } catch (const std::exception& e) {
+    if (checkpoint_failures_++ == 0) {
+      spdlog::error("checkpoint not written: {} (a restart resumes from the last one written)", e.what());
+    }
+  }
 }
 
 WorldService::~WorldService() = default;
@@ -120,9 +214,10 @@ bool WorldService::waitForPeers() {
   const char* peers = motor_reader_ ? "controller" : "planner";
   spdlog::info("waiting up to {} s for {} {}(s) and {} recorder(s)", config_.start_timeout_s, robots, peers,
                options_.expect_readers);
+  const double t0 = dynamics_->time();
   while (!context_.shutdown.requested()) {
-    publishClock(0.0);
-    publishStates(0.0);
+    publishClock(t0);
+    publishStates(t0);
     if (trajectory_reader_) {
       monitor_.observe(*trajectory_reader_);
     }
@@ -136,8 +231,8 @@ bool WorldService::waitForPeers() {
     if (peersMatched() && recorders) {
       // Let the last matched peers receive the t = 0 state before time starts.
       context_.shutdown.waitFor(std::chrono::milliseconds(300));
-      publishClock(0.0);
-      publishStates(0.0);
+      publishClock(t0);
+      publishStates(t0);
       return true;
     }
     if (SteadyClock::now() > deadline) {
@@ -260,20 +355,22 @@ void WorldService::recordMetrics(double t) {
     for (int k = 0; k < 3; ++k) {
       const auto kind = static_cast<metrics::CollisionKind>(k);
       const auto [was, is] = flags[k];
-      if (was && !is) {
-        spdlog::info("collision ended: robot {} with {} at t = {:.3f} s", run_.robots[i].task.id.value,
-                     metrics::toString(kind), t);
-      }
-      if (!is || was) {
+      if (was == is) {
         continue;
       }
+      // One event where a contact begins and one where it ends (the first sample out of
+      // contact), so that tools/report measures the contact's duration.
       dds::CollisionEventSample e;
       e.header.stamp_s = t;
       e.header.robot_id = run_.robots[i].task.id;
       e.kind = toDds(kind);
       e.position = positions[i];
-      ++collision_events_;
-      spdlog::info("collision: robot {} with {} at t = {:.3f} s", e.header.robot_id.value, dds::toString(e.kind), t);
+      e.ended = was;
+      if (is) {
+        ++collision_events_;
+      }
+      spdlog::info("collision {}: robot {} with {} at t = {:.3f} s", is ? "began" : "ended", e.header.robot_id.value,
+                   dds::toString(e.kind), t);
       collision_writer_.write(std::move(e));
     }
     last_collisions_[i] = now;
@@ -371,6 +468,13 @@ std::string WorldService::summaryDetail(const std::string& end_reason, double t)
                    {"goal_events", goal_events_},
                    {"rejected_samples", monitor_.rejectedTotal()},
                    {"rejected_commands", commands_rejected_}};
+  if (!options_.checkpoint.empty()) {
+    j["checkpoints_written"] = checkpoints_written_;
+    j["checkpoint_failures"] = checkpoint_failures_;
+  }
+  if (resume_step_ > 0) {
+    j["resumed_at_s"] = double(resume_step_) * config_.step_s;
+  }
   if (trajectory_reader_) {
     j["plans_received"] = plans_received_;
     j["plans_late"] = c.late;
@@ -391,14 +495,19 @@ int WorldService::run() {
                       signalled ? summaryDetail("signal", 0.0) : "robot processes did not match before start_timeout_s");
     return signalled ? service_kit::kExitOk : service_kit::kExitFailure;
   }
-  lifecycle_.report(dds::LifecycleState::kRunning, "clock started");
-  recordMetrics(0.0);
+  std::int64_t k = resume_step_;
+  double t = dynamics_->time();
+  lifecycle_.report(dds::LifecycleState::kRunning,
+                    k == 0 ? std::string("clock started") : fmt::format("clock resumed at t = {:.3f} s", t));
+  recordMetrics(t);
   const double dt = config_.step_s;
   const auto odometry_every = std::max<std::int64_t>(1, std::llround(config_.odometry_period_s / dt));
-  const auto wall_start = SteadyClock::now();
+  // Wall time runs from where it would have been at t (the real-time factor's schedule resumes).
+  const auto wall_start = SteadyClock::now() - (config_.real_time_factor > 0.0
+                                                    ? seconds(t / config_.real_time_factor)
+                                                    : std::chrono::nanoseconds(0));
   std::deque<std::pair<SteadyClock::time_point, double>> rate_window;
-  std::int64_t k = 0;
-  double t = 0.0;
+  writeCheckpoint(k, t);
   std::optional<std::string> reason;
   while (!(reason = endReason(t))) {
     ++k;
@@ -425,6 +534,7 @@ int WorldService::run() {
     publishClock(t);
     if (k % odometry_every == 0) {
       publishStates(t);
+      writeCheckpoint(k, t);
       if (config_.lock_step) {
         waitForLockStep(t);
       }

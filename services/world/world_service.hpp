@@ -21,6 +21,8 @@
 #include "service_kit/service_main.hpp"
 #include "service_kit/trace.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -33,11 +35,17 @@ namespace mrnav::world {
 struct WorldOptions {
   /// Readers of the event topics (recorders) to wait for before the clock starts, >= 0.
   int expect_readers{0};
+  /// Checkpoint file written every stack.world.checkpoint_period_s (empty: none).
+  std::string checkpoint;
+  /// A checkpoint (sim::readCheckpointFile) to resume the run from, null for a fresh run.
+  nlohmann::json resume;
 };
 
 /// The world service. Identity type. The constructor creates every DDS entity (throws
 /// dds::ProfileError / dds::DdsError), draws the run (scenario::drawRun) and builds its dynamics
-/// (sim::makeDynamics).
+/// (sim::makeDynamics); with options.resume it restores the dynamics and the event bookkeeping
+/// from that checkpoint (throws UsageError when it does not belong to this scenario, seed and
+/// dynamics), so that the run continues at the checkpoint's time (docs/faults.md).
 class WorldService {
  public:
   WorldService(service_kit::ServiceContext& context, const WorldOptions& options);
@@ -62,6 +70,9 @@ class WorldService {
   [[nodiscard]] std::optional<std::string> endReason(double t) const;
   void linger(double t);
   [[nodiscard]] std::string summaryDetail(const std::string& end_reason, double t) const;
+  [[nodiscard]] nlohmann::json checkpointContent(std::int64_t step, double t) const;
+  void restore(const nlohmann::json& checkpoint);
+  void writeCheckpoint(std::int64_t step, double t);
 
   service_kit::ServiceContext& context_;
   WorldOptions options_;
@@ -94,6 +105,10 @@ class WorldService {
   std::uint64_t collision_events_{0};
   std::uint64_t goal_events_{0};
   double measured_rtf_{0.0};
+  std::int64_t resume_step_{0};   ///< loop step the run starts from (a restored checkpoint's)
+  double last_checkpoint_s_{-1.0};
+  std::uint64_t checkpoints_written_{0};
+  std::uint64_t checkpoint_failures_{0};
 };
 
 }  // namespace mrnav::world

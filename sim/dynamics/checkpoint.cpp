@@ -226,7 +226,8 @@ void KinematicDynamics::restoreState(const json& state) {
   counters.activated = count(c, "activated", where + ".counters");
   ObstacleSwarm obstacles = obstacles_;
   obstacles.restoreState(field(state, "obstacles", where));
-  if (std::abs(obstacles.time() - t) > 1e-9) {
+  // (A swarm without obstacles is not advanced: its time stays 0.)
+  if (obstacles.size() > 0 && std::abs(obstacles.time() - t) > 1e-9) {
     throw CheckpointError(where + ".obstacles.time_s: " + std::to_string(obstacles.time()) +
                           " differs from the dynamics' time " + std::to_string(t));
   }

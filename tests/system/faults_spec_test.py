@@ -22,11 +22,18 @@ class ParseTest(unittest.TestCase):
         self.assertEqual((s.kind, s.module, s.at_s, s.for_s), ("stop", "safe_controller", 5.5, 2.0))
         p = faults.parse("partition:robot:7@1s+3s", 8, MODULES)
         self.assertEqual((p.kind, p.module, p.robot, p.for_s), ("partition", None, 7, 3.0))
+        self.assertEqual(k.unit, "robot_2.medium_horizon_planner")
+        w = faults.parse("kill:world@3s", 8, MODULES)
+        self.assertEqual((w.kind, w.module, w.robot, w.unit), ("kill", "world", None, "world"))
+        r = faults.parse("stop:recorder@3s+1s", 8, MODULES)
+        self.assertEqual((r.kind, r.unit, r.for_s), ("stop", "recorder", 1.0))
 
     def test_rejections_name_the_spec(self):
         for spec, reason in [("kill:planner:8@1s", "8 robots"), ("boom:planner:1@1s", "expected"),
                              ("kill:planner:1@1s+2s", "no duration"), ("stop:planner:1@1s", "duration"),
-                             ("partition:planner:1@1s+1s", "targets a robot"), ("kill:world:1@1s", "expected")]:
+                             ("partition:planner:1@1s+1s", "targets a robot"),
+                             ("kill:world:1@1s", "no robot's process"), ("partition:world@1s+1s", "targets a robot"),
+                             ("kill:planner@1s", "needs a robot id"), ("kill:robot:1@1s", "expected one of")]:
             with self.assertRaises(faults.FaultError) as e:
                 faults.parse(spec, 8, MODULES)
             self.assertIn(spec, str(e.exception))
@@ -67,6 +74,28 @@ class AnalyseTest(unittest.TestCase):
         never = faults.parse("kill:planner:3@3s", 8, MODULES)
         never.injected_sim_s, never.ended_sim_s = 3.0, 3.1
         self.assertEqual(faults.analyse([never], [], [], Path(fh.name))["recovered"], 0)
+        Path(fh.name).unlink()
+
+    def test_world_and_recorder_outputs(self):
+        """The world recovers with its next odometry of any robot, the recorder with its next
+        recorded clock tick; a restart marker (no sample) and a cut line are no output."""
+        world = faults.parse("kill:world@3s", 8, MODULES)
+        world.injected_sim_s, world.ended_sim_s = 3.0, 3.05
+        recorder = faults.parse("kill:recorder@5s", 8, MODULES)
+        recorder.injected_sim_s, recorder.ended_sim_s = 5.0, 5.0
+        lines = [json.dumps({"topic": "mrnav/odometry", "recv_sim_s": 3.0, "sample": {"header": {"robot": 1}}}),
+                 json.dumps({"topic": "mrnav/odometry", "recv_sim_s": 3.2, "sample": {"header": {"robot": 3}}}),
+                 '{"topic": "mrnav/clock", "recv_si',
+                 json.dumps({"topic": "mrnav/recorder", "recv_sim_s": 5.0, "restart": {"cut_line": True}}),
+                 json.dumps({"topic": "mrnav/clock", "recv_sim_s": 5.3, "sample": {"header": {"robot": 4294967295}}})]
+        with tempfile.NamedTemporaryFile("w", suffix=".jsonl", delete=False) as fh:
+            fh.write("\n".join(lines) + "\n")
+        restarts = [{"process": "world", "robot": None}, {"process": "recorder", "robot": None}]
+        out = faults.analyse([world, recorder], restarts, [], Path(fh.name))
+        self.assertEqual(out["restarts_by_process"], {"world": 1, "recorder": 1})
+        self.assertEqual(out["recovered"], 2)
+        self.assertAlmostEqual(out["events"][0]["recovery_s"], 0.15)
+        self.assertAlmostEqual(out["events"][1]["recovery_s"], 0.3)
         Path(fh.name).unlink()
 
 

@@ -5,7 +5,8 @@ launch.json, processes.json and summary.json (its `faults` section), never on ou
 
   faults_test.py CASE --bin DIR --work DIR [--domain N]
 
-CASE: planner_kill | controller_kill | partition | frozen. Exit 0 pass, 1 fail, 77 skipped.
+CASE: planner_kill | controller_kill | partition | frozen | world_recorder_kill. Exit 0 pass,
+1 fail, 77 skipped.
 Each case asserts: the run ends with the world's all-at-goal (or every robot landed and
 accounted for), no teammate collision, the fault injected and recovered from, the restart
 counted, and no process or Fast DDS shared-memory file left behind.
@@ -13,6 +14,7 @@ counted, and no process or Fast DDS shared-memory file left behind.
 
 import argparse
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -158,9 +160,53 @@ def case_partition(args):
         return stack_test.SKIP
 
 
+def bad_checkpoint_rejected(args, scenario):
+    """A restarted world given a corrupt checkpoint stops with exit code 2 and says why (no DDS
+    entity is created: the checkpoint is read first)."""
+    bad = Path(args.work) / "corrupt.checkpoint.json"
+    bad.write_text('{"format": "mrnav-world-checkpoint", "version": 1, "dynamics": {"ti')  # cut mid-write
+    qos = REPO / "deploy" / "qos"
+    proc = subprocess.run([str(Path(args.bin) / "mrnav-world"), "--scenario", str(scenario), "--resume", str(bad),
+                           "--profile-file", str(qos / "qos_classes.xml"), "--profile-file", str(qos / "link_clean.xml"),
+                           "--profile", "mrnav_link_clean_udp", "--domain", str(args.domain), "--log-level", "warn"],
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=60, check=False)
+    check(proc.returncode == 2 and "--resume" in proc.stdout and "corrupt" in proc.stdout,
+          f"a corrupt checkpoint: exit code 2 naming it ({proc.returncode}: {proc.stdout.strip()[-300:]})")
+
+
+def case_world_recorder_kill(args):
+    # The world is killed mid-run and resumes from its checkpoint; later the recorder is killed
+    # and appends to the recording. Both restart 0.2 s (wall) after their end.
+    scenario = scenario_with_restarts(
+        SCENARIOS / "kinematic_8.yaml", Path(args.work), robots=ROBOTS,
+        replace={"  restart:\n": "  restart:\n    world: {policy: on_failure, max_restarts: 1, backoff_s: 0.2}\n"
+                                 "    recorder: {policy: on_failure, max_restarts: 1, backoff_s: 0.2}\n"})
+    bad_checkpoint_rejected(args, scenario)
+    summary, processes = fault_run(args, scenario, ["kill:world@2.5s", "kill:recorder@4s"], robots=ROBOTS)
+    f = summary["faults"]
+    check(f["restarts"] == 2 and f["restarts_by_process"] == {"world": 1, "recorder": 1},
+          f"summary.json counts one world and one recorder restart ({f['restarts_by_process']})")
+    check(f["unplanned_process_ends"] == 0, f"no process ended but the killed ones ({f['unplanned']})")
+    for unit in ("world", "recorder"):
+        row = [p for p in processes if p["unit"] == unit]
+        check(row and row[0]["restarts"] == 1 and len(row[0]["pids"]) == 2,
+              f"processes.json: the {unit} ran twice ({row})")
+    world = summary["stack"]["world"]
+    kill = f["events"][0]
+    check(world.get("resumed_at_s") is not None and 2.0 <= world["resumed_at_s"] <= kill["injected_sim_s"] + 1e-6,
+          f"the restarted world continued the run from its checkpoint, not from t = 0 "
+          f"(resumed at {world.get('resumed_at_s')} s, killed at {kill['injected_sim_s']} s)")
+    stack = summary["stack"]
+    check(stack["recorder_restarts"] == 1, f"the recording has one recorder restart marker ({stack['recorder_restarts']})")
+    check(stack["planners_reported"] == ROBOTS and stack["robots_with_odometry"] == ROBOTS,
+          f"the appended recording holds every planner's report and every robot's odometry "
+          f"({stack['planners_reported']}, {stack['robots_with_odometry']})")
+    check(stack["malformed_lines"] <= 1, f"at most the line cut by the SIGKILL is malformed ({stack['malformed_lines']})")
+
+
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("case", choices=["planner_kill", "controller_kill", "partition", "frozen"])
+    p.add_argument("case", choices=["planner_kill", "controller_kill", "partition", "frozen", "world_recorder_kill"])
     p.add_argument("--bin", required=True)
     p.add_argument("--work", required=True)
     p.add_argument("--domain", type=int, default=170, help="DDS domain id of the run")
@@ -168,7 +214,8 @@ def main():
     args = p.parse_args()
     try:
         rc = {"planner_kill": case_planner_kill, "controller_kill": case_controller_kill,
-              "partition": case_partition, "frozen": case_frozen}[args.case](args)
+              "partition": case_partition, "frozen": case_frozen,
+              "world_recorder_kill": case_world_recorder_kill}[args.case](args)
     except Failure as e:
         print(f"FAIL: {e}", flush=True)
         return 1

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@ int main(int argc, char** argv) {
   namespace kit = mrnav::service_kit;
   std::string out_file = "recording.jsonl";
   std::vector<std::string> formats{"jsonl"};
+  bool append = false;
   const kit::ServiceSpec spec{
       "recorder", kit::RobotArgument::kNone, [&](CLI::App& app) {
         app.add_option("--out", out_file,
@@ -22,15 +24,22 @@ int main(int argc, char** argv) {
             ->delimiter(',')
             ->check(CLI::IsMember({"jsonl", "mcap"}))
             ->capture_default_str();
+        app.add_flag("--append", append,
+                     "continue an existing JSON-lines recording after a restart marker (a restarted "
+                     "recorder, docs/faults.md); jsonl only");
       }};
   return kit::runService(argc, argv, spec, [&](kit::ServiceContext& context) {
     namespace rec = mrnav::record;
     std::vector<std::unique_ptr<rec::RecordingSink>> sinks;
     std::string description;
     const std::filesystem::path out(out_file);
+    if (append && std::find(formats.begin(), formats.end(), "mcap") != formats.end()) {
+      throw kit::UsageError("--append: an MCAP recording cannot be continued (use --format jsonl)");
+    }
+    const double start_sim_s = append ? rec::lastRecordedSimTime(out_file) : 0.0;
     for (const std::string& format : formats) {
       if (format == "jsonl") {
-        sinks.push_back(rec::makeJsonlSink(out_file));
+        sinks.push_back(rec::makeJsonlSink(out_file, append));
         description += (description.empty() ? "" : " and ") + out_file;
       } else {
         const std::string mcap = std::filesystem::path(out).replace_extension(".mcap").string();
@@ -39,7 +48,10 @@ int main(int argc, char** argv) {
         description += (description.empty() ? "" : " and ") + mcap + " (+ " + scene + ")";
       }
     }
-    mrnav::record::Recorder recorder(context, rec::fanOut(std::move(sinks)), description);
+    if (append) {
+      description += " (appended after a restart, clock from t = " + std::to_string(start_sim_s) + " s)";
+    }
+    mrnav::record::Recorder recorder(context, rec::fanOut(std::move(sinks)), description, start_sim_s);
     return recorder.run();
   });
 }

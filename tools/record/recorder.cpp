@@ -64,12 +64,13 @@ class Tap final : public TopicTap {
 }  // namespace
 
 Recorder::Recorder(service_kit::ServiceContext& context, std::unique_ptr<RecordingSink> sink,
-                   std::string description)
+                   std::string description, double start_sim_s)
     : context_(context),
       sink_(std::move(sink)),
       description_(std::move(description)),
       participant_(context.options.participant_profile, context.participantOptions()),
-      notifier_(std::make_shared<dds::Notifier>()) {
+      notifier_(std::make_shared<dds::Notifier>()),
+      latest_sim_s_(start_sim_s) {
   namespace t = dds::topics;
   namespace q = dds::qos;
   const dds::ValidationContext v = context.validation();

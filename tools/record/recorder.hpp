@@ -39,8 +39,10 @@ class TopicTap {
 /// per topic; `sink` receives the samples (`description` names it in the log).
 class Recorder {
  public:
+  /// `start_sim_s`: the clock until the first tick arrives (a restarted recorder continues the
+  /// recording's recv_sim_s).
   Recorder(service_kit::ServiceContext& context, std::unique_ptr<RecordingSink> sink,
-           std::string description);
+           std::string description, double start_sim_s = 0.0);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;

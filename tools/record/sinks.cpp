@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <locale>
 #include <map>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include "map/obstacle_map.hpp"
 #include "record/sample_json.hpp"
 #include "scenario/run_setup.hpp"
+#include "service_kit/trace.hpp"
 
 namespace mrnav::record {
 namespace {
@@ -19,11 +21,37 @@ using recording::RobotDisplayState;
 
 class JsonlSink final : public RecordingSink {
  public:
-  explicit JsonlSink(const std::string& path) : path_(path), out_(path, std::ios::out | std::ios::trunc) {
+  JsonlSink(const std::string& path, bool append) : path_(path) {
+    std::uintmax_t size = 0;
+    bool cut = false;
+    if (append) {
+      std::ifstream in(path, std::ios::binary | std::ios::ate);
+      if (in) {
+        size = static_cast<std::uintmax_t>(in.tellg());
+        if (size > 0) {
+          in.seekg(-1, std::ios::end);
+          cut = in.get() != '\n';
+        }
+      }
+    }
+    const double sim = append ? lastRecordedSimTime(path) : 0.0;
+    out_.open(path, append ? std::ios::out | std::ios::app : std::ios::out | std::ios::trunc);
     if (!out_) {
       throw std::runtime_error(path + ": cannot open the recording for writing");
     }
     out_.imbue(std::locale::classic());
+    if (append) {
+      if (cut) {
+        out_ << '\n';
+      }
+      out_ << json{{"topic", "mrnav/recorder"},
+                   {"recv_wall_s", service_kit::wallNow()},
+                   {"recv_sim_s", sim},
+                   {"restart", {{"appended_at_byte", size}, {"cut_line", cut}}}}
+                  .dump()
+           << '\n';
+      out_.flush();
+    }
   }
   void sample(const std::string& topic, double recv_wall_s, double recv_sim_s, const json& sample) override {
     out_ << json{{"topic", topic}, {"recv_wall_s", recv_wall_s}, {"recv_sim_s", recv_sim_s}, {"sample", sample}}.dump()
@@ -42,6 +70,37 @@ class JsonlSink final : public RecordingSink {
   std::string path_;
   std::ofstream out_;
 };
+
+}  // namespace
+
+double lastRecordedSimTime(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) {
+    return 0.0;
+  }
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = std::max<std::streamoff>(0, size - 65536);
+  in.seekg(from);
+  std::string tail(static_cast<std::size_t>(size - from), '\0');
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  // Only complete lines count: the last piece may be half written.
+  std::size_t end = tail.rfind('\n');
+  while (end != std::string::npos && end > 0) {
+    const std::size_t begin = tail.rfind('\n', end - 1);
+    const std::size_t start = begin == std::string::npos ? 0 : begin + 1;
+    const json j = json::parse(tail.substr(start, end - start), nullptr, false);
+    if (!j.is_discarded() && j.is_object() && j.contains("recv_sim_s") && j.at("recv_sim_s").is_number()) {
+      return j.at("recv_sim_s").get<double>();
+    }
+    if (begin == std::string::npos) {
+      break;
+    }
+    end = begin;
+  }
+  return 0.0;
+}
+
+namespace {
 
 double nonNegative(double t) { return std::isfinite(t) && t > 0.0 ? t : 0.0; }
 
@@ -92,7 +151,7 @@ class StackScene {
             geometry::Hyperplane(vectorFromJson(h.at("normal")), h.at("offset").get<double>())});
       }
       has_planes_ = true;
-    } else if (topic == dds::topics::kCollisions && known) {
+    } else if (topic == dds::topics::kCollisions && known && !s.value("ended", false)) {
       collided_[robot] = true;
     } else if (topic == dds::topics::kGoals && known) {
       at_goal_[robot] = true;
@@ -244,7 +303,9 @@ json inferJsonSchema(const json& example) {
   return json{{"type", "null"}};
 }
 
-std::unique_ptr<RecordingSink> makeJsonlSink(const std::string& path) { return std::make_unique<JsonlSink>(path); }
+std::unique_ptr<RecordingSink> makeJsonlSink(const std::string& path, bool append) {
+  return std::make_unique<JsonlSink>(path, append);
+}
 
 std::unique_ptr<RecordingSink> makeMcapSink(const std::string& path, const std::string& scene_json,
                                             const scenario::Scenario& scenario, std::uint64_t seed) {

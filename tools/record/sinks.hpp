@@ -35,8 +35,16 @@ class RecordingSink {
 [[nodiscard]] nlohmann::json inferJsonSchema(const nlohmann::json& example);
 
 /// recording.jsonl: {"topic", "recv_wall_s", "recv_sim_s", "sample"} per line and a final
-/// {"topic": "mrnav/recorder", "statistics": ...} line.
-[[nodiscard]] std::unique_ptr<RecordingSink> makeJsonlSink(const std::string& path);
+/// {"topic": "mrnav/recorder", "statistics": ...} line. With `append` (a restarted recorder,
+/// docs/faults.md) the file is continued: a line the previous recorder left half written is
+/// closed with a newline (it stays one malformed line), then a restart marker
+/// {"topic": "mrnav/recorder", "recv_wall_s", "recv_sim_s", "restart": {"appended_at_byte", "cut_line"}}
+/// precedes the new samples.
+[[nodiscard]] std::unique_ptr<RecordingSink> makeJsonlSink(const std::string& path, bool append = false);
+
+/// recv_sim_s of the last complete line of a JSON-lines recording that has one (0 when the file
+/// is missing or has none): where a restarted recorder's clock resumes.
+[[nodiscard]] double lastRecordedSimTime(const std::string& path);
 
 /// recording.mcap: channel per topic (message encoding json, schema encoding jsonschema, schema
 /// named "mrnav.<topic>"), log time = recv_sim_s, publish time = the sample's header stamp; the

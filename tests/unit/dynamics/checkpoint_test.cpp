@@ -84,6 +84,17 @@ TEST(WorldCheckpoint, FileRoundTripContinuesTheRunExactly) {
   std::filesystem::remove(path);
 }
 
+TEST(WorldCheckpoint, RoundTripWithoutDynamicObstacles) {
+  KinematicDynamics original(kStarts);
+  drive(original, 0.0, 2.2);
+  KinematicDynamics restored(kStarts);
+  restoreDynamics(restored, saveDynamics(original));
+  expectSameState(original, restored);
+  drive(original, 2.2, 4.0);
+  drive(restored, 2.2, 4.0);
+  expectSameState(original, restored);
+}
+
 TEST(WorldCheckpoint, RejectsACheckpointOfAnotherScenarioAndKeepsTheState) {
   KinematicDynamics original = makeWorld();
   drive(original, 0.0, 1.0);
