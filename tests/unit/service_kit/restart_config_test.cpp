@@ -19,7 +19,8 @@ std::string violations(const std::string& yaml) {
 
 TEST(RestartConfig, DefaultsNeverRestart) {
   const StackConfig config = core::loadConfig<StackConfig>(YAML::Load("{}"), "stack");
-  for (const RestartPolicy* p : {&config.restart.planner, &config.restart.controller}) {
+  for (const RestartPolicy* p :
+       {&config.restart.planner, &config.restart.controller, &config.restart.world, &config.restart.recorder}) {
     EXPECT_EQ(p->policy, "never");
     EXPECT_EQ(p->max_restarts, 3);
     EXPECT_DOUBLE_EQ(p->backoff_s, 0.5);
@@ -45,8 +46,14 @@ TEST(RestartConfig, RejectsBadValuesAndUnknownKeysWithTheirPath) {
             std::string::npos);
   EXPECT_NE(violations("restart: {planner: {backoff_s: -0.1}}").find("stack.restart.planner.backoff_s"),
             std::string::npos);
-  // The world and the recorder are not restartable: no key for them.
-  EXPECT_NE(violations("restart: {world: {policy: always}}").find("stack.restart.world"), std::string::npos);
+  EXPECT_NE(violations("restart: {world: {policy: sometimes}}").find("stack.restart.world.policy"),
+            std::string::npos);
+  EXPECT_NE(violations("restart: {recorder: {backoff_s: -1}}").find("stack.restart.recorder.backoff_s"),
+            std::string::npos);
+  EXPECT_NE(violations("restart: {commander: {policy: always}}").find("stack.restart.commander"), std::string::npos);
+  EXPECT_NE(violations("world: {checkpoint_period_s: 0.001}").find("stack.world.checkpoint_period_s"),
+            std::string::npos);
+  EXPECT_EQ(violations("restart: {world: {policy: on_failure}, recorder: {policy: always, max_restarts: 1}}"), "");
   EXPECT_EQ(violations("restart: {planner: {policy: always, max_restarts: 0, backoff_s: 0}}"), "");
 }
 
