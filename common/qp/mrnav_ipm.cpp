@@ -53,7 +53,10 @@ constexpr double kRefinementTolerance = 1e-10;
 constexpr double kStepFraction = 0.995;
 // Scaled dual norm above which the iterates are tested for a Farkas certificate.
 constexpr double kCertificateDualNorm = 1e6;
-// Largest stationarity error of an accepted certificate, relative to its support value.
+// Largest stationarity error ||E'y + C'(zl - zu)|| of an accepted certificate and smallest support
+// value, both in scaled units for multipliers normalised to unit infinity norm. The two are
+// separate absolute tests: a stationarity error relative to the support lets large bounds
+// (support ~1e5) turn far-from-stationary multipliers into a certificate.
 constexpr double kCertificateTolerance = 1e-6;
 
 using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
@@ -592,7 +595,8 @@ double Ipm::maxStep() const {
 bool Ipm::infeasibilityCertificate(std::string& detail) {
   // Farkas: E'y + C'(zl - zu) = 0 with zl, zu >= 0 and b'y + lo'zl - hi'zu > 0 proves that no x
   // satisfies the constraints. The diverging multipliers of an infeasible problem approach
-  // such a direction; it is accepted when it holds to kCertificateTolerance.
+  // such a direction; it is accepted when, after normalising the multipliers, the stationarity
+  // error is at most kCertificateTolerance and the support at least kCertificateTolerance.
   const double norm = std::max({zl_.lpNorm<Eigen::Infinity>(), zu_.lpNorm<Eigen::Infinity>(),
                                 y_.lpNorm<Eigen::Infinity>()});
   if (norm < kCertificateDualNorm) {
@@ -600,7 +604,7 @@ bool Ipm::infeasibilityCertificate(std::string& detail) {
   }
   const double stationarity = (et_y_ + ct_nu_).lpNorm<Eigen::Infinity>() / norm;
   const double support = (b_.dot(y_) + lo_.dot(has_lo_.cwiseProduct(zl_)) - hi_.dot(has_hi_.cwiseProduct(zu_))) / norm;
-  if (support > 0.0 && stationarity <= kCertificateTolerance * support) {
+  if (support > kCertificateTolerance && stationarity <= kCertificateTolerance) {
     std::ostringstream out;
     out << "Farkas certificate: normalised support " << support << ", stationarity " << stationarity;
     detail = out.str();

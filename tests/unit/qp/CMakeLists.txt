@@ -1,1 +1,1 @@
-mrnav_unit_test(NAME qp SOURCES problem_builder_test.cpp solver_test.cpp DEPS mrnav::qp)
+mrnav_unit_test(NAME qp SOURCES captured_problem_test.cpp problem_builder_test.cpp solver_test.cpp DEPS mrnav::qp)
