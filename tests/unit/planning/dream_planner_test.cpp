@@ -72,6 +72,20 @@ TEST(DreamConfig, DefaultsAreTheDissertationsAndValidate) {
   }
 }
 
+/// The 8 m crossing of the column-field tests below: 6 m/s and 8 m/s^2 limits.
+RobotTask columnCrossingTask(const Vector3& start) {
+  RobotTask task = makeTask(start, start + Vector3(8, 0, 0));
+  task.max_derivative = {6.0, 8.0};
+  return task;
+}
+
+/// A search budget that finds the optimal path through the column fields below.
+DreamConfig columnCrossingConfig() {
+  DreamConfig config = deterministicConfig();
+  config.max_expansions = 40000;
+  return config;
+}
+
 TEST(DreamTrajectory, MeetsContinuityLimitsAndObstacleConstraints) {
   // A forest-like field of columns between start and goal, the robot moving at the start.
   map::ObstacleMap map(0.5);
@@ -80,11 +94,8 @@ TEST(DreamTrajectory, MeetsContinuityLimitsAndObstacleConstraints) {
     map.addBox(AlignedBox(c + Vector3(-0.5, -0.5, 0.0), c + Vector3(0.5, 0.5, 5.0)));
   }
   const Vector3 start(0, 0, 2);
-  RobotTask task = makeTask(start, Vector3(8, 0, 2));
-  task.max_derivative = {6.0, 8.0};
-  DreamConfig config = deterministicConfig();
-  config.max_expansions = 40000;
-  DreamPlanner planner(task, config);
+  const RobotTask task = columnCrossingTask(start);
+  DreamPlanner planner(task, columnCrossingConfig());
   Snapshot s = atRest(start, 2);
   s.state[1] = Vector3(1.5, 0.5, 0.0);
   s.state[2] = Vector3(0.5, 0.0, 0.0);
@@ -128,11 +139,8 @@ TEST(DreamTrajectory, EveryAvoidedRegionIsEitherSkippedOrSeparated) {
     map.addBox(AlignedBox(c, c + Vector3(0.5, 0.5, 0.5)));
   }
   const Vector3 start(0, 0, 2);
-  RobotTask task = makeTask(start, Vector3(8, 0, 2));
-  task.max_derivative = {6.0, 8.0};
-  DreamConfig config = deterministicConfig();
-  config.max_expansions = 40000;
-  DreamPlanner planner(task, config);
+  const RobotTask task = columnCrossingTask(start);
+  DreamPlanner planner(task, columnCrossingConfig());
   Snapshot s = atRest(start, 2);
   s.obstacles = &map;
   const PlanResult r = planner.plan(s);
