@@ -631,7 +631,7 @@ Decoded<BehaviorPredictionsSample> fromMessage(const msgs::BehaviorPredictions& 
       check.vector(b.velocity(), lim.max_speed_mps, "models.velocity", k);
       check.position(b.rotation_center(), "models.rotation_center", k);
       check.inRange(b.desired_speed(), 0.0, lim.max_speed_mps, "models.desired_speed", k);
-      check.inRange(b.repulsion_strength(), 0.0, 1e9, "models.repulsion_strength", k);
+      check.inRange(b.repulsion_strength(), -1e9, 1e9, "models.repulsion_strength", k);
       check.inRange(b.probability(), 0.0, 1.0, "models.probability", k);
       sum += b.probability();
     }

@@ -53,8 +53,8 @@ Vector3 RotatingMovement::desiredVelocity(const Vector3& position) const {
 }
 
 RepulsiveInteraction::RepulsiveInteraction(double strength) : strength_(strength) {
-  if (!std::isfinite(strength) || strength < 0.0) {
-    throw std::invalid_argument("RepulsiveInteraction: strength must be finite and >= 0, got " +
+  if (!std::isfinite(strength)) {
+    throw std::invalid_argument("RepulsiveInteraction: strength must be finite, got " +
                                 std::to_string(strength));
   }
 }

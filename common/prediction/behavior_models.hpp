@@ -58,7 +58,8 @@ class RotatingMovement final : public planning::MovementModel {
 /// the robot coincide (distance < 1e-9 m) the direction is undefined and only v~ is returned.
 class RepulsiveInteraction final : public planning::InteractionModel {
  public:
-  /// `strength` f [m^3/s] >= 0 (throws std::invalid_argument otherwise).
+  /// `strength` f [m^3/s], finite (throws std::invalid_argument otherwise); f > 0 repels, f < 0
+  /// attracts the obstacle to the robot (Table 6.4 exp. 19: f = -0.5).
   explicit RepulsiveInteraction(double strength);
   [[nodiscard]] Vector3 velocity(const Vector3& obstacle_position, const Vector3& desired_velocity,
                                  const Vector3& robot_position,

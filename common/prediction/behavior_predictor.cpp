@@ -43,6 +43,9 @@ void PredictorConfig::validate(core::Violations& out, const std::string& path) c
               joinPath(path, "max_desired_speed"), "in (0, 1000]", max_desired_speed);
   out.require(std::isfinite(max_repulsion_strength) && max_repulsion_strength >= 0.0 && max_repulsion_strength <= 1e6,
               joinPath(path, "max_repulsion_strength"), "in [0, 1e6]", max_repulsion_strength);
+  out.require(std::isfinite(min_repulsion_strength) && min_repulsion_strength >= -1e6 &&
+                  min_repulsion_strength <= max_repulsion_strength,
+              joinPath(path, "min_repulsion_strength"), "in [-1e6, max_repulsion_strength]", min_repulsion_strength);
   out.require(std::isfinite(rotation_fit_smoothing) && rotation_fit_smoothing > 0.0 && rotation_fit_smoothing <= 1e3,
               joinPath(path, "rotation_fit_smoothing"), "in (0, 1000]", rotation_fit_smoothing);
   out.require(fit_max_iterations >= 1 && fit_max_iterations <= 1000, joinPath(path, "fit_max_iterations"),

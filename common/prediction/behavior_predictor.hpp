@@ -52,8 +52,13 @@ struct PredictorConfig {
   /// [0, max_desired_speed] (the text's largest obstacle speed is 5 m/s, Table 6.5).
   double max_desired_speed{10.0};
   /// Upper bound of the repulsion strength estimates f^ [m^3/s], in [0, 1e6]; estimates are in
-  /// [0, max_repulsion_strength] (the text's largest strength is 6, Table 6.4).
+  /// [min_repulsion_strength, max_repulsion_strength] (the text's largest strength is 6, Table 6.4).
   double max_repulsion_strength{10.0};
+  /// Lower bound of the repulsion strength estimates f^ [m^3/s], in [-1e6, max_repulsion_strength].
+  /// The default 0 models repelled obstacles only; a negative bound lets the fits model
+  /// obstacles attracted to the robot (Table 6.4 exp. 19 flies among obstacles with f^ = -0.5,
+  /// and its scenario sets -max_repulsion_strength).
+  double min_repulsion_strength{0.0};
   /// Smoothing a of the L1 rotation centre fit [m^2/s], in (0, 1e3]: |r| is replaced by the
   /// pseudo-Huber a (sqrt(a^2 + r^2) - a), which is |r| within a (docs/prediction.md).
   double rotation_fit_smoothing{1e-3};
@@ -83,6 +88,8 @@ struct PredictorConfig {
     v("max_desired_speed", max_desired_speed, "upper bound of desired speed estimates [m/s], in (0, 1000]");
     v("max_repulsion_strength", max_repulsion_strength,
       "upper bound of repulsion strength estimates [m^3/s], in [0, 1e6]");
+    v("min_repulsion_strength", min_repulsion_strength,
+      "lower bound of repulsion strength estimates [m^3/s], in [-1e6, max_repulsion_strength]; < 0 models attraction");
     v("rotation_fit_smoothing", rotation_fit_smoothing,
       "pseudo-Huber smoothing of the L1 rotation centre fit [m^2/s], in (0, 1000]");
     v("fit_max_iterations", fit_max_iterations, "iteration limit of each Ceres fit, in [1, 1000]");

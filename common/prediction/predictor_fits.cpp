@@ -115,7 +115,7 @@ class SmoothedAbsoluteDotCost final : public ceres::CostFunction {
 };
 
 // The s, f fit shared by the goal attractive and rotating predictors: v_k ~ s d_k + f u_k with
-// unit (or zero) directions d_k, s in [0, s_max], f in [0, f_max].
+// unit (or zero) directions d_k, s in [0, s_max], f in [f_min, f_max].
 BoxedLeastSquares2 fitSpeedAndRepulsion(const Eigen::Matrix3Xd& directions, const FitInput& input,
                                         const PredictorConfig& config) {
   const Eigen::Matrix3Xd& u = input.repulsion;
@@ -125,7 +125,8 @@ BoxedLeastSquares2 fitSpeedAndRepulsion(const Eigen::Matrix3Xd& directions, cons
   const double bb = u.squaredNorm();
   const double ar = directions.cwiseProduct(v).sum();
   const double br = u.cwiseProduct(v).sum();
-  return solveBoxedLeastSquares2(aa, ab, bb, ar, br, 0.0, config.max_desired_speed, 0.0, config.max_repulsion_strength);
+  return solveBoxedLeastSquares2(aa, ab, bb, ar, br, 0.0, config.max_desired_speed, config.min_repulsion_strength,
+                                 config.max_repulsion_strength);
 }
 
 Eigen::Matrix3Xd unitDirections(const Eigen::Matrix3Xd& vectors) {
@@ -304,7 +305,9 @@ ConstantVelocityFit fitConstantVelocityRepulsive(const FitInput& input, const Pr
   const Eigen::Matrix3Xd du = input.repulsion.colwise() - u_mean;
   const double den = du.squaredNorm();
   ConstantVelocityFit fit;
-  fit.repulsion = den > 0.0 ? std::clamp(du.cwiseProduct(dv).sum() / den, 0.0, config.max_repulsion_strength) : 0.0;
+  fit.repulsion = den > 0.0 ? std::clamp(du.cwiseProduct(dv).sum() / den, config.min_repulsion_strength,
+                                                  config.max_repulsion_strength)
+                                     : std::clamp(0.0, config.min_repulsion_strength, config.max_repulsion_strength);
   fit.velocity = v_mean - fit.repulsion * u_mean;
   return fit;
 }

@@ -35,7 +35,8 @@ template <class Range>
 
 /// Goal attractive repulsive predictor (Sec. 6.4.1.2): goal g^ minimising the mean squared
 /// distance to the rays p_k + t v_k, t >= 0, within the goal box, then s^ in
-/// [0, max_desired_speed] and f^ in [0, max_repulsion_strength] minimising the mean squared
+/// [0, max_desired_speed] and f^ in [min_repulsion_strength,
+/// max_repulsion_strength] minimising the mean squared
 /// velocity error.
 struct GoalAttractiveFit {
   Vector3 goal{Vector3::Zero()};  ///< g^ [m]

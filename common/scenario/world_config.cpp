@@ -25,9 +25,10 @@ void DynamicObstaclesConfig::validate(core::Violations& out, const std::string& 
   out.require(desired_speed >= 0.0, core::joinPath(path, "desired_speed"), ">= 0", desired_speed);
   out.require(std::isfinite(desired_speed_max) && desired_speed_max >= 0.0,
               core::joinPath(path, "desired_speed_max"), "finite and >= 0", desired_speed_max);
-  out.require(repulsion_strength >= 0.0, core::joinPath(path, "repulsion_strength"), ">= 0", repulsion_strength);
-  out.require(std::isfinite(repulsion_strength_max) && repulsion_strength_max >= 0.0,
-              core::joinPath(path, "repulsion_strength_max"), "finite and >= 0", repulsion_strength_max);
+  out.require(std::isfinite(repulsion_strength), core::joinPath(path, "repulsion_strength"), "finite",
+              repulsion_strength);
+  out.require(std::isfinite(repulsion_strength_max), core::joinPath(path, "repulsion_strength_max"), "finite",
+              repulsion_strength_max);
   out.require(decision_period_min > 0.0, core::joinPath(path, "decision_period_min"), "> 0", decision_period_min);
   out.require(decision_period_max >= decision_period_min, core::joinPath(path, "decision_period_max"),
               ">= decision_period_min", decision_period_max);

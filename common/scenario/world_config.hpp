@@ -44,8 +44,10 @@ struct DynamicObstaclesConfig {
   /// With a value > desired_speed, s^ is drawn per obstacle uniformly in [desired_speed, this]
   /// (Sec. 6.4.2.5: [0.5, 1.0] m/s) [m/s]; 0 (or <= desired_speed) = every obstacle desired_speed.
   double desired_speed_max{0.0};
-  double repulsion_strength{0.5};  ///< f^ of the repulsive interaction [m^3/s], >= 0 (0 = none)
-  /// With a value > repulsion_strength, f^ is drawn per obstacle uniformly in
+  /// f^ of the repulsive interaction [m^3/s], finite: > 0 repels, < 0 attracts the obstacle to
+  /// the robots (Table 6.4 exp. 19: -0.5), 0 = no interaction.
+  double repulsion_strength{0.5};
+  /// With a value other than 0 and > repulsion_strength, f^ is drawn per obstacle uniformly in
   /// [repulsion_strength, this] (Sec. 6.4.2.4: [0.2, 0.5]) [m^3/s]; 0 = every obstacle the same.
   double repulsion_strength_max{0.0};
   double decision_period_min{0.1};  ///< [s], > 0 (Sec. 6.4.1.4: 0.1 s)
@@ -66,9 +68,9 @@ struct DynamicObstaclesConfig {
     v("desired_speed", desired_speed, "desired speed of the movement models [m/s], >= 0");
     v("desired_speed_max", desired_speed_max,
       "> desired_speed: per-obstacle desired speed uniform in [desired_speed, this] [m/s]; 0 = fixed");
-    v("repulsion_strength", repulsion_strength, "repulsive interaction strength [m^3/s], >= 0");
+    v("repulsion_strength", repulsion_strength, "repulsive interaction strength [m^3/s], finite; < 0 attracts, 0 = none");
     v("repulsion_strength_max", repulsion_strength_max,
-      "> repulsion_strength: per-obstacle strength uniform in [repulsion_strength, this]; 0 = fixed");
+      "!= 0 and > repulsion_strength: per-obstacle strength uniform in [repulsion_strength, this]; 0 = fixed");
     v("decision_period_min", decision_period_min, "shortest decision period [s], > 0");
     v("decision_period_max", decision_period_max, "longest decision period [s], >= decision_period_min");
     v("max_speed", max_speed, "cap on the executed speed [m/s], > 0");

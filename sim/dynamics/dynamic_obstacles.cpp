@@ -36,7 +36,7 @@ ObstacleSwarm::ObstacleSwarm(const DynamicObstaclesConfig& config, std::uint64_t
   core::validateConfig(config_, "dynamic_obstacles");
   const Points at_rest(robot_positions.size(), Vector3::Zero());
   const std::shared_ptr<const planning::InteractionModel> shared_interaction =
-      config_.repulsion_strength > 0.0 ? std::make_shared<prediction::RepulsiveInteraction>(config_.repulsion_strength)
+      config_.repulsion_strength != 0.0 ? std::make_shared<prediction::RepulsiveInteraction>(config_.repulsion_strength)
                                        : nullptr;
   for (int i = 0; i < config_.count; ++i) {
     ObstacleState s;
@@ -63,7 +63,7 @@ ObstacleSwarm::ObstacleSwarm(const DynamicObstaclesConfig& config, std::uint64_t
           uniformIn(rng_, config_.rotation_centers.min, config_.rotation_centers.max), speed);
     }
     agent.interaction = shared_interaction;
-    if (config_.repulsion_strength_max > config_.repulsion_strength) {
+    if (config_.repulsion_strength_max != 0.0 && config_.repulsion_strength_max > config_.repulsion_strength) {
       agent.interaction = std::make_shared<prediction::RepulsiveInteraction>(
           std::uniform_real_distribution<double>(config_.repulsion_strength,
                                                  config_.repulsion_strength_max)(rng_));

@@ -126,7 +126,7 @@ TEST_F(PredictionConversion, MalformedPredictionsAreRejectedAndCounted) {
   msgs::BehaviorPredictions nan_speed = good;
   nan_speed.predictions()[0].models()[0].desired_speed(std::numeric_limits<double>::quiet_NaN());
   msgs::BehaviorPredictions negative = good;
-  negative.predictions()[0].models()[2].repulsion_strength(-0.5);
+  negative.predictions()[0].models()[2].repulsion_strength(-2e9);
   msgs::BehaviorPredictions too_likely = good;
   too_likely.predictions()[0].models()[1].probability(0.99);
   too_likely.predictions()[0].models()[2].probability(0.99);

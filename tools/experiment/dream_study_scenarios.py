@@ -20,10 +20,7 @@ STUDY_RUNS_MULTI = 100    # multi-robot experiments (Tables 6.14, 6.15)
 TEAM_INFINITE = 1000.0    # T_team = infinity: longer than any plan (DreamConfig needs finite)
 
 # Experiments of Tables 6.1-6.15 without a scenario file, and why.
-MISSING = {
-    19: "repulsion strength -0.5 (attracting obstacles): dynamic_obstacles.repulsion_strength "
-        "and the predictor's f^ estimate are >= 0",
-}
+MISSING = {}
 # Table 6.14's "Constraint" rows (DSHTs as hard constraints in the search) have no DREAM key:
 # only the "Cost" rows (DREAM's method, the default) have files.
 CONSTRAINT_ROWS_MISSING = "Table 6.14 'Constraint' rows: no DREAM option enforces DSHTs as search constraints"
@@ -133,6 +130,11 @@ def num(x):
     return repr(float(x)) if isinstance(x, float) else str(x)
 
 
+def attracting(f_hat):
+    """True when some obstacle's repulsion strength f^ can be negative (attraction)."""
+    return (f_hat[0] if isinstance(f_hat, tuple) else f_hat) < 0
+
+
 def speed_range(key, value):
     if isinstance(value, tuple):
         return f"  {key}: {num(value[0])}\n  {key}_max: {num(value[1])}"
@@ -196,7 +198,7 @@ def scenario(table, exp, p, label, title):
         "  goals: {min: [-12, -12, -2], max: [12, 12, 6]}",
         "  rotation_centers: {min: [-0.5, -0.5, 0], max: [0.5, 0.5, 6]}",
         "  movements: [goal_attractive, constant_velocity, rotating]",
-        "  # s^ [m/s] and f^ [m^3/s]: uniform per obstacle in [x, x_max] when x_max > x, else fixed",
+        "  # s^ [m/s] and f^ [m^3/s]: uniform per obstacle in [x, x_max] when x_max != 0 and x_max > x, else fixed",
         speed_range("desired_speed", p["s_hat"]),
         speed_range("repulsion_strength", p["f_hat"]),
         "  decision_period_min: 0.1       # re-decision period uniform in [0.1, 0.5] s",
@@ -207,6 +209,10 @@ def scenario(table, exp, p, label, title):
         f"  obstacle_inflation: {num(p['inflation'])}                  # planning inflation [m] (Table 6.12)",
         "  rate: 10.0",
         f"  static_map: {p['static_map']}",
+    ] + ([
+        "  # attracting obstacles (f^ < 0): the predictors' f^ estimates may be negative too",
+        "  predictor: {min_repulsion_strength: -10.0}",
+    ] if attracting(p["f_hat"]) else []) + [
         "planner:",
         "  name: dream",
         "  dream:",
@@ -214,6 +220,9 @@ def scenario(table, exp, p, label, title):
         f"    search_time_limit: {num(p['t_search'])}     # T_search [s] (wall time)",
         f"    teammate_horizon: {num(p['t_team'])}       # T_team [s]"
         + (" (infinity: longer than any plan)" if p["t_team"] == TEAM_INFINITE else ""),
+        "  # The studies are DREAM's; RLSS loads with the file's 0.4 s period (safety duration >= it).",
+        "  rlss: {safety_duration: 0.44}",
+        "  async_rlss: {safety_duration: 0.44}",
         "metrics:",
         "  goal_reach_distance: 0.25",
         "  deadlock_window: 1.0",

@@ -14,7 +14,7 @@
 #   --jobs J         worker threads per experiment (default 2; planning times are wall times,
 #                    use 1 for the avg. pl. dur. column)
 #   --only LIST      comma-separated experiment numbers or ranges A-B (default 93,...,104);
-#                    1-92 are the studies (exp. 19 has no scenario: docs/results/dream_studies.md)
+#                    1-92 are the studies (docs/results/dream_studies.md)
 #   --planners LIST  comma-separated subset of dream, sbc, rlss (default all registered ones)
 #   --bin PATH       mrnav-experiment to run (default build/bin/mrnav-experiment)
 #   --seed S         base seed: run r uses S + r (default the scenarios' seed 0)

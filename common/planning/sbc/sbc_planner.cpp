@@ -17,8 +17,10 @@ double boundingRadius(const geometry::AlignedBox& box) { return 0.5 * box.size()
 
 control::SbcConfig barrierConfig(const SbcPlannerConfig& c, const RobotTask& task) {
   if (task.max_derivative.size() < 2 || !(task.max_derivative[1] > 0.0) ||
-      !(task.max_derivative[0] > 0.0)) {
-    throw std::invalid_argument("sbc: the task needs gamma_1 > 0 and gamma_2 > 0 (max_derivative)");
+      !(task.max_derivative[0] > 0.0) || !std::isfinite(task.max_derivative[1])) {
+    throw std::invalid_argument(
+        "sbc: the task needs gamma_1 > 0 and a finite gamma_2 > 0 (robots.max_derivative): the barrier "
+        "certificates bound the acceleration");
   }
   control::SbcConfig b;
   b.max_acceleration = task.max_derivative[1] / std::sqrt(3.0);

@@ -37,7 +37,7 @@ dynamic_obstacles:
   goals: {min: [-12, -12, -2], max: [12, 12, 6]}
   rotation_centers: {min: [-0.5, -0.5, 0], max: [0.5, 0.5, 6]}
   movements: [goal_attractive, constant_velocity, rotating]
-  # s^ [m/s] and f^ [m^3/s]: uniform per obstacle in [x, x_max] when x_max > x, else fixed
+  # s^ [m/s] and f^ [m^3/s]: uniform per obstacle in [x, x_max] when x_max != 0 and x_max > x, else fixed
   desired_speed: 0.5
   desired_speed_max: 1.0
   repulsion_strength: 0.2
@@ -56,6 +56,9 @@ planner:
     desired_horizon: 2.5         # tau [s]
     search_time_limit: 0.075     # T_search [s] (wall time)
     teammate_horizon: 1.0       # T_team [s]
+  # The studies are DREAM's; RLSS loads with the file's 0.4 s period (safety duration >= it).
+  rlss: {safety_duration: 0.44}
+  async_rlss: {safety_duration: 0.44}
 metrics:
   goal_reach_distance: 0.25
   deadlock_window: 1.0

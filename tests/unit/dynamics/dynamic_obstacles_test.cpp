@@ -57,6 +57,21 @@ TEST(ObstacleSwarm, RepulsionAveragedOverRobotsPushesAway) {
   EXPECT_NEAR(close.states()[0].velocity.norm(), c.max_speed, 1e-9);
 }
 
+TEST(ObstacleSwarm, NegativeStrengthAttractsEveryObstacleAlike) {
+  // Table 6.4 exp. 19: f^ = -0.5 with repulsion_strength_max 0 is a fixed strength for every
+  // obstacle (no per-obstacle draw in [-0.5, 0]); the obstacle moves toward the robot.
+  DynamicObstaclesConfig c = constantVelocityOnly();
+  c.count = 3;
+  c.desired_speed = 0.0;
+  c.repulsion_strength = -0.5;
+  c.repulsion_strength_max = 0.0;
+  c.spawn = scenario::BoxSpec{Vector3(0, 0, 1), Vector3(0, 0, 1)};
+  const ObstacleSwarm s(c, 1, Points{Vector3(0, 0, 0)});
+  for (const auto& state : s.states()) {
+    EXPECT_TRUE(state.velocity.isApprox(Vector3(0, 0, -0.5), 1e-12));
+  }
+}
+
 TEST(ObstacleSwarm, ReDecidesWithinTheDecisionPeriod) {
   DynamicObstaclesConfig c;
   c.count = 1;

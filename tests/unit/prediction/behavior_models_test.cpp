@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <stdexcept>
 
 namespace mrnav::prediction {
@@ -35,6 +36,13 @@ TEST(BehaviorModels, RepulsionFallsWithTheSquareOfTheDistance) {
   EXPECT_EQ(r.velocity(Vector3::Zero(), desired, Vector3::Zero(), Vector3::Zero()), desired);
 }
 
+TEST(BehaviorModels, NegativeStrengthAttractsTowardTheRobot) {
+  const RepulsiveInteraction r(-0.5);
+  EXPECT_TRUE(r.velocity(Vector3(0, 0, 1), Vector3::Zero(), Vector3::Zero(), Vector3::Zero())
+                  .isApprox(Vector3(0, 0, -0.5), 1e-12));
+  EXPECT_THROW(RepulsiveInteraction(std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
+}
+
 TEST(BehaviorModels, InteractionIsAveragedOverRobots) {
   const ConstantVelocityMovement m(Vector3::Zero());
   const RepulsiveInteraction r(1.0);
@@ -50,7 +58,7 @@ TEST(BehaviorModels, InteractionIsAveragedOverRobots) {
 TEST(BehaviorModels, RejectsInvalidParameters) {
   EXPECT_THROW(GoalAttractiveMovement(Vector3::Zero(), -1.0), std::invalid_argument);
   EXPECT_THROW(RotatingMovement(Vector3::Zero(), std::nan("")), std::invalid_argument);
-  EXPECT_THROW(RepulsiveInteraction(-0.1), std::invalid_argument);
+  EXPECT_THROW(RepulsiveInteraction(std::numeric_limits<double>::infinity()), std::invalid_argument);
   EXPECT_THROW(ConstantVelocityMovement(Vector3(std::nan(""), 0, 0)), std::invalid_argument);
 }
 

@@ -297,6 +297,24 @@ TEST(PredictorFits, SpeedAndRepulsionStayInTheirRanges) {
     }
   }
   EXPECT_EQ(fitConstantVelocityRepulsive(makeFitInput(attracted), PredictorConfig{}).repulsion, 0.0);
+  // With a negative lower bound (Table 6.4 exp. 19) the same history is fitted exactly, f = -0.5.
+  PredictorConfig attraction;
+  attraction.min_repulsion_strength = -10.0;
+  const ConstantVelocityFit a = fitConstantVelocityRepulsive(makeFitInput(attracted), attraction);
+  EXPECT_NEAR(a.repulsion, -0.5, 1e-9);
+  EXPECT_LT((a.velocity - Vector3(0.8, 0, 0)).norm(), 1e-9);
+  attraction.min_repulsion_strength = -0.2;
+  EXPECT_NEAR(fitConstantVelocityRepulsive(makeFitInput(attracted), attraction).repulsion, -0.2, 1e-12);
+}
+
+TEST(PredictorFits, RepulsionLowerBoundIsValidated) {
+  PredictorConfig config;
+  config.min_repulsion_strength = 1.0;  // a positive floor below max_repulsion_strength (10)
+  EXPECT_NO_THROW(BehaviorPredictor{config});
+  config.min_repulsion_strength = 11.0;
+  EXPECT_THROW(BehaviorPredictor{config}, std::exception);
+  config.min_repulsion_strength = -std::numeric_limits<double>::infinity();
+  EXPECT_THROW(BehaviorPredictor{config}, std::exception);
 }
 
 TEST(PredictorFits, BoxedLeastSquaresMatchesBruteForce) {
@@ -510,9 +528,10 @@ TEST(PredictorConfig, ValidateReportsEveryViolationWithItsPath) {
   config.max_repulsion_strength = -1.0;
   config.rotation_fit_smoothing = 0.0;
   config.fit_max_iterations = 0;
+  config.min_repulsion_strength = std::nan("");
   core::Violations v;
   config.validate(v, "predictor");
-  EXPECT_EQ(v.items().size(), 7U);
+  EXPECT_EQ(v.items().size(), 8U);
   EXPECT_NE(v.items()[0].find("predictor.history_length"), std::string::npos);
   EXPECT_THROW(BehaviorPredictor{config}, core::ConfigError);
   core::Violations ok;

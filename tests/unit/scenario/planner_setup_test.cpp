@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "scenario/desired.hpp"
@@ -98,6 +99,12 @@ TEST(PlannerSetup, EveryShippedScenarioBuildsItsPlanners) {
     EXPECT_NO_THROW(validatePlannerSections(s));
     for (const std::string& name : planning::plannerNames()) {
       s.planner.name = name;
+      if (name == "sbc" && !std::isfinite(s.robots.max_derivative.back())) {
+        // The studies without derivative limits (Tables 6.2, 6.3) cannot fly SBC, whose barrier
+        // certificates bound the acceleration: it refuses them by name.
+        EXPECT_THROW((void)plannerFactory(s)(taskFor(s)), std::invalid_argument) << name;
+        continue;
+      }
       EXPECT_NO_THROW((void)plannerFactory(s)(taskFor(s))) << name;
     }
   }
