@@ -14,7 +14,7 @@ planning time per row, means over the runs) from every run's summary.json.
   --planners LIST   subset of bvc, async_bvc (default both; BVC runs only the Table 5.1 rows)
   --bound U         U [s] of the exp9_bound row (simulation.dsht.max_success_interval, default 3)
   --wall S          wall-time limit of one run [s] (launch.sh --duration; default per row: 90 s,
-                    140 s for exp6-exp8, 60 s for exp9); a run that reaches it ends with its robots
+                    140 s for exp6-exp7, 200 s for exp8, 60 s for exp9); a run that reaches it ends with its robots
                     where they are (deadlocked robots count as such)
   --tables-only     only rebuild the table from the runs already in OUT
 
@@ -53,7 +53,7 @@ ROWS = {
     "exp9_bound": ("table5_2_exp9.yaml", "mrnav_link_t52_exp9", {"async_bvc": (None, None, None, None)}),
 }
 ORDER = list(ROWS)
-WALL_S = {"exp6": 140.0, "exp7": 140.0, "exp8": 140.0, "exp9": 60.0}  # default 90 s
+WALL_S = {"exp6": 140.0, "exp7": 140.0, "exp8": 200.0, "exp9": 60.0}  # default 90 s
 
 
 def parse(argv):

@@ -46,9 +46,8 @@ stack:
   # The multi-process stack (deploy/launch.sh, docs/results/dsht.md "Table 5.1 and 5.2 in the
   # stack"): kinematic world (robots execute their plans exactly, as in the lab) in real time;
   # planning at the row's rate with the lab's seeded random phases (simulation.asynchrony), plans
-  # in effect 0.3 s after they start (the lab's planning_duration is 0.1 s; on the shared 2-core
-  # machine plans with a few hundred DSHT planes took up to 0.4 s of wall time, so a 0.1 s lag
-  # dropped them as late and the robots stopped signalling); DSHT frames every second
+  # in effect 0.1 s after they start (the lab's planning_duration: the text's plans never took
+  # longer than 100 ms; a plan that finishes later is dropped as late); DSHT frames every second
   # world publication (25 Hz; the lab's 30 Hz is not a divisor of the 50 Hz publications); the
   # success signals on the radio (--link: the row's profile in deploy/qos/link_table5_2.xml).
   world:
@@ -60,6 +59,6 @@ stack:
     trajectory_topic: reference
     end_linger_s: 1.0
   planner:
-    planning_lag_s: 0.3
+    planning_lag_s: 0.1
     projection_tolerance_m: 0.05
     teammate_timeout_s: 2.0
