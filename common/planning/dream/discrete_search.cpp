@@ -175,14 +175,6 @@ void RunArena::clear(std::size_t min_block_entries) {
   size_ = 0;
 }
 
-void RunArena::shrink(std::size_t keep) {
-  if (blocks_.size() > keep) {
-    blocks_.resize(keep);
-    blocks_.shrink_to_fit();
-  }
-  size_ = std::min(size_, keep * (mask_ + 1));
-}
-
 DreamSearch::DreamSearch() = default;
 DreamSearch::~DreamSearch() = default;
 

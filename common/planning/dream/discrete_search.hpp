@@ -137,7 +137,7 @@ struct SearchResult {
 /// contiguous within one block (a run that would cross a block boundary starts the next block).
 /// Unlike one vector, growth never copies the stored runs nor over-allocates by the doubling
 /// factor: the memory is the entries used rounded up to a block, plus at most one longest run of
-/// slack per block. It keeps its blocks across clear(); shrink() releases those beyond a count.
+/// slack per block. It keeps its blocks across clear() for the same block size.
 class RunArena {
  public:
   /// Starts a run of at most `max_length` entries; returns the index of its first entry.
@@ -161,8 +161,6 @@ class RunArena {
   /// Empties the arena and sets the block size for the runs to come to the smallest power of
   /// two >= `min_block_entries` (a size change releases the blocks).
   void clear(std::size_t min_block_entries);
-  /// Releases the blocks beyond the first `keep`.
-  void shrink(std::size_t keep);
   [[nodiscard]] std::size_t blockCount() const { return blocks_.size(); }
   [[nodiscard]] std::size_t blockEntries() const { return mask_ + 1; }
 

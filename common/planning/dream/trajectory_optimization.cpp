@@ -178,6 +178,10 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
         [](const ModelPosition& m, int value) { return m.model < value; });
     return it != from.surviving.end() && it->model == model ? &*it : nullptr;
   };
+  const auto obstacleOf = [&](const ModelPosition& m) -> const DynamicObstacle& {
+    return (*input.dynamic)[static_cast<std::size_t>(
+        (*input.models)[static_cast<std::size_t>(m.model)].obstacle)];
+  };
   for (std::size_t i = 0; i < to.surviving.size(); ++i) {
     const ModelPosition& m = to.surviving[i];
     const ModelPosition* start = startOf(m.model);
@@ -185,8 +189,7 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
       result.message = "model in x_{l+1}.D but not in x_l.D";
       return false;
     }
-    const DynamicObstacle& o =
-        (*input.dynamic)[static_cast<std::size_t>((*input.models)[static_cast<std::size_t>(m.model)].obstacle)];
+    const DynamicObstacle& o = obstacleOf(m);
     const Vector3 c = o.shape.center();
     regions.push_back(Region{segmentSegmentDistance(a, b, start->position + c, m.position + c) -
                                  0.5 * o.shape.size().norm(),
@@ -220,31 +223,25 @@ bool TrajectoryOptimizer::generateConstraints(const OptimizationInput& input, st
     ++(source == PieceConstraint::Source::kStatic ? result.static_planes : result.dynamic_planes);
     return true;
   };
-  const auto obstacleOf = [&](const ModelPosition& m) -> const DynamicObstacle& {
-    return (*input.dynamic)[static_cast<std::size_t>(
-        (*input.models)[static_cast<std::size_t>(m.model)].obstacle)];
-  };
-  const auto handle = [&](const Region& r) {
+  // Calls f(region, lowest, source, what) for region r of A_l: its map box or the sweep of its
+  // behaviour model over the piece, with `lowest(n)` = min over it of n.x.
+  const auto visitRegion = [&](const Region& r, const auto& f) {
     if (!r.dynamic) {
       const geometry::AlignedBox& box = input.obstacles->boxes()[r.index].box;
-      return avoid(box, [&](const Vector3& n) { return -box.support(-n); },
-                   PieceConstraint::Source::kStatic, "static obstacle");
+      return f(box, [&](const Vector3& n) { return -box.support(-n); }, PieceConstraint::Source::kStatic,
+               "static obstacle");
     }
     const ModelPosition& m = to.surviving[r.index];
     const geometry::ConvexPolytope region =
         geometry::sweep(obstacleOf(m).shape, startOf(m.model)->position, m.position);
-    return avoid(region, [&](const Vector3& n) { return region.minAlong(n); },
-                 PieceConstraint::Source::kDynamic, "dynamic behaviour model");
+    return f(region, [&](const Vector3& n) { return region.minAlong(n); }, PieceConstraint::Source::kDynamic,
+             "dynamic behaviour model");
   };
+  const auto handle = [&](const Region& r) { return visitRegion(r, avoid); };
   const auto excludedNow = [&](const Region& r) {
-    if (!r.dynamic) {
-      const geometry::AlignedBox& box = input.obstacles->boxes()[r.index].box;
-      return isExcluded([&](const Vector3& n) { return -box.support(-n); });
-    }
-    const ModelPosition& m = to.surviving[r.index];
-    const geometry::ConvexPolytope region =
-        geometry::sweep(obstacleOf(m).shape, startOf(m.model)->position, m.position);
-    return isExcluded([&](const Vector3& n) { return region.minAlong(n); });
+    return visitRegion(r, [&](const auto&, const auto& lowest, PieceConstraint::Source, const char*) {
+      return isExcluded(lowest);
+    });
   };
   // The regions in App. B's order (closerRegion) without sorting all of them: the nearest
   // kNearRegions first; then the rest loses every region the planes found so far exclude (H_l

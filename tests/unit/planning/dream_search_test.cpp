@@ -401,12 +401,10 @@ TEST(DreamSearch, RunArenaKeepsRunsContiguousAndStable) {
   arena.push(entry(100));
   EXPECT_EQ(arena[runs[4].first].model, 100);
   EXPECT_EQ(arena.blockCount(), blocks);
-  // clear keeps the blocks for the same block size, shrink releases them.
+  // clear keeps the blocks for the same block size.
   arena.clear(10);
   EXPECT_EQ(arena.size(), 0U);
   EXPECT_EQ(arena.blockCount(), blocks);
-  arena.shrink(1);
-  EXPECT_EQ(arena.blockCount(), 1U);
   arena.clear(20);
   EXPECT_EQ(arena.blockCount(), 0U) << "a new block size drops the old blocks";
   EXPECT_EQ(arena.blockEntries(), 32U);
