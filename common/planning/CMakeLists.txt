@@ -1,5 +1,5 @@
 mrnav_library(NAME planning
-  SOURCES planner.cpp timed_trajectory.cpp plan_history.cpp teammate_inflation.cpp
+  SOURCES planner.cpp timed_trajectory.cpp plan_history.cpp stall_detector.cpp teammate_inflation.cpp
     teammate_plane_pruning.cpp
   PUBLIC_DEPS mrnav::core mrnav::geometry mrnav::splines)
 

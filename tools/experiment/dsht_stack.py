@@ -11,7 +11,8 @@ planning time per row, means over the runs) from every run's summary.json.
   --runs N          runs per row, seeds S .. S+N-1 (default 5, as the dissertation)
   --first-seed S    first seed (default 0)
   --only LIST       comma-separated subset of t51_2hz, t51_1hz, t51_05hz, exp1..exp9, exp9_bound
-  --planners LIST   subset of bvc, async_bvc (default both; BVC runs only the Table 5.1 rows)
+  --planners LIST   subset of bvc, async_bvc, async_rlss (default bvc,async_bvc; BVC runs only
+                    the Table 5.1 rows; the text has no async RLSS rows, its text column is "-")
   --bound U         U [s] of the exp9_bound row (simulation.dsht.max_success_interval, default 3)
   --wall S          wall-time limit of one run [s] (launch.sh --duration; default per row: 90 s,
                     140 s for exp6-exp7, 200 s for exp8, 60 s for exp9); a run that reaches it ends with its robots
@@ -53,6 +54,7 @@ ROWS = {
     "exp9_bound": ("table5_2_exp9.yaml", "mrnav_link_t52_exp9", {"async_bvc": (None, None, None, None)}),
 }
 ORDER = list(ROWS)
+PLANNERS = {"bvc": "BVC", "async_bvc": "AsyncBVC", "async_rlss": "async RLSS"}
 WALL_S = {"exp6": 140.0, "exp7": 140.0, "exp8": 200.0, "exp9": 60.0}  # default 90 s
 
 
@@ -70,7 +72,7 @@ def parse(argv):
     a = p.parse_args(argv)
     a.only = [r for r in a.only.split(",") if r]
     a.planners = [x for x in a.planners.split(",") if x]
-    bad = [r for r in a.only if r not in ROWS] + [x for x in a.planners if x not in ("bvc", "async_bvc")]
+    bad = [r for r in a.only if r not in ROWS] + [x for x in a.planners if x not in PLANNERS]
     if bad or a.runs < 1 or a.bound <= 0.0 or a.wall < 0.0:
         p.error(f"bad --only/--planners entries {bad} or --runs/--bound/--wall out of range")
     return a
@@ -81,8 +83,8 @@ def jobs(a):
     for row in ORDER:
         if row not in a.only:
             continue
-        for planner in ("bvc", "async_bvc"):
-            if planner in a.planners and planner in ROWS[row][2]:
+        for planner in PLANNERS:
+            if planner in a.planners and (planner == "async_rlss" or planner in ROWS[row][2]):
                 yield row, planner
 
 
@@ -129,7 +131,9 @@ def start_infeasible(run_dir, summary):
     report cannot count them as the lab does (it does not see when each plan failed), so they
     are read off the final positions."""
     scenario = yaml.safe_load((run_dir / "scenario.yaml").read_text())
-    radius = scenario["planner"][summary["planner"]]["robot_radius"]
+    radius = scenario["planner"].get(summary["planner"], {}).get("robot_radius")
+    if radius is None:  # a planner without a sphere model (async RLSS plans with the robot's box)
+        return None
     robots = summary["per_robot"]
     count = 0
     for i, r in enumerate(robots):
@@ -174,8 +178,8 @@ def table(a):
     for row, planner in jobs(a):
         d = Path(a.out) / f"{row}_{planner}"
         runs = row_stats(sorted(d.glob("seed_*")))
-        text = ROWS[row][2][planner]
-        label = "AsyncBVC" if planner == "async_bvc" else "BVC"
+        text = ROWS[row][2].get(planner, (None, None, None, None))
+        label = PLANNERS[planner]
         if row == "exp9_bound":
             label += f", U = {a.bound:g} s"
         if not runs:

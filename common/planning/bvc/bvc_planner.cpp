@@ -51,6 +51,12 @@ void BvcConfig::validate(core::Violations& out, const std::string& path) const {
               "in [0, 100]", robot_radius);
   out.require(right_hand_offset >= 0.0 && right_hand_offset <= 100.0,
               joinPath(path, "right_hand_offset"), "in [0, 100]", right_hand_offset);
+  out.require(stall_climb >= 0.0 && stall_climb <= 100.0, joinPath(path, "stall_climb"),
+              "in [0, 100]", stall_climb);
+  out.require(stall_window > 0.0 && std::isfinite(stall_window), joinPath(path, "stall_window"),
+              "finite and > 0", stall_window);
+  out.require(stall_distance > 0.0 && std::isfinite(stall_distance),
+              joinPath(path, "stall_distance"), "finite and > 0", stall_distance);
   out.require(constraint_tolerance >= 0.0 && constraint_tolerance <= 1e-2,
               joinPath(path, "constraint_tolerance"), "in [0, 1e-2]", constraint_tolerance);
 }
@@ -66,7 +72,8 @@ BvcPlanner::BvcPlanner(RobotTask task, BvcConfig config, TeammateSource source)
           this->task().workspace,
           geometry::AlignedBox::fromCenterSize(sphere_.center,
                                                Vector3::Constant(2.0 * sphere_.radius)))),
-      solver_(qp::makeSolver(config_.qp)) {
+      solver_(qp::makeSolver(config_.qp)),
+      stall_(config_.stall_window, config_.stall_distance) {
   // Sec. 5.6.3: per-axis bounds on velocity and acceleration; the task's norm limits gamma_k
   // hold as well when every axis stays within gamma_k / sqrt 3.
   const auto& gamma = this->task().max_derivative;
@@ -175,11 +182,25 @@ PlanResult BvcPlanner::doPlan(const Snapshot& snapshot, const core::StopConditio
   problem.initial_state = snapshot.state;
   // Sec. 5.6.1: every position is pulled towards the goal g_i (the end of d).
   problem.goal = task().desired.eval(task().desired.duration());
+  if (snapshot.time < last_time_) {
+    climb_until_ = -std::numeric_limits<double>::infinity();  // time went back: a new run
+  }
+  last_time_ = snapshot.time;
+  // Progress is horizontal: the climb itself must not end the stall.
+  const Vector3 flat(1.0, 1.0, 0.0);
+  if (config_.stall_climb > 0.0 &&
+      stall_.update(snapshot.time, position.cwiseProduct(flat), problem.goal.cwiseProduct(flat))) {
+    climb_until_ = snapshot.time + config_.stall_window;
+  }
+  const bool climbing = snapshot.time < climb_until_;
   const Vector3 to_goal(problem.goal.x() - position.x(), problem.goal.y() - position.y(), 0.0);
   const double distance = to_goal.norm();
   if (config_.right_hand_offset > 0.0 && distance > 1e-9) {
     const Vector3 right(to_goal.y() / distance, -to_goal.x() / distance, 0.0);
     problem.goal += std::min(config_.right_hand_offset, 0.5 * distance) * right;
+  }
+  if (climbing) {
+    problem.goal.z() += (task().id.value % 2 == 0 ? 1.0 : -1.0) * config_.stall_climb;
   }
   problem.goal_weights.assign(static_cast<std::size_t>(m), config_.goal_weight);
   problem.input_weights.assign(static_cast<std::size_t>(m), config_.input_weight);
@@ -192,7 +213,8 @@ PlanResult BvcPlanner::doPlan(const Snapshot& snapshot, const core::StopConditio
 
   MpcSolution solution = solveMpc(chain_, problem, *solver_, stop);
   std::ostringstream detail;
-  detail << problem.cell.size() << " robot-robot faces (" << relaxed << " relaxed); qp "
+  detail << problem.cell.size() << " robot-robot faces (" << relaxed << " relaxed"
+         << (climbing ? ", stall climb" : "") << "); qp "
          << solution.num_variables << " variables, " << solution.num_constraints << " rows, " << solution.qp.iterations
          << " iterations";
   toPlanResult(std::move(solution), detail.str(), result);

@@ -9,8 +9,10 @@
 #include "planning/bvc/buffered_voronoi.hpp"
 #include "planning/bvc/integrator_mpc.hpp"
 #include "planning/planner.hpp"
+#include "planning/stall_detector.hpp"
 #include "qp/qp.hpp"
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +46,18 @@ struct BvcConfig {
   /// from the robot to g_i, by min(right_hand_offset, half that distance), so a symmetric jam
   /// turns into a roundabout. 0 = the text's goal g_i.
   double right_hand_offset{0.0};
+  /// Stall climb (not in the text; docs/ebvc.md "Stall climb") [m], in [0, 100]: while the robot
+  /// is stalled horizontally (StallDetector on the horizontal projections: every call of the
+  /// last stall_window seconds within stall_distance of its position, short of g_i) and for
+  /// stall_window seconds after, the goal
+  /// of the cost moves up by stall_climb for even robot ids and down for odd ones, so that a
+  /// standoff of robots at one height, which the right-hand rule does not break, opens
+  /// vertically. The constraints are unchanged, so safety is too. 0 = off (the text).
+  double stall_climb{0.0};
+  /// Window of the stall test [s], > 0.
+  double stall_window{5.0};
+  /// Radius of the stall test [m], > 0.
+  double stall_distance{0.1};
   /// When the current position is already inside the buffer of a robot-robot plane, shrink that
   /// plane's buffer to the current clearance, but never below the enclosing radius of the task
   /// shape (the true robot): the true shapes stay on their sides of the shared plane, only the
@@ -77,6 +91,10 @@ struct BvcConfig {
       "sphere radius of every robot [m], in [0, 100]; 0 = enclosing spheres (Sec. 5.6.3: 0.4)");
     v("right_hand_offset", right_hand_offset,
       "sideways goal offset to the right [m], in [0, 100]; 0 = the text's goal");
+    v("stall_climb", stall_climb,
+      "vertical goal offset while stalled [m], up for even ids, down for odd, in [0, 100]; 0 = off");
+    v("stall_window", stall_window, "window of the stall test [s], > 0 (5)");
+    v("stall_distance", stall_distance, "radius of the stall test [m], > 0 (0.1)");
     v("relax_violated_buffers", relax_violated_buffers,
       "shrink a violated plane buffer down to the true shape's radius (not in the text)");
     v("continuous_constraints", continuous_constraints,
@@ -131,6 +149,10 @@ class BvcPlanner : public Planner {
   geometry::AlignedBox position_bounds_;
   std::vector<double> derivative_limits_;
   std::unique_ptr<qp::Solver> solver_;
+  StallDetector stall_;
+  /// The stall climb is on until this time [s].
+  double climb_until_{-std::numeric_limits<double>::infinity()};
+  double last_time_{-std::numeric_limits<double>::infinity()};
 };
 
 /// AsyncBVC (Sec. 5.6.2): BvcPlanner with TeammateSource::kTeammateConstraints.

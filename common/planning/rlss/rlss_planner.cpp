@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -10,6 +9,7 @@
 
 #include "planning/rlss/collision_queries.hpp"
 #include "planning/rlss/teammate_planes.hpp"
+#include "planning/stall_detector.hpp"
 
 namespace mrnav::planning::rlss {
 
@@ -223,7 +223,8 @@ double RlssConfig::endpointWeight(std::size_t piece) const {
 
 struct RlssPlanner::Impl {
   Impl(const RlssConfig& config, int continuity, double max_acceleration)
-      : optimizer(config, continuity, max_acceleration) {}
+      : optimizer(config, continuity, max_acceleration),
+        stall(config.stall_window, config.stall_distance) {}
   FreeSpace free_space;
   BestEffortAStar astar;
   TrajectoryOptimizer optimizer;
@@ -237,8 +238,8 @@ struct RlssPlanner::Impl {
   Points candidate_route;
   /// Rescalings the last nominal plan needed (rescaling_warm_start), 0 after a failed call.
   int last_rescalings{0};
-  /// (time, position) of the calls of the last stall_window seconds (stall test).
-  std::deque<std::pair<double, Vector3>> recent;
+  /// The stall test of stall_path_hysteresis.
+  StallDetector stall;
   /// config with the warm start's budget and without the T1 = s retry.
   RlssConfig warm_config;
   /// Positions of the last call (velocity_aware_robot_planes): time, own p, sensed robots by id.
@@ -398,7 +399,7 @@ bool RlssPlanner::searchStep(Call& call) {
   if (!impl_->route.empty()) {
     discrete_input.previous_route = &impl_->route;
   }
-  diag.stalled = updateStall(snapshot.time, p);
+  diag.stalled = impl_->stall.update(snapshot.time, p, task.desired.eval(task.desired.duration()));
   discrete_input.hysteresis =
       diag.stalled ? std::max(config_.path_hysteresis, config_.stall_path_hysteresis)
                    : config_.path_hysteresis;
@@ -800,30 +801,6 @@ RescalingResult RlssPlanner::brakingSegmentRetry(const Snapshot& snapshot, const
   }
   retryFirstPiece(out, path.durations, stop);
   return out;
-}
-
-bool RlssPlanner::updateStall(double time, const Vector3& p) {
-  std::deque<std::pair<double, Vector3>>& recent = impl_->recent;
-  if (!recent.empty() && time < recent.back().first) {
-    recent.clear();  // time went back: a new run
-  }
-  recent.emplace_back(time, p);
-  const double window = config_.stall_window;
-  // Keep the newest sample at least `window` old, so the front tells whether the history
-  // covers the window.
-  while (recent.size() >= 2 && recent[1].first <= time - window) {
-    recent.pop_front();
-  }
-  if (recent.front().first > time - window) {
-    return false;
-  }
-  const double r = config_.stall_distance;
-  const splines::PiecewiseBezier& desired = task().desired;
-  if ((desired.eval(desired.duration()) - p).norm() <= r) {
-    return false;
-  }
-  return std::all_of(recent.begin(), recent.end(),
-                     [&](const auto& sample) { return (sample.second - p).norm() <= r; });
 }
 
 PlanResult RlssPlanner::stopInCell(const Snapshot& snapshot, const core::StopCondition& stop,

@@ -94,10 +94,6 @@ class RlssPlanner final : public Planner {
   [[nodiscard]] GoalSelectionInput goalInput(const Snapshot& snapshot) const;
   /// Copies the QP diagnostics of `first` (and of the last re-solve of `rescaling`).
   void recordSolves(const OptimizationResult& first, const RescalingResult* rescaling);
-  /// Records (time, p) and returns whether the robot is stalled: the calls of the last
-  /// stall_window seconds all lie within stall_distance of p, and p is farther than that from
-  /// the end of d(t).
-  bool updateStall(double time, const Vector3& p);
   /// Velocity estimates of the ego robot and of each sensed robot (velocity_aware_robot_planes):
   /// (position - position at the last call) / elapsed time, NaN when the last call is more
   /// than two replanning periods back (or later) or did not sense that robot. Records this

@@ -23,7 +23,8 @@ desired:
 planner:
   name: async_bvc
   bvc: {robot_radius: 0.4, right_hand_offset: 2.0}
-  async_bvc: {robot_radius: 0.4, right_hand_offset: 3.0, relax_violated_buffers: true}
+  # stall_climb (not in the text) opens the standoffs the right-hand rule leaves: docs/ebvc.md
+  async_bvc: {robot_radius: 0.4, right_hand_offset: 3.0, stall_climb: 1.5, relax_violated_buffers: true}
   rlss: {safety_duration: 1.1}        # RLSS needs >= replanning_period
   # no route reuse while stalled: with the first piece covering the whole period, a reused
   # route can hold a late robot in a fixed point of the replanning (docs/results/dsht.md)

@@ -9,6 +9,7 @@ mrnav_unit_test(NAME planning
     rlss_teammate_plane_pruning_test.cpp
     ebvc_test.cpp
     bvc_face_pruning_test.cpp
+    bvc_stall_climb_test.cpp
     planner_conformance_test.cpp
     plan_history_test.cpp
     teammate_inflation_test.cpp
