@@ -8,19 +8,8 @@
 namespace mrnav::recording {
 namespace {
 
-// Opcodes of the records written (spec, "Records").
-constexpr std::uint8_t kHeader = 0x01;
-constexpr std::uint8_t kFooter = 0x02;
-constexpr std::uint8_t kSchema = 0x03;
-constexpr std::uint8_t kChannel = 0x04;
-constexpr std::uint8_t kMessage = 0x05;
-constexpr std::uint8_t kChunk = 0x06;
-constexpr std::uint8_t kMessageIndex = 0x07;
-constexpr std::uint8_t kChunkIndex = 0x08;
-constexpr std::uint8_t kStatistics = 0x0B;
-constexpr std::uint8_t kSummaryOffset = 0x0E;
-constexpr std::uint8_t kDataEnd = 0x0F;
-constexpr std::string_view kMagic{"\x89MCAP0\r\n", 8};
+using namespace mcap_op;  // NOLINT(google-build-using-namespace): the opcodes
+constexpr std::string_view kMagic = kMcapMagic;
 
 /// Little-endian serialization of record fields.
 class Bytes {
@@ -105,16 +94,28 @@ std::uint32_t crc32(std::string_view bytes, std::uint32_t crc) {
 }
 
 McapWriter::McapWriter(std::ostream& out, McapWriterOptions options)
-    : out_(out), options_(std::move(options)) {
+    : McapWriter(out, McapDataSection(), std::move(options)) {}
+
+McapWriter::McapWriter(std::ostream& out, McapDataSection written, McapWriterOptions options)
+    : out_(out), options_(std::move(options)), data_(std::move(written)) {
   if (options_.chunk_size == 0) {
     throw std::invalid_argument("McapWriter: chunk_size must be > 0");
   }
-  emit(kMagic, true);
-  Bytes header;
-  header.str(options_.profile).str(options_.library);
-  emit(record(kHeader, header), true);
+  if (data_.bytes == 0) {
+    data_ = McapDataSection();
+    emit(kMagic, true);
+    Bytes header;
+    header.str(options_.profile).str(options_.library);
+    emit(record(kHeader, header), true);
+  } else if (!data_.unindexed_chunk.empty()) {
+    if (data_.chunk_indexes.empty()) {
+      throw std::invalid_argument("McapWriter: a message index without its chunk");
+    }
+    const McapDataSection::MessageIndex index = std::move(data_.unindexed_chunk);
+    data_.unindexed_chunk.clear();
+    writeMessageIndex(data_.chunk_indexes.back(), index);
+  }
 }
-
 McapWriter::~McapWriter() {
   try {
     close();
@@ -128,9 +129,9 @@ void McapWriter::emit(std::string_view bytes, bool data_section) {
     throw std::runtime_error("McapWriter: write failed");
   }
   if (data_section) {
-    data_crc_ = crc32(bytes, data_crc_);
+    data_.crc = crc32(bytes, data_.crc);
   }
-  offset_ += bytes.size();
+  data_.bytes += bytes.size();
 }
 
 std::uint16_t McapWriter::addSchema(const std::string& name, const std::string& encoding,
@@ -138,11 +139,17 @@ std::uint16_t McapWriter::addSchema(const std::string& name, const std::string& 
   if (closed_) {
     throw std::invalid_argument("McapWriter::addSchema: writer is closed");
   }
-  if (name.empty() || schemas_.size() >= std::numeric_limits<std::uint16_t>::max()) {
+  if (name.empty() || data_.schemas.size() >= std::numeric_limits<std::uint16_t>::max()) {
     throw std::invalid_argument("McapWriter::addSchema: empty name or too many schemas");
   }
-  schemas_.push_back(SchemaInfo{name, encoding, std::string(data)});
-  const auto id = static_cast<std::uint16_t>(schemas_.size());
+  for (std::size_t i = 0; i < data_.schemas.size(); ++i) {
+    const McapDataSection::Schema& s = data_.schemas[i];
+    if (s.name == name && s.encoding == encoding && s.data == data) {
+      return static_cast<std::uint16_t>(i + 1);
+    }
+  }
+  data_.schemas.push_back(McapDataSection::Schema{name, encoding, std::string(data)});
+  const auto id = static_cast<std::uint16_t>(data_.schemas.size());
   emit(schemaRecord(id), true);
   return id;
 }
@@ -153,28 +160,34 @@ std::uint16_t McapWriter::addChannel(std::uint16_t schema_id, const std::string&
   if (closed_) {
     throw std::invalid_argument("McapWriter::addChannel: writer is closed");
   }
-  if (schema_id > schemas_.size()) {
+  if (schema_id > data_.schemas.size()) {
     throw std::invalid_argument("McapWriter::addChannel: unknown schema id " +
                                 std::to_string(schema_id));
   }
-  if (channels_.size() > std::numeric_limits<std::uint16_t>::max()) {
+  for (std::size_t i = 0; i < data_.channels.size(); ++i) {
+    const McapDataSection::Channel& c = data_.channels[i];
+    if (c.schema_id == schema_id && c.topic == topic && c.encoding == message_encoding && c.metadata == metadata) {
+      return static_cast<std::uint16_t>(i);
+    }
+  }
+  if (data_.channels.size() > std::numeric_limits<std::uint16_t>::max()) {
     throw std::invalid_argument("McapWriter::addChannel: too many channels");
   }
-  const auto id = static_cast<std::uint16_t>(channels_.size());
-  channels_.push_back(ChannelInfo{schema_id, topic, message_encoding, metadata, 0});
+  const auto id = static_cast<std::uint16_t>(data_.channels.size());
+  data_.channels.push_back(McapDataSection::Channel{schema_id, topic, message_encoding, metadata, 0});
   emit(channelRecord(id), true);
   return id;
 }
 
 std::string McapWriter::schemaRecord(std::uint16_t id) const {
-  const SchemaInfo& info = schemas_.at(id - 1U);
+  const McapDataSection::Schema& info = data_.schemas.at(id - 1U);
   Bytes s;
   s.u16(id).str(info.name).str(info.encoding).str(info.data);
   return record(kSchema, s);
 }
 
 std::string McapWriter::channelRecord(std::uint16_t id) const {
-  const ChannelInfo& ch = channels_.at(id);
+  const McapDataSection::Channel& ch = data_.channels.at(id);
   Bytes c;
   c.u16(id).u16(ch.schema_id).str(ch.topic).str(ch.encoding).str(stringMap(ch.metadata).data());
   return record(kChannel, c);
@@ -185,11 +198,11 @@ void McapWriter::write(std::uint16_t channel_id, McapTime log_time, McapTime pub
   if (closed_) {
     throw std::invalid_argument("McapWriter::write: writer is closed");
   }
-  if (channel_id >= channels_.size()) {
+  if (channel_id >= data_.channels.size()) {
     throw std::invalid_argument("McapWriter::write: unknown channel id " +
                                 std::to_string(channel_id));
   }
-  ChannelInfo& channel = channels_[channel_id];
+  McapDataSection::Channel& channel = data_.channels[channel_id];
   Bytes m;
   m.u16(channel_id).u32(channel.sequence++).u64(log_time).u64(publish_time).raw(data);
   if (chunk_.empty()) {
@@ -201,11 +214,11 @@ void McapWriter::write(std::uint16_t channel_id, McapTime log_time, McapTime pub
   chunk_index_[channel_id].emplace_back(log_time, chunk_.size());
   chunk_ += record(kMessage, m);
 
-  stats_.message_start_time =
-      stats_.messages == 0 ? log_time : std::min(stats_.message_start_time, log_time);
-  stats_.message_end_time = std::max(stats_.message_end_time, log_time);
-  ++stats_.messages;
-  ++stats_.channel_messages[channel_id];
+  McapStatistics& stats = data_.statistics;
+  stats.message_start_time = stats.messages == 0 ? log_time : std::min(stats.message_start_time, log_time);
+  stats.message_end_time = std::max(stats.message_end_time, log_time);
+  ++stats.messages;
+  ++stats.channel_messages[channel_id];
   if (chunk_.size() >= options_.chunk_size) {
     flushChunk();
   }
@@ -215,10 +228,10 @@ void McapWriter::flushChunk() {
   if (chunk_.empty()) {
     return;
   }
-  ChunkIndexEntry entry;
+  McapDataSection::ChunkIndex entry;
   entry.start = chunk_start_;
   entry.end = chunk_end_;
-  entry.offset = offset_;
+  entry.offset = data_.bytes;
   entry.size = chunk_.size();
   Bytes c;
   c.u64(chunk_start_).u64(chunk_end_).u64(chunk_.size()).u32(crc32(chunk_)).str("");
@@ -226,22 +239,27 @@ void McapWriter::flushChunk() {
   const std::string chunk_record = record(kChunk, c);
   emit(chunk_record, true);
   entry.length = chunk_record.size();
-  const std::uint64_t index_start = offset_;
-  for (const auto& [channel_id, entries] : chunk_index_) {
+  data_.chunk_indexes.push_back(std::move(entry));
+  ++data_.statistics.chunks;
+  writeMessageIndex(data_.chunk_indexes.back(), chunk_index_);
+  chunk_.clear();
+  chunk_index_.clear();
+}
+
+void McapWriter::writeMessageIndex(McapDataSection::ChunkIndex& entry, const McapDataSection::MessageIndex& index) {
+  const std::uint64_t index_start = data_.bytes;
+  entry.message_index_offsets.clear();
+  for (const auto& [channel_id, entries] : index) {
     Bytes list;
     for (const auto& [time, offset] : entries) {
       list.u64(time).u64(offset);
     }
     Bytes mi;
     mi.u16(channel_id).str(list.data());
-    entry.message_index_offsets[channel_id] = offset_;
+    entry.message_index_offsets[channel_id] = data_.bytes;
     emit(record(kMessageIndex, mi), true);
   }
-  entry.message_index_length = offset_ - index_start;
-  chunk_indexes_.push_back(std::move(entry));
-  ++stats_.chunks;
-  chunk_.clear();
-  chunk_index_.clear();
+  entry.message_index_length = data_.bytes - index_start;
 }
 
 void McapWriter::close() {
@@ -251,11 +269,11 @@ void McapWriter::close() {
   closed_ = true;
   flushChunk();
   Bytes data_end;
-  data_end.u32(data_crc_);
+  data_end.u32(data_.crc);
   emit(record(kDataEnd, data_end), false);
 
   // Summary section: one group per record kind, each indexed by a Summary Offset record.
-  const std::uint64_t summary_start = offset_;
+  const std::uint64_t summary_start = data_.bytes;
   std::uint32_t summary_crc = 0;
   std::vector<std::pair<std::uint8_t, std::pair<std::uint64_t, std::uint64_t>>> groups;
   auto summary = [&](std::string_view bytes) {
@@ -266,43 +284,44 @@ void McapWriter::close() {
     if (records.empty()) {
       return;
     }
-    const std::uint64_t start = offset_;
+    const std::uint64_t start = data_.bytes;
     for (const std::string& r : records) {
       summary(r);
     }
-    groups.push_back({opcode, {start, offset_ - start}});
+    groups.push_back({opcode, {start, data_.bytes - start}});
   };
   std::vector<std::string> records;
-  for (std::size_t i = 0; i < schemas_.size(); ++i) {
+  for (std::size_t i = 0; i < data_.schemas.size(); ++i) {
     records.push_back(schemaRecord(static_cast<std::uint16_t>(i + 1)));
   }
   group(kSchema, records);
   records.clear();
-  for (std::size_t i = 0; i < channels_.size(); ++i) {
+  for (std::size_t i = 0; i < data_.channels.size(); ++i) {
     records.push_back(channelRecord(static_cast<std::uint16_t>(i)));
   }
   group(kChannel, records);
   records.clear();
   {
+    const McapStatistics& stats = data_.statistics;
     Bytes counts;
-    for (const auto& [id, n] : stats_.channel_messages) {
+    for (const auto& [id, n] : stats.channel_messages) {
       counts.u16(id).u64(n);
     }
     Bytes st;
-    st.u64(stats_.messages)
-        .u16(static_cast<std::uint16_t>(schemas_.size()))
-        .u32(static_cast<std::uint32_t>(channels_.size()))
+    st.u64(stats.messages)
+        .u16(static_cast<std::uint16_t>(data_.schemas.size()))
+        .u32(static_cast<std::uint32_t>(data_.channels.size()))
         .u32(0)  // attachments
         .u32(0)  // metadata
-        .u32(stats_.chunks)
-        .u64(stats_.message_start_time)
-        .u64(stats_.message_end_time)
+        .u32(stats.chunks)
+        .u64(stats.message_start_time)
+        .u64(stats.message_end_time)
         .str(counts.data());
     records.push_back(record(kStatistics, st));
   }
   group(kStatistics, records);
   records.clear();
-  for (const ChunkIndexEntry& e : chunk_indexes_) {
+  for (const McapDataSection::ChunkIndex& e : data_.chunk_indexes) {
     Bytes offsets;
     for (const auto& [id, off] : e.message_index_offsets) {
       offsets.u16(id).u64(off);
@@ -321,7 +340,7 @@ void McapWriter::close() {
   }
   group(kChunkIndex, records);
 
-  const std::uint64_t summary_offset_start = offset_;
+  const std::uint64_t summary_offset_start = data_.bytes;
   for (const auto& [opcode, range] : groups) {
     Bytes so;
     so.u8(opcode).u64(range.first).u64(range.second);
