@@ -340,10 +340,10 @@ McapRecovery recoverMcap(const std::string& path) {
   return out;
 }
 
-McapAppender appendMcap(const std::string& path, McapWriterOptions options) {
+McapAppender appendMcap(const std::string& path, McapWriterOptions options, const McapMessageVisitor& visit) {
   McapAppender a;
   if (std::filesystem::exists(path)) {
-    a.scan = scanMcap(path);
+    a.scan = scanMcap(path, visit);
     std::error_code ec;
     std::filesystem::resize_file(path, a.scan.data.bytes, ec);
     if (ec) {

@@ -75,7 +75,9 @@ struct McapAppender {
 /// Opens `path` to continue it: scans it (scanMcap), truncates it after its last complete data
 /// record (a complete file loses its old summary, rewritten at close()) and returns a writer that
 /// appends to it with the file's schemas, channels, sequence numbers, chunk indexes and statistics.
-/// A missing file is created. Throws McapFormatError or std::runtime_error.
-[[nodiscard]] McapAppender appendMcap(const std::string& path, McapWriterOptions options = McapWriterOptions());
+/// A missing file is created. `visit` receives the messages kept (scanMcap). Throws
+/// McapFormatError or std::runtime_error.
+[[nodiscard]] McapAppender appendMcap(const std::string& path, McapWriterOptions options = McapWriterOptions(),
+                                      const McapMessageVisitor& visit = {});
 
 }  // namespace mrnav::recording

@@ -262,6 +262,17 @@ void McapWriter::writeMessageIndex(McapDataSection::ChunkIndex& entry, const Mca
   entry.message_index_length = data_.bytes - index_start;
 }
 
+void McapWriter::flush() {
+  if (closed_) {
+    return;
+  }
+  flushChunk();
+  out_.flush();
+  if (!out_) {
+    throw std::runtime_error("McapWriter: flush failed");
+  }
+}
+
 void McapWriter::close() {
   if (closed_) {
     return;

@@ -135,6 +135,10 @@ class McapWriter {
   void write(std::uint16_t channel_id, McapTime log_time, McapTime publish_time,
              std::string_view data);
 
+  /// Closes the open chunk and flushes the stream: a writer killed after this leaves a file whose
+  /// every message so far mcap_recovery.hpp recovers.
+  void flush();
+
   /// Flushes the open chunk and writes Data End, the summary, the summary offsets and the
   /// footer. Idempotent.
   void close();

@@ -357,15 +357,22 @@ json frameSceneUpdate(const SceneSetup& setup, const SceneFrame& frame) {
 }
 
 SceneRecording::SceneRecording(SceneSetup setup, McapWriter* mcap, double setup_time_s)
-    : setup_(std::move(setup)), mcap_(mcap), plans_(setup_.robots.size()) {
-  if (mcap_ != nullptr) {
-    const std::uint16_t schema =
-        mcap_->addSchema("foxglove.SceneUpdate", "jsonschema", sceneUpdateJsonSchema());
-    static_channel_ = mcap_->addChannel(schema, kSceneStaticTopic, "json");
-    frame_channel_ = mcap_->addChannel(schema, kSceneTopic, "json");
-    const McapTime t = toMcapTime(setup_time_s);
-    mcap_->write(static_channel_, t, t, staticSceneUpdate(setup_, setup_time_s).dump());
+    : setup_(std::move(setup)), plans_(setup_.robots.size()) {
+  if (mcap != nullptr) {
+    attach(mcap, setup_time_s);
   }
+}
+
+void SceneRecording::attach(McapWriter* mcap, double setup_time_s) {
+  if (mcap_ != nullptr || mcap == nullptr) {
+    throw std::invalid_argument("SceneRecording::attach: already writing an MCAP file, or none given");
+  }
+  mcap_ = mcap;
+  const std::uint16_t schema = mcap_->addSchema("foxglove.SceneUpdate", "jsonschema", sceneUpdateJsonSchema());
+  static_channel_ = mcap_->addChannel(schema, kSceneStaticTopic, "json");
+  frame_channel_ = mcap_->addChannel(schema, kSceneTopic, "json");
+  const McapTime t = toMcapTime(setup_time_s);
+  mcap_->write(static_channel_, t, t, staticSceneUpdate(setup_, setup_time_s).dump());
 }
 
 void SceneRecording::addFrame(const SceneFrame& frame) {

@@ -102,6 +102,10 @@ class SceneRecording {
   /// `mcap` may be null (scene.json only); it must outlive the recording. The static scene is
   /// written at time `setup_time_s`.
   SceneRecording(SceneSetup setup, McapWriter* mcap, double setup_time_s = 0.0);
+  /// Starts writing to `mcap` (the recording was built without one, e.g. replayed from the part
+  /// of an MCAP file a restarted recorder continues): the static scene at `setup_time_s`, then
+  /// every later frame. Throws std::invalid_argument when it already writes one or `mcap` is null.
+  void attach(McapWriter* mcap, double setup_time_s);
   SceneRecording(const SceneRecording&) = delete;
   SceneRecording& operator=(const SceneRecording&) = delete;
 
@@ -128,7 +132,7 @@ class SceneRecording {
     std::string message;
   };
   SceneSetup setup_;
-  McapWriter* mcap_;
+  McapWriter* mcap_{nullptr};
   std::uint16_t static_channel_{0};
   std::uint16_t frame_channel_{0};
   std::vector<double> times_;

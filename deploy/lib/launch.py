@@ -399,11 +399,11 @@ def main(argv):
     try:
         if not a.no_record:
             record = [str(bindir / "mrnav-record"), "--scenario", str(scenario), "--out", str(out / "recording.jsonl")]
-            # A restarted recorder appends to recording.jsonl (an MCAP file cannot be continued).
+            # A restarted recorder continues recording.jsonl and recording.mcap (docs/faults.md).
             units["recorder"] = Unit("recorder", record + ["--format", a.record_format] + common,
                                      out / "logs" / "recorder.log", env, a.world_netns,
                                      pid_file=out / "pids" / "recorder.recorder.pid",
-                                     restart_cmd=record + ["--format", "jsonl", "--append"] + common)
+                                     restart_cmd=record + ["--format", a.record_format, "--append"] + common)
         trace = (lambda name: ["--trace", str(out / "traces" / f"{name}.jsonl")]) if a.trace else (lambda name: [])
         world = [str(DEPLOY / "world.sh"), str(scenario), "--expect-readers", "0" if a.no_record else "1"] + common
         checkpoint = out / "world.checkpoint.json"

@@ -14,8 +14,10 @@ counted, and no process or Fast DDS shared-memory file left behind.
 
 import argparse
 import json
+import struct
 import subprocess
 import sys
+import zlib
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -174,15 +176,98 @@ def bad_checkpoint_rejected(args, scenario):
           f"a corrupt checkpoint: exit code 2 naming it ({proc.returncode}: {proc.stdout.strip()[-300:]})")
 
 
+def read_mcap(path):
+    """The messages of an MCAP file as (topic, log time [s], payload), read here independently of
+    the recorder's C++ reader: every record from magic to magic, chunk CRCs checked; and the
+    Statistics record's message count. Fails on bad framing or a missing footer."""
+    data = path.read_bytes()
+    magic = b"\x89MCAP0\r\n"
+    check(data[:8] == magic and data[-8:] == magic, f"{path.name}: starts and ends with the MCAP magic")
+
+    def string(b, at):
+        n = struct.unpack_from("<I", b, at)[0]
+        return b[at + 4:at + 4 + n], at + 4 + n
+
+    topics, messages, stats, footer = {}, [], None, False
+    at = 8
+    while at < len(data) - 8:
+        op, n = struct.unpack_from("<BQ", data, at)
+        check(at + 9 + n <= len(data) - 8, f"{path.name}: record at byte {at} runs past the end")
+        c = data[at + 9:at + 9 + n]
+        at += 9 + n
+        if op == 0x04:
+            cid = struct.unpack_from("<H", c, 0)[0]
+            topics[cid] = string(c, 4)[0].decode()
+        elif op == 0x06:
+            crc = struct.unpack_from("<I", c, 24)[0]
+            compression, k = string(c, 28)
+            check(compression == b"", f"{path.name}: uncompressed chunks")
+            length = struct.unpack_from("<Q", c, k)[0]
+            records = c[k + 8:k + 8 + length]
+            check(crc == 0 or zlib.crc32(records) == crc, f"{path.name}: chunk CRC at byte {at - 9 - n}")
+            r = 0
+            while r < len(records):
+                rop, rn = struct.unpack_from("<BQ", records, r)
+                if rop == 0x05:
+                    cid, _, log = struct.unpack_from("<HIQ", records, r + 9)
+                    messages.append((topics[cid], log * 1e-9, records[r + 9 + 22:r + 9 + rn]))
+                r += 9 + rn
+        elif op == 0x0B:
+            stats = struct.unpack_from("<Q", c, 0)[0]
+        elif op == 0x02:
+            footer = True
+    check(footer and stats is not None, f"{path.name}: a summary with Statistics and a footer")
+    return messages, stats
+
+
+def check_mcap_recording(work):
+    """recording.mcap after the recorder's restart: valid, holds odometry from before the kill and
+    after the restart around one restart marker, and every odometry sample it holds is one of
+    recording.jsonl's; what it lacks of the JSON lines was received within one flush period
+    before the kill (the MCAP sink closes its chunk at every flush, once a second)."""
+    messages, stats = read_mcap(work / "recording.mcap")
+    check(stats == len(messages), f"recording.mcap: Statistics count {stats} messages, read {len(messages)}")
+    markers = [(t, json.loads(p)) for topic, t, p in messages if topic == "mrnav/recorder"]
+    restarts = [(t, m) for t, m in markers if "restart" in m]
+    check(len(restarts) == 1, f"recording.mcap: one restart marker on mrnav/recorder ({[m for _, m in markers]})")
+    restart_s, marker = restarts[0]
+    odometry = [(t, json.loads(p)) for topic, t, p in messages if topic == "mrnav/odometry"]
+    before = [o for t, o in odometry if t <= restart_s]
+    after = [o for t, o in odometry if t > restart_s]
+    check(before and after, f"recording.mcap: odometry before ({len(before)}) and after ({len(after)}) the restart "
+                            f"at {restart_s:.2f} s")
+    key = lambda o: (o["header"]["robot"], o["header"]["seq"], o["header"]["stamp_s"])  # noqa: E731
+    mcap_keys = {key(o) for _, o in odometry}
+    check(len(mcap_keys) == len(odometry), "recording.mcap: no odometry sample twice")
+    lines = []
+    for line in (work / "recording.jsonl").read_text().splitlines():
+        try:
+            lines.append(json.loads(line))
+        except json.JSONDecodeError:
+            pass  # the line cut by the SIGKILL
+    jsonl = {key(j["sample"]): j for j in lines if j.get("topic") == "mrnav/odometry"}
+    extra = mcap_keys - jsonl.keys()
+    check(not extra, f"recording.mcap: every odometry sample is in recording.jsonl ({len(extra)} are not)")
+    lost = [jsonl[k]["recv_wall_s"] for k in jsonl.keys() - mcap_keys]
+    span = max(lost) - min(lost) if lost else 0.0
+    check(span <= 1.5, f"recording.mcap lacks {len(lost)} of recording.jsonl's odometry samples, received within "
+                       f"{span:.2f} s (wall) before the kill: at most one flush period")
+    print(f"info: recording.mcap {len(messages)} messages, odometry {len(before)} before and {len(after)} after the "
+          f"restart at {restart_s:.2f} s; marker {marker['restart']}; {len(lost)} odometry samples of "
+          f"recording.jsonl not in it", flush=True)
+
+
 def case_world_recorder_kill(args):
     # The world is killed mid-run and resumes from its checkpoint; later the recorder is killed
-    # and appends to the recording. Both restart 0.2 s (wall) after their end.
+    # and continues both recordings (JSON lines and MCAP). Both restart 0.2 s (wall) after their
+    # end.
     scenario = scenario_with_restarts(
         SCENARIOS / "kinematic_8.yaml", Path(args.work), robots=ROBOTS,
         replace={"  restart:\n": "  restart:\n    world: {policy: on_failure, max_restarts: 1, backoff_s: 0.2}\n"
                                  "    recorder: {policy: on_failure, max_restarts: 1, backoff_s: 0.2}\n"})
     bad_checkpoint_rejected(args, scenario)
-    summary, processes = fault_run(args, scenario, ["kill:world@2.5s", "kill:recorder@4s"], robots=ROBOTS)
+    summary, processes = fault_run(args, scenario, ["kill:world@2.5s", "kill:recorder@4s"],
+                                   extra=["--record-format", "jsonl,mcap"], robots=ROBOTS)
     f = summary["faults"]
     check(f["restarts"] == 2 and f["restarts_by_process"] == {"world": 1, "recorder": 1},
           f"summary.json counts one world and one recorder restart ({f['restarts_by_process']})")
@@ -202,6 +287,7 @@ def case_world_recorder_kill(args):
           f"the appended recording holds every planner's report and every robot's odometry "
           f"({stack['planners_reported']}, {stack['robots_with_odometry']})")
     check(stack["malformed_lines"] <= 1, f"at most the line cut by the SIGKILL is malformed ({stack['malformed_lines']})")
+    check_mcap_recording(Path(args.work))
 
 
 def main():

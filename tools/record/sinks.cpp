@@ -10,6 +10,7 @@
 #include "dds/topics.hpp"
 #include "map/obstacle_map.hpp"
 #include "record/sample_json.hpp"
+#include "recording/mcap_recovery.hpp"
 #include "scenario/run_setup.hpp"
 #include "service_kit/trace.hpp"
 
@@ -198,13 +199,46 @@ class StackScene {
 
 class McapSink final : public RecordingSink {
  public:
-  McapSink(const std::string& path, std::string scene_json, const scenario::Scenario& scenario, std::uint64_t seed)
-      : path_(path), scene_json_(std::move(scene_json)), file_(path, std::ios::binary | std::ios::trunc) {
-    if (!file_) {
-      throw std::runtime_error(path + ": cannot open the recording for writing");
+  McapSink(const std::string& path, std::string scene_json, const scenario::Scenario& scenario, std::uint64_t seed,
+           bool append)
+      : path_(path), scene_json_(std::move(scene_json)) {
+    const recording::McapWriterOptions options{"", "mrnav-record", 1U << 20U};
+    if (!append) {
+      file_ = std::make_unique<std::ofstream>(path, std::ios::binary | std::ios::trunc);
+      if (!*file_) {
+        throw std::runtime_error(path + ": cannot open the recording for writing");
+      }
+      mcap_ = std::make_unique<recording::McapWriter>(*file_, options);
+      scene_ = std::make_unique<StackScene>(scenario, seed, mcap_.get());
+      return;
     }
-    mcap_ = std::make_unique<recording::McapWriter>(file_, recording::McapWriterOptions{"", "mrnav-record", 1U << 20U});
-    scene_ = std::make_unique<StackScene>(scenario, seed, mcap_.get());
+    // A restarted recorder: the scene is rebuilt from the samples the file keeps, then the file
+    // is continued after them (docs/faults.md, "A restarted recorder").
+    scene_ = std::make_unique<StackScene>(scenario, seed, nullptr);
+    recording::McapAppender appender = recording::appendMcap(
+        path, options,
+        [&](const recording::McapDataSection& data, std::uint16_t channel, recording::McapTime log_time,
+            recording::McapTime /*publish_time*/, std::string_view payload) {
+          const std::string& topic = data.channels.at(channel).topic;
+          if (topic.rfind("/mrnav/scene", 0) != 0 && topic != kRecorderTopic) {
+            scene_->sample(topic, static_cast<double>(log_time) * 1e-9, json::parse(payload));
+          }
+        });
+    file_ = std::move(appender.file);
+    mcap_ = std::move(appender.writer);
+    const recording::McapScan& scan = appender.scan;
+    const recording::McapTime resumed_at = mcap_->statistics().message_end_time;
+    scene_->recording().attach(mcap_.get(), static_cast<double>(resumed_at) * 1e-9);
+    const json marker{{"recv_wall_s", service_kit::wallNow()},
+                      {"recv_sim_s", static_cast<double>(resumed_at) * 1e-9},
+                      {"restart",
+                       {{"appended_at_byte", scan.data.bytes},
+                        {"dropped_bytes", scan.dropped_bytes},
+                        {"messages_kept", scan.data.statistics.messages}}}};
+    const std::uint16_t schema =
+        mcap_->addSchema("mrnav.recorder.restart", "jsonschema", inferJsonSchema(marker).dump());
+    mcap_->write(mcap_->addChannel(schema, kRecorderTopic, "json"), resumed_at, resumed_at, marker.dump());
+    mcap_->flush();
   }
 
   void sample(const std::string& topic, double /*recv_wall_s*/, double recv_sim_s, const json& sample) override {
@@ -220,17 +254,18 @@ class McapSink final : public RecordingSink {
     scene_->sample(topic, recv_sim_s, sample);
   }
 
-  void flush() override { file_.flush(); }
+  /// Closes the open chunk too, so that a killed recorder loses at most the samples since.
+  void flush() override { mcap_->flush(); }
 
   void finish(double /*recv_wall_s*/, const json& statistics) override {
     const std::uint16_t schema = mcap_->addSchema("mrnav.recorder.statistics", "jsonschema",
                                                   inferJsonSchema(statistics).dump());
-    const std::uint16_t channel = mcap_->addChannel(schema, "mrnav/recorder", "json");
+    const std::uint16_t channel = mcap_->addChannel(schema, kRecorderTopic, "json");
     const auto end = mcap_->statistics().message_end_time;
     mcap_->write(channel, end, end, statistics.dump());
     mcap_->close();
-    file_.close();
-    if (!file_) {
+    file_->close();
+    if (!*file_) {
       throw std::runtime_error(path_ + ": write failed");
     }
     if (!scene_json_.empty()) {
@@ -239,10 +274,12 @@ class McapSink final : public RecordingSink {
   }
 
  private:
+  static constexpr const char* kRecorderTopic = "mrnav/recorder";
+
   std::string path_;
   std::string scene_json_;
-  std::ofstream file_;
-  std::unique_ptr<recording::McapWriter> mcap_;
+  std::unique_ptr<std::ofstream> file_;
+  std::unique_ptr<recording::McapWriter> mcap_;  // after file_: destroyed (closed) first
   std::unique_ptr<StackScene> scene_;
   std::map<std::string, std::uint16_t> channels_;
 };
@@ -308,8 +345,8 @@ std::unique_ptr<RecordingSink> makeJsonlSink(const std::string& path, bool appen
 }
 
 std::unique_ptr<RecordingSink> makeMcapSink(const std::string& path, const std::string& scene_json,
-                                            const scenario::Scenario& scenario, std::uint64_t seed) {
-  return std::make_unique<McapSink>(path, scene_json, scenario, seed);
+                                            const scenario::Scenario& scenario, std::uint64_t seed, bool append) {
+  return std::make_unique<McapSink>(path, scene_json, scenario, seed, append);
 }
 
 std::unique_ptr<RecordingSink> fanOut(std::vector<std::unique_ptr<RecordingSink>> sinks) {

@@ -52,11 +52,17 @@ class RecordingSink {
 /// one frame per replanning period of the clock, drawn from the world of `scenario` and `seed`
 /// (robots, obstacles), odometry, active trajectories (reference ones until the first active
 /// one), separating hyperplanes, collision and goal events. `scene_json` (when not empty)
-/// receives the replay page's scene when the sink finishes.
+/// receives the replay page's scene when the sink finishes. Every flush() closes the open chunk.
+/// With `append` (a restarted recorder, docs/faults.md) the file is continued: its torn tail is
+/// dropped (recording/mcap_recovery.hpp), the scene is rebuilt from the samples it keeps, and a
+/// restart marker, a message on "mrnav/recorder" (schema "mrnav.recorder.restart")
+///   {"recv_wall_s", "recv_sim_s", "restart": {"appended_at_byte", "dropped_bytes", "messages_kept"}}
+/// at the log time of the last kept message precedes the new samples, which reuse the file's
+/// channels. Throws recording::McapFormatError for a file that cannot be continued.
 [[nodiscard]] std::unique_ptr<RecordingSink> makeMcapSink(const std::string& path,
                                                           const std::string& scene_json,
                                                           const scenario::Scenario& scenario,
-                                                          std::uint64_t seed);
+                                                          std::uint64_t seed, bool append = false);
 
 /// Several sinks as one.
 [[nodiscard]] std::unique_ptr<RecordingSink> fanOut(std::vector<std::unique_ptr<RecordingSink>> sinks);
