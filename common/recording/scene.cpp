@@ -363,7 +363,7 @@ SceneRecording::SceneRecording(SceneSetup setup, McapWriter* mcap, double setup_
   }
 }
 
-void SceneRecording::attach(McapWriter* mcap, double setup_time_s) {
+void SceneRecording::attach(McapWriter* mcap, double setup_time_s, bool write_static) {
   if (mcap_ != nullptr || mcap == nullptr) {
     throw std::invalid_argument("SceneRecording::attach: already writing an MCAP file, or none given");
   }
@@ -371,8 +371,10 @@ void SceneRecording::attach(McapWriter* mcap, double setup_time_s) {
   const std::uint16_t schema = mcap_->addSchema("foxglove.SceneUpdate", "jsonschema", sceneUpdateJsonSchema());
   static_channel_ = mcap_->addChannel(schema, kSceneStaticTopic, "json");
   frame_channel_ = mcap_->addChannel(schema, kSceneTopic, "json");
-  const McapTime t = toMcapTime(setup_time_s);
-  mcap_->write(static_channel_, t, t, staticSceneUpdate(setup_, setup_time_s).dump());
+  if (write_static) {
+    const McapTime t = toMcapTime(setup_time_s);
+    mcap_->write(static_channel_, t, t, staticSceneUpdate(setup_, setup_time_s).dump());
+  }
 }
 
 void SceneRecording::addFrame(const SceneFrame& frame) {

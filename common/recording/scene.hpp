@@ -103,9 +103,10 @@ class SceneRecording {
   /// written at time `setup_time_s`.
   SceneRecording(SceneSetup setup, McapWriter* mcap, double setup_time_s = 0.0);
   /// Starts writing to `mcap` (the recording was built without one, e.g. replayed from the part
-  /// of an MCAP file a restarted recorder continues): the static scene at `setup_time_s`, then
-  /// every later frame. Throws std::invalid_argument when it already writes one or `mcap` is null.
-  void attach(McapWriter* mcap, double setup_time_s);
+  /// of an MCAP file a restarted recorder continues): the static scene at `setup_time_s` unless
+  /// `write_static` is false (the file has it), then every later frame. Throws
+  /// std::invalid_argument when it already writes one or `mcap` is null.
+  void attach(McapWriter* mcap, double setup_time_s, bool write_static = true);
   SceneRecording(const SceneRecording&) = delete;
   SceneRecording& operator=(const SceneRecording&) = delete;
 

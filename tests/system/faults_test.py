@@ -192,7 +192,8 @@ def read_mcap(path):
     at = 8
     while at < len(data) - 8:
         op, n = struct.unpack_from("<BQ", data, at)
-        check(at + 9 + n <= len(data) - 8, f"{path.name}: record at byte {at} runs past the end")
+        if at + 9 + n > len(data) - 8:
+            raise Failure(f"{path.name}: record at byte {at} runs past the end")
         c = data[at + 9:at + 9 + n]
         at += 9 + n
         if op == 0x04:
@@ -201,10 +202,12 @@ def read_mcap(path):
         elif op == 0x06:
             crc = struct.unpack_from("<I", c, 24)[0]
             compression, k = string(c, 28)
-            check(compression == b"", f"{path.name}: uncompressed chunks")
+            if compression != b"":
+                raise Failure(f"{path.name}: chunk at byte {at - 9 - n} compressed with {compression}")
             length = struct.unpack_from("<Q", c, k)[0]
             records = c[k + 8:k + 8 + length]
-            check(crc == 0 or zlib.crc32(records) == crc, f"{path.name}: chunk CRC at byte {at - 9 - n}")
+            if crc != 0 and zlib.crc32(records) != crc:
+                raise Failure(f"{path.name}: chunk CRC mismatch at byte {at - 9 - n}")
             r = 0
             while r < len(records):
                 rop, rn = struct.unpack_from("<BQ", records, r)
@@ -222,20 +225,29 @@ def read_mcap(path):
 
 def check_mcap_recording(work):
     """recording.mcap after the recorder's restart: valid, holds odometry from before the kill and
-    after the restart around one restart marker, and every odometry sample it holds is one of
+    after the restart around one restart marker, scene frames none of which the restart repeats
+    (and scene_0.json holds all of them), and every odometry sample it holds is one of
     recording.jsonl's; what it lacks of the JSON lines was received within one flush period
     before the kill (the MCAP sink closes its chunk at every flush, once a second)."""
     messages, stats = read_mcap(work / "recording.mcap")
     check(stats == len(messages), f"recording.mcap: Statistics count {stats} messages, read {len(messages)}")
     markers = [(t, json.loads(p)) for topic, t, p in messages if topic == "mrnav/recorder"]
     restarts = [(t, m) for t, m in markers if "restart" in m]
-    check(len(restarts) == 1, f"recording.mcap: one restart marker on mrnav/recorder ({[m for _, m in markers]})")
+    check(len(restarts) == 1, f"recording.mcap: one restart marker on mrnav/recorder ({[m for _, m in restarts]})")
     restart_s, marker = restarts[0]
     odometry = [(t, json.loads(p)) for topic, t, p in messages if topic == "mrnav/odometry"]
     before = [o for t, o in odometry if t <= restart_s]
     after = [o for t, o in odometry if t > restart_s]
     check(before and after, f"recording.mcap: odometry before ({len(before)}) and after ({len(after)}) the restart "
                             f"at {restart_s:.2f} s")
+    frames = [t for topic, t, _ in messages if topic == "/mrnav/scene"]
+    statics = [t for topic, t, _ in messages if topic == "/mrnav/scene/static"]
+    check(len(statics) == 1 and frames and all(a < b for a, b in zip(frames, frames[1:])),
+          f"recording.mcap: one static scene ({len(statics)}) and {len(frames)} scene frames, none repeated by the "
+          f"restart")
+    scene = json.loads((work / "scene_0.json").read_text())
+    check(len(scene["frames"]["t"]) == len(frames),
+          f"scene_0.json holds the frames of both recorders ({len(scene['frames']['t'])} of {len(frames)})")
     key = lambda o: (o["header"]["robot"], o["header"]["seq"], o["header"]["stamp_s"])  # noqa: E731
     mcap_keys = {key(o) for _, o in odometry}
     check(len(mcap_keys) == len(odometry), "recording.mcap: no odometry sample twice")

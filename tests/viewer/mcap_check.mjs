@@ -96,7 +96,8 @@ const stats = reader.statistics ?? statistics;
 if (!stats) fail("no Statistics record");
 const byTopic = new Map();
 for (const ch of reader.channelsById.values()) byTopic.set(ch.topic, ch);
-const counts = new Map();
+const counts = new Map();  // per topic (a topic may have several channels)
+const channelCounts = new Map();
 let minTime;
 let maxTime;
 let previous = -1n;
@@ -109,6 +110,7 @@ for await (const m of reader.readMessages()) {
   maxTime = maxTime === undefined || m.logTime > maxTime ? m.logTime : maxTime;
   const ch = reader.channelsById.get(m.channelId);
   counts.set(ch.topic, (counts.get(ch.topic) ?? 0) + 1);
+  channelCounts.set(m.channelId, (channelCounts.get(m.channelId) ?? 0) + 1);
   const schema = reader.schemasById.get(ch.schemaId);
   const isScene = ch.topic.startsWith("/mrnav/scene");
   if ((parseJson && ch.messageEncoding === "json") || (sceneSchema && isScene)) {
@@ -135,7 +137,8 @@ if (indexed !== streamMessages) fail(`indexed reader read ${indexed} messages, s
 if (BigInt(indexed) !== stats.messageCount) fail(`statistics say ${stats.messageCount} messages, read ${indexed}`);
 for (const [id, n] of stats.channelMessageCounts) {
   const topic = reader.channelsById.get(id)?.topic;
-  if ((counts.get(topic) ?? 0) !== Number(n)) fail(`statistics: ${topic} ${n} messages, read ${counts.get(topic) ?? 0}`);
+  const read = channelCounts.get(id) ?? 0;
+  if (read !== Number(n)) fail(`statistics: channel ${id} (${topic}) ${n} messages, read ${read}`);
 }
 for (const [topic, n] of streamCounts) {
   if (counts.get(topic) !== n) fail(`${topic}: stream ${n}, indexed ${counts.get(topic)}`);

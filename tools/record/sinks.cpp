@@ -215,11 +215,13 @@ class McapSink final : public RecordingSink {
     // A restarted recorder: the scene is rebuilt from the samples the file keeps, then the file
     // is continued after them (docs/faults.md, "A restarted recorder").
     scene_ = std::make_unique<StackScene>(scenario, seed, nullptr);
+    bool has_static_scene = false;
     recording::McapAppender appender = recording::appendMcap(
         path, options,
         [&](const recording::McapDataSection& data, std::uint16_t channel, recording::McapTime log_time,
             recording::McapTime /*publish_time*/, std::string_view payload) {
           const std::string& topic = data.channels.at(channel).topic;
+          has_static_scene = has_static_scene || topic == recording::kSceneStaticTopic;
           if (topic.rfind("/mrnav/scene", 0) != 0 && topic != kRecorderTopic) {
             scene_->sample(topic, static_cast<double>(log_time) * 1e-9, json::parse(payload));
           }
@@ -228,7 +230,7 @@ class McapSink final : public RecordingSink {
     mcap_ = std::move(appender.writer);
     const recording::McapScan& scan = appender.scan;
     const recording::McapTime resumed_at = mcap_->statistics().message_end_time;
-    scene_->recording().attach(mcap_.get(), static_cast<double>(resumed_at) * 1e-9);
+    scene_->recording().attach(mcap_.get(), static_cast<double>(resumed_at) * 1e-9, !has_static_scene);
     const json marker{{"recv_wall_s", service_kit::wallNow()},
                       {"recv_sim_s", static_cast<double>(resumed_at) * 1e-9},
                       {"restart",

@@ -58,7 +58,7 @@ class RecordingSink {
 /// restart marker, a message on "mrnav/recorder" (schema "mrnav.recorder.restart")
 ///   {"recv_wall_s", "recv_sim_s", "restart": {"appended_at_byte", "dropped_bytes", "messages_kept"}}
 /// at the log time of the last kept message precedes the new samples, which reuse the file's
-/// channels. Throws recording::McapFormatError for a file that cannot be continued.
+/// channels; the static scene is written again only if the kept part has none. Throws recording::McapFormatError for a file that cannot be continued.
 [[nodiscard]] std::unique_ptr<RecordingSink> makeMcapSink(const std::string& path,
                                                           const std::string& scene_json,
                                                           const scenario::Scenario& scenario,

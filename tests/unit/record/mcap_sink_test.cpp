@@ -120,7 +120,7 @@ TEST(McapSink, ARestartedRecorderContinuesTheKilledOnesFile) {
     EXPECT_LT(r.frames_s[i - 1], r.frames_s[i]) << i;
   }
   EXPECT_NEAR(r.frames_s.front(), 0.0, 1e-9);
-  EXPECT_EQ(r.static_scenes, 2U) << "the static scene again at the restart";
+  EXPECT_EQ(r.static_scenes, 1U) << "the killed recorder's static scene, not repeated";
   // The replay page's scene holds the frames from before the restart too.
   const json scene = json::parse(readFile(scene_json));
   EXPECT_EQ(scene.at("frames").at("t").size(), r.frames_s.size());
