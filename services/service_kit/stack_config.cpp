@@ -100,12 +100,6 @@ StackScenario loadStackScenario(const std::string& file) {
     violations.push_back(file + ": stack.world.rigid_body.vehicles: must have one entry per robot (" +
                          std::to_string(result.scenario.robotCount()) + "), got " + std::to_string(vehicles));
   }
-  if (violations.empty() && result.stack.restart.world.policy != "never" &&
-      result.stack.world.dynamics != sim::DynamicsKind::kKinematic) {
-    violations.push_back(file + ": stack.restart.world.policy: " + result.stack.restart.world.policy +
-                         ": only the kinematic world can be restarted (it resumes from a checkpoint, "
-                         "docs/faults.md); the rigid-body world's Bullet state is not checkpointed");
-  }
   if (!violations.empty()) {
     throw core::ConfigError(violations);
   }

@@ -156,7 +156,7 @@ struct RestartPolicy {
 };
 
 /// Restart policies per process kind. A restarted world resumes from its last checkpoint
-/// (kinematic dynamics only), a restarted recorder appends to the recording (docs/faults.md).
+/// (either dynamics), a restarted recorder appends to the recording (docs/faults.md).
 struct RestartStackConfig {
   RestartPolicy planner;     ///< medium_horizon_planner processes
   RestartPolicy controller;  ///< safe_controller processes
@@ -167,7 +167,7 @@ struct RestartStackConfig {
   void visitFields(V& v) {
     v("planner", planner, "medium_horizon_planner restart policy");
     v("controller", controller, "safe_controller restart policy");
-    v("world", world, "world restart policy (kinematic dynamics)");
+    v("world", world, "world restart policy (resumes from its checkpoint)");
     v("recorder", recorder, "recorder restart policy");
   }
 };

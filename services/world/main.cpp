@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
                                                "recorders to wait for before starting the clock");
                                 app.add_option("--checkpoint", world_options.checkpoint,
                                                "checkpoint file to write every stack.world.checkpoint_period_s "
-                                               "(kinematic dynamics; docs/faults.md)");
+                                               "(docs/faults.md)");
                                 app.add_option("--resume", resume_file,
                                                "checkpoint file to resume the run from (a restarted world)");
                               }};
@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     if (!resume_file.empty()) {
       try {
         world_options.resume = mrnav::sim::readCheckpointFile(resume_file);
+        world_options.resume_file = resume_file;
       } catch (const mrnav::sim::CheckpointError& e) {
         throw kit::UsageError(std::string("--resume: ") + e.what());
       }

@@ -101,10 +101,6 @@ WorldService::WorldService(service_kit::ServiceContext& context, const WorldOpti
                run_.seed, run_.robots.size(), run_.obstacles->boxes().size(), dynamics_->obstacles().size(),
                sim::toString(dynamics_->kind()), config_.step_s, config_.real_time_factor,
                config_.lock_step ? ", lock-step" : "");
-  if (!options_.checkpoint.empty() && !sim::checkpointable(*dynamics_)) {
-    throw service_kit::UsageError(std::string("--checkpoint: the ") + sim::toString(dynamics_->kind()) +
-                                  " dynamics cannot be checkpointed (kinematic only)");
-  }
   if (!options_.resume.is_null()) {
     restore(options_.resume);
   }
@@ -125,18 +121,23 @@ nlohmann::json WorldService::checkpointContent(std::int64_t step, double t) cons
                         {"robots", run_.robots.size()},
                         {"step", step},
                         {"time_s", t},
-                        {"dynamics", sim::saveDynamics(*dynamics_)},
+                        {"dynamics", dynamics_->saveState()},
                         {"world", {{"plans_received", plans_received_},
                                    {"commands_rejected", commands_rejected_},
                                    {"collision_events", collision_events_},
                                    {"goal_events", goal_events_},
                                    {"in_collision", collisions},
                                    {"at_goal", last_at_goal_},
-                                   {"goals_reached", goals_reached_}}}};
+                                   {"goals_reached", goals_reached_},
+                                   {"motor_commands_received", commands_received_},
+                                   {"lock_step_misses", lock_step_misses_},
+                                   {"last_command_stamp_s", last_command_stamp_}}}};
 }
 
 void WorldService::restore(const nlohmann::json& checkpoint) {
-  auto bad = [](const std::string& what) { return service_kit::UsageError("--resume: " + what); };
+  auto bad = [this](const std::string& what) {
+    return service_kit::UsageError("--resume " + options_.resume_file + ": " + what);
+  };
   try {
     if (checkpoint.value("scenario", std::string()) != scenario_.name ||
         checkpoint.value("seed", std::uint64_t{0}) != run_.seed ||
@@ -152,8 +153,9 @@ void WorldService::restore(const nlohmann::json& checkpoint) {
     const auto at_goal = w.at("at_goal").get<std::vector<bool>>();
     const auto reached = w.at("goals_reached").get<std::vector<std::uint32_t>>();
     const nlohmann::json& collisions = w.at("in_collision");
+    const auto stamps = w.at("last_command_stamp_s").get<std::vector<double>>();
     if (step < 0 || at_goal.size() != run_.robots.size() || reached.size() != run_.robots.size() ||
-        collisions.size() != run_.robots.size()) {
+        collisions.size() != run_.robots.size() || stamps.size() != run_.robots.size()) {
       throw bad("the checkpoint's step or per-robot world state does not fit the scenario");
     }
     std::vector<metrics::CollisionState> in_collision(run_.robots.size());
@@ -161,7 +163,7 @@ void WorldService::restore(const nlohmann::json& checkpoint) {
       in_collision[i] = {collisions.at(i).at(0).get<bool>(), collisions.at(i).at(1).get<bool>(),
                          collisions.at(i).at(2).get<bool>()};
     }
-    sim::restoreDynamics(*dynamics_, checkpoint.at("dynamics"));
+    dynamics_->restoreState(checkpoint.at("dynamics"));
     if (std::abs(dynamics_->time() - double(step) * config_.step_s) > 1e-6) {
       throw bad(fmt::format("the checkpoint's step {} is not at its time {} s with step_s {}", step,
                             dynamics_->time(), config_.step_s));
@@ -171,6 +173,9 @@ void WorldService::restore(const nlohmann::json& checkpoint) {
     commands_rejected_ = w.at("commands_rejected").get<std::uint64_t>();
     collision_events_ = w.at("collision_events").get<std::uint64_t>();
     goal_events_ = w.at("goal_events").get<std::uint64_t>();
+    commands_received_ = w.at("motor_commands_received").get<std::uint64_t>();
+    lock_step_misses_ = w.at("lock_step_misses").get<std::uint64_t>();
+    last_command_stamp_ = stamps;
     last_collisions_ = std::move(in_collision);
     last_at_goal_ = at_goal;
     goals_reached_ = reached;

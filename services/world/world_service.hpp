@@ -39,6 +39,8 @@ struct WorldOptions {
   std::string checkpoint;
   /// A checkpoint (sim::readCheckpointFile) to resume the run from, null for a fresh run.
   nlohmann::json resume;
+  /// The file `resume` was read from, for messages.
+  std::string resume_file;
 };
 
 /// The world service. Identity type. The constructor creates every DDS entity (throws

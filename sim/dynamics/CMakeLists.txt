@@ -12,6 +12,7 @@ mrnav_library(NAME dynamics
     rigid_body_dynamics.cpp
     make_dynamics.cpp
     checkpoint.cpp
+    state_json.cpp
   PUBLIC_DEPS mrnav::scenario mrnav::planning mrnav::splines mrnav::geometry mrnav::map mrnav::core
     nlohmann_json::nlohmann_json
-  PRIVATE_DEPS mrnav::prediction PkgConfig::BULLET)
+  PRIVATE_DEPS mrnav::prediction mrnav::recording PkgConfig::BULLET)

@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <locale>
+#include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
+#include "dynamics/state_json.hpp"
 #include "prediction/behavior_models.hpp"
 
 namespace mrnav::sim {
@@ -119,6 +124,67 @@ double ObstacleSwarm::maxSpeed() const {
 planning::BehaviorHypothesis ObstacleSwarm::behavior(std::size_t i) const {
   const Agent& agent = agents_.at(i);
   return planning::BehaviorHypothesis{agent.movement, agent.interaction, 1.0};
+}
+
+using nlohmann::json;
+using namespace state_json;
+
+json ObstacleSwarm::saveState() const {
+  std::ostringstream rng;
+  rng.imbue(std::locale::classic());
+  rng << rng_;
+  json obstacles = json::array();
+  for (std::size_t i = 0; i < states_.size(); ++i) {
+    obstacles.push_back(json{{"id", states_[i].id},
+                             {"position", vec(states_[i].position)},
+                             {"velocity", vec(states_[i].velocity)},
+                             {"next_decision_s", agents_[i].next_decision}});
+  }
+  return json{{"time_s", time_}, {"rng", rng.str()}, {"obstacles", obstacles}};
+}
+
+void ObstacleSwarm::restoreState(const json& state, double dynamics_time) {
+  const std::string where = "dynamics.state.obstacles";
+  const double t = number(state, "time_s", where);
+  // (A swarm without obstacles is not advanced: its time stays 0.)
+  if (!states_.empty() && std::abs(t - dynamics_time) > 1e-9) {
+    throw CheckpointError(where + ".time_s: " + std::to_string(t) + " differs from the dynamics' time " +
+                          std::to_string(dynamics_time));
+  }
+  const json& list = array(state, "obstacles", where);
+  if (list.size() != states_.size()) {
+    throw CheckpointError(where + ": " + std::to_string(list.size()) + " obstacles, the scenario draws " +
+                          std::to_string(states_.size()));
+  }
+  const json& rng_text = field(state, "rng", where);
+  if (!rng_text.is_string()) {
+    throw CheckpointError(where + ".rng: expected the random engine state as a string");
+  }
+  std::mt19937_64 rng;
+  std::istringstream in(rng_text.get<std::string>());
+  in.imbue(std::locale::classic());
+  in >> rng;
+  if (in.fail()) {
+    throw CheckpointError(where + ".rng: not a std::mt19937_64 state");
+  }
+  std::vector<ObstacleState> states = states_;
+  std::vector<double> decisions(states.size());
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    if (count(list[i], "id", at) != states[i].id) {
+      throw CheckpointError(at + ".id: " + list[i].at("id").dump() + ", the scenario's obstacle " +
+                            std::to_string(i) + " has id " + std::to_string(states[i].id));
+    }
+    states[i].position = vec(list[i], "position", at);
+    states[i].velocity = vec(list[i], "velocity", at);
+    decisions[i] = number(list[i], "next_decision_s", at);
+  }
+  states_ = std::move(states);
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    agents_[i].next_decision = decisions[i];
+  }
+  rng_ = rng;
+  time_ = t;
 }
 
 }  // namespace mrnav::sim

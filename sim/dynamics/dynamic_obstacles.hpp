@@ -46,11 +46,13 @@ class ObstacleSwarm {
   /// The behaviour model obstacle i executes (probability 1).
   [[nodiscard]] planning::BehaviorHypothesis behavior(std::size_t i) const;
   /// Checkpoint state: time, the random engine, per obstacle position, velocity and next
-  /// decision instant (dynamics/checkpoint.hpp, which defines these two). The behaviour models
-  /// are not part of it: a swarm drawn from the same config and seed has them.
+  /// decision instant (part of Dynamics::saveState). The behaviour models are not part of it: a
+  /// swarm drawn from the same config and seed has them.
   [[nodiscard]] nlohmann::json saveState() const;
-  /// Throws CheckpointError and leaves the swarm unchanged on a bad `state`.
-  void restoreState(const nlohmann::json& state);
+  /// Restores saveState's form into a swarm drawn from the same config and seed, whose owner
+  /// is at `dynamics_time` [s]. Throws CheckpointError (obstacle count or ids, the time of a
+  /// non-empty swarm other than dynamics_time, a malformed field) and leaves the swarm unchanged.
+  void restoreState(const nlohmann::json& state, double dynamics_time);
 
  private:
   struct Agent {

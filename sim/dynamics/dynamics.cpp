@@ -5,7 +5,10 @@
 #include <string>
 #include <utility>
 
+#include <nlohmann/json.hpp>
+
 #include "core/config.hpp"
+#include "dynamics/state_json.hpp"
 
 namespace mrnav::sim {
 
@@ -100,5 +103,48 @@ RobotState Dynamics::robot(std::size_t i) const {
 std::vector<DynamicsNotice> Dynamics::takeNotices() { return std::exchange(notices_, {}); }
 
 void Dynamics::notify(DynamicsNotice notice) { notices_.push_back(notice); }
+
+nlohmann::json Dynamics::saveState() const {
+  const DynamicsCounters& c = counters_;
+  return nlohmann::json{{"kind", toString(kind())},
+                        {"robot_count", robot_count_},
+                        {"counters",
+                         {{"accepted", c.accepted},
+                          {"late", c.late},
+                          {"wrong_kind", c.wrong_kind},
+                          {"invalid", c.invalid},
+                          {"activated", c.activated},
+                          {"command_timeouts", c.command_timeouts},
+                          {"command_resumes", c.command_resumes}}},
+                        {"state", doSaveState()}};
+}
+
+void Dynamics::restoreState(const nlohmann::json& state) {
+  using namespace state_json;
+  const std::string where = "dynamics";
+  const nlohmann::json& kind_name = field(state, "kind", where);
+  if (!kind_name.is_string() || kind_name.get<std::string>() != toString(kind())) {
+    throw CheckpointError(where + ".kind: " + kind_name.dump() + ", this world runs " + toString(kind()) +
+                          " dynamics");
+  }
+  const std::uint64_t robots = count(state, "robot_count", where);
+  if (robots != robot_count_) {
+    throw CheckpointError(where + ".robot_count: " + std::to_string(robots) + " robots, this world has " +
+                          std::to_string(robot_count_));
+  }
+  const nlohmann::json& c = field(state, "counters", where);
+  const std::string at = where + ".counters";
+  DynamicsCounters counters;
+  counters.accepted = count(c, "accepted", at);
+  counters.late = count(c, "late", at);
+  counters.wrong_kind = count(c, "wrong_kind", at);
+  counters.invalid = count(c, "invalid", at);
+  counters.activated = count(c, "activated", at);
+  counters.command_timeouts = count(c, "command_timeouts", at);
+  counters.command_resumes = count(c, "command_resumes", at);
+  doRestoreState(field(state, "state", where));
+  counters_ = counters;
+  notices_.clear();
+}
 
 }  // namespace mrnav::sim

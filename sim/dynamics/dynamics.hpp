@@ -10,9 +10,12 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "core/types.hpp"
 #include "geometry/aligned_box.hpp"
@@ -92,6 +95,13 @@ struct DynamicsCounters {
   std::uint64_t command_resumes{0};   ///< robots leaving it (rigid body)
 };
 
+/// A checkpoint state that cannot be read or does not fit the dynamics it is restored into; the
+/// message names the field and the reason.
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// The interface. Identity type. Public functions check their arguments and count rejections;
 /// implementations override the protected do*() functions (Drake's non-virtual interface).
 class Dynamics {
@@ -127,12 +137,28 @@ class Dynamics {
   [[nodiscard]] std::vector<DynamicsNotice> takeNotices();
   [[nodiscard]] const DynamicsCounters& counters() const { return counters_; }
 
+  /// Checkpoint (docs/faults.md, "A restarted world"): everything a dynamics built from the same
+  /// scenario and seed needs to continue from time() as this one does, as JSON
+  /// {"kind", "robot_count", "counters", "state"}; "state" is the implementation's own
+  /// (doSaveState). Numbers are written with round-trip precision.
+  [[nodiscard]] nlohmann::json saveState() const;
+  /// Replaces the state by a saveState() of a dynamics built from the same scenario and seed.
+  /// All or nothing: on any error (another kind or robot count, a missing, malformed or
+  /// non-finite field, a state that does not fit the scenario) it throws CheckpointError naming
+  /// the field and leaves the dynamics unchanged. Pending notices are dropped.
+  void restoreState(const nlohmann::json& state);
+
  protected:
   explicit Dynamics(std::size_t robot_count) : robot_count_(robot_count) {}
   /// Receives a command of commandKind() for a valid robot; returns kAccepted, kLate or kInvalid.
   virtual CommandOutcome doCommand(std::size_t robot, RobotCommand command) = 0;
   virtual void doAdvanceTo(double t) = 0;
   [[nodiscard]] virtual RobotState doRobot(std::size_t i) const = 0;
+  /// The implementation's state (saveState's "state").
+  [[nodiscard]] virtual nlohmann::json doSaveState() const = 0;
+  /// Restores doSaveState's form, all or nothing (throws CheckpointError naming the field under
+  /// "dynamics.state"); the counters are restored by restoreState.
+  virtual void doRestoreState(const nlohmann::json& state) = 0;
   void notify(DynamicsNotice notice);
   DynamicsCounters counters_;
 

@@ -4,6 +4,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include <nlohmann/json.hpp>
+
+#include "dynamics/state_json.hpp"
+
 namespace mrnav::sim {
 namespace {
 constexpr double kTimeEpsilon = 1e-9;
@@ -65,6 +69,60 @@ RobotState KinematicDynamics::doRobot(std::size_t i) const {
   s.velocity = m.derivative(time_, 1);
   s.acceleration = m.derivative(time_, 2);
   return s;
+}
+
+}  // namespace mrnav::sim
+
+namespace mrnav::sim {
+
+using nlohmann::json;
+using namespace state_json;
+
+json KinematicDynamics::doSaveState() const {
+  json robots = json::array();
+  for (const RobotMotion& m : motions_) {
+    json pending = json::array();
+    for (const planning::TimedTrajectory& p : m.pending()) {
+      pending.push_back(trajectoryToJson(p));
+    }
+    robots.push_back(json{{"hold", vec(m.hold())},
+                          {"active", m.active() ? trajectoryToJson(*m.active()) : json()},
+                          {"pending", pending}});
+  }
+  return json{{"time_s", time_}, {"robots", robots}, {"obstacles", obstacles_.saveState()}};
+}
+
+void KinematicDynamics::doRestoreState(const json& state) {
+  const std::string where = "dynamics.state";
+  const double t = number(state, "time_s", where);
+  if (t < 0.0) {
+    throw CheckpointError(where + ".time_s: " + std::to_string(t) + " < 0");
+  }
+  const json& robots = array(state, "robots", where);
+  if (robots.size() != motions_.size()) {
+    throw CheckpointError(where + ".robots: " + std::to_string(robots.size()) + " robots, the scenario has " +
+                          std::to_string(motions_.size()));
+  }
+  std::vector<RobotMotion> motions;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const std::string at = where + ".robots[" + std::to_string(i) + "]";
+    std::optional<planning::TimedTrajectory> active;
+    const json& a = field(robots[i], "active", at);
+    if (!a.is_null()) {
+      active = trajectoryFromJson(a, at + ".active");
+    }
+    std::vector<planning::TimedTrajectory> pending;
+    const json& queue = array(robots[i], "pending", at);
+    for (std::size_t k = 0; k < queue.size(); ++k) {
+      pending.push_back(trajectoryFromJson(queue[k], at + ".pending[" + std::to_string(k) + "]"));
+    }
+    motions.emplace_back(vec(robots[i], "hold", at), std::move(active), std::move(pending));
+  }
+  ObstacleSwarm obstacles = obstacles_;
+  obstacles.restoreState(field(state, "obstacles", where), t);
+  motions_ = std::move(motions);
+  obstacles_ = std::move(obstacles);
+  time_ = t;
 }
 
 }  // namespace mrnav::sim

@@ -7,8 +7,6 @@
 
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
-
 #include "dynamics/dynamic_obstacles.hpp"
 #include "dynamics/dynamics.hpp"
 #include "dynamics/robot_motion.hpp"
@@ -29,10 +27,6 @@ class KinematicDynamics final : public Dynamics {
   [[nodiscard]] bool commandsTimedOut(std::size_t /*i*/) const override { return false; }
   /// The motion of robot i (throws std::out_of_range).
   [[nodiscard]] const RobotMotion& motion(std::size_t i) const { return motions_.at(i); }
-  /// Checkpoint state (dynamics/checkpoint.hpp, which defines these two).
-  [[nodiscard]] nlohmann::json saveState() const;
-  /// Throws CheckpointError and leaves the state unchanged on a bad `state`.
-  void restoreState(const nlohmann::json& state);
 
  protected:
   /// A trajectory with activation_s < time() - 1e-9 is late; otherwise it is queued and, when
@@ -41,6 +35,9 @@ class KinematicDynamics final : public Dynamics {
   /// Activates, per robot, the newest queued trajectory due by t.
   void doAdvanceTo(double t) override;
   [[nodiscard]] RobotState doRobot(std::size_t i) const override;
+  /// Time, per robot the rest position, active and queued trajectories, and the obstacles.
+  [[nodiscard]] nlohmann::json doSaveState() const override;
+  void doRestoreState(const nlohmann::json& state) override;
 
  private:
   std::vector<RobotMotion> motions_;

@@ -7,6 +7,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include <nlohmann/json.hpp>
+
+#include "dynamics/state_json.hpp"
+
 namespace mrnav::sim {
 namespace {
 
@@ -306,5 +310,156 @@ void RigidBodyDynamics::doAdvanceTo(double t) {
 }
 
 RobotState RigidBodyDynamics::doRobot(std::size_t i) const { return impl_->state(i); }
+
+namespace {
+
+nlohmann::json speedsJson(const RotorSpeeds& w) { return nlohmann::json::array({w[0], w[1], w[2], w[3]}); }
+
+nlohmann::json basisJson(const btMatrix3x3& m) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      out.push_back(m[r][c]);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json RigidBodyDynamics::doSaveState() const {
+  using state_json::vec;
+  const Impl& m = *impl_;
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (const Impl::Vehicle& v : m.vehicles) {
+    const btTransform& pose = v.body->getWorldTransform();
+    vehicles.push_back(nlohmann::json{{"origin", vec(fromBullet(pose.getOrigin()))},
+                                      {"basis", basisJson(pose.getBasis())},
+                                      {"linear_velocity", vec(fromBullet(v.body->getLinearVelocity()))},
+                                      {"angular_velocity", vec(fromBullet(v.body->getAngularVelocity()))},
+                                      {"motor_speeds", speedsJson(v.motors.speeds())},
+                                      {"command", speedsJson(v.command)},
+                                      {"last_command_s", v.last_command_s},
+                                      {"descending", v.descending},
+                                      {"descent_start_s", v.descent_start_s},
+                                      {"ramp_from", speedsJson(v.ramp_from)},
+                                      {"previous_velocity", vec(v.previous_velocity)},
+                                      {"acceleration", vec(v.acceleration)}});
+  }
+  return nlohmann::json{{"step_s", m.config.step_s},
+                        {"steps", m.steps},
+                        {"vehicles", vehicles},
+                        {"obstacles", m.obstacles.saveState()}};
+}
+
+void RigidBodyDynamics::doRestoreState(const nlohmann::json& state) {
+  using namespace state_json;
+  Impl& m = *impl_;
+  const std::string where = "dynamics.state";
+  const double step_s = number(state, "step_s", where);
+  if (step_s != m.config.step_s) {
+    throw CheckpointError(where + ".step_s: " + std::to_string(step_s) + " s, this world steps " +
+                          std::to_string(m.config.step_s) + " s");
+  }
+  const nlohmann::json& steps_json = field(state, "steps", where);
+  if (!steps_json.is_number_integer() || steps_json.get<std::int64_t>() < 0) {
+    throw CheckpointError(where + ".steps: expected an integer >= 0, got " + steps_json.dump());
+  }
+  const auto steps = steps_json.get<std::int64_t>();
+  const double t = static_cast<double>(steps) * m.config.step_s;
+  const nlohmann::json& list = array(state, "vehicles", where);
+  if (list.size() != m.vehicles.size()) {
+    throw CheckpointError(where + ".vehicles: " + std::to_string(list.size()) + " vehicles, the scenario has " +
+                          std::to_string(m.vehicles.size()));
+  }
+  struct Saved {
+    btTransform pose;
+    btVector3 linear_velocity;
+    btVector3 angular_velocity;
+    RotorSpeeds speeds{};
+    RotorSpeeds command{};
+    double last_command_s{0.0};
+    bool descending{false};
+    double descent_start_s{0.0};
+    RotorSpeeds ramp_from{};
+    Vector3 previous_velocity;
+    Vector3 acceleration;
+  };
+  std::vector<Saved> saved(list.size());
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string at = where + ".vehicles[" + std::to_string(i) + "]";
+    const nlohmann::json& j = list[i];
+    Saved& s = saved[i];
+    const std::array<double, 9> b = fixedNumbers<9>(j, "basis", at);
+    const btMatrix3x3 basis(b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7], b[8]);
+    const btMatrix3x3 defect = basis * basis.transpose();
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        if (std::abs(defect[r][c] - (r == c ? 1.0 : 0.0)) > 1e-6 || basis.determinant() <= 0.0) {
+          throw CheckpointError(at + ".basis: not a rotation matrix");
+        }
+      }
+    }
+    s.pose = btTransform(basis, toBullet(vec(j, "origin", at)));
+    s.linear_velocity = toBullet(vec(j, "linear_velocity", at));
+    s.angular_velocity = toBullet(vec(j, "angular_velocity", at));
+    const double max_speed = m.vehicles[i].robot.params.max_rotor_speed;
+    s.speeds = fixedNumbers<4>(j, "motor_speeds", at);
+    s.command = fixedNumbers<4>(j, "command", at);
+    s.ramp_from = fixedNumbers<4>(j, "ramp_from", at);
+    for (double w : s.speeds) {
+      if (w < 0.0 || w > max_speed) {
+        throw CheckpointError(at + ".motor_speeds: " + std::to_string(w) + " rad/s outside [0, " +
+                              std::to_string(max_speed) + "] of the vehicle");
+      }
+    }
+    s.last_command_s = number(j, "last_command_s", at);
+    s.descending = flag(j, "descending", at);
+    s.descent_start_s = number(j, "descent_start_s", at);
+    if (s.last_command_s > t + kTimeEpsilon || s.descent_start_s > t + kTimeEpsilon) {
+      throw CheckpointError(at + ": last_command_s or descent_start_s after the checkpoint's time " +
+                            std::to_string(t));
+    }
+    s.previous_velocity = vec(j, "previous_velocity", at);
+    s.acceleration = vec(j, "acceleration", at);
+  }
+  ObstacleSwarm obstacles = m.obstacles;
+  obstacles.restoreState(field(state, "obstacles", where), t);
+
+  // Everything read: apply.
+  for (std::size_t i = 0; i < saved.size(); ++i) {
+    Impl::Vehicle& v = m.vehicles[i];
+    const Saved& s = saved[i];
+    v.body->clearForces();
+    v.body->setLinearVelocity(s.linear_velocity);
+    v.body->setAngularVelocity(s.angular_velocity);
+    v.body->setCenterOfMassTransform(s.pose);  // also the interpolation transform and velocities
+    v.motors = MotorSet(v.robot.params, s.speeds);
+    v.command = s.command;
+    v.last_command_s = s.last_command_s;
+    v.descending = s.descending;
+    v.descent_start_s = s.descent_start_s;
+    v.ramp_from = s.ramp_from;
+    v.previous_velocity = s.previous_velocity;
+    v.acceleration = s.acceleration;
+  }
+  m.obstacles = std::move(obstacles);
+  for (std::size_t j = 0; j < m.kinematic.size(); ++j) {
+    const btTransform pose = Impl::pose(m.obstacles.states()[j]);
+    Impl::Kinematic& k = m.kinematic[j];
+    k.motion->setWorldTransform(pose);
+    k.body->setWorldTransform(pose);
+    k.body->setInterpolationWorldTransform(pose);
+  }
+  // Contacts of the old poses are stale: drop the pairs and manifolds so that the next step
+  // finds the contacts of the restored poses, as a world drawn afresh at these poses would.
+  for (int o = 0; o < m.world.getNumCollisionObjects(); ++o) {
+    btCollisionObject* object = m.world.getCollisionObjectArray()[o];
+    m.world.getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(object->getBroadphaseHandle(),
+                                                                            m.world.getDispatcher());
+  }
+  m.world.updateAabbs();
+  m.steps = steps;
+}
 
 }  // namespace mrnav::sim

@@ -7,7 +7,7 @@
 /// whose motor commands stop arriving for command_timeout_s ramps its motor commands down to
 /// the safe descent: equal speeds whose thrust is descent_thrust_ratio of its weight. Bodies
 /// collide physically (contact response); collision *accounting* is the stepper's, with the
-/// shared metrics (metrics/metrics.hpp). docs/physics.md.
+/// shared metrics (metrics/metrics.hpp). Checkpointable (Dynamics::saveState). docs/physics.md.
 
 #include <memory>
 #include <string>
@@ -103,6 +103,14 @@ class RigidBodyDynamics final : public Dynamics {
   /// Takes fixed steps while the next step ends at or before t (+1e-9 s).
   void doAdvanceTo(double t) override;
   [[nodiscard]] RobotState doRobot(std::size_t i) const override;
+  /// Step count and step_s; per vehicle its pose (origin and rotation matrix as Bullet holds
+  /// them), linear and angular velocity, motor speeds, last command and its time, safe-descent
+  /// state (start, ramp origin), the velocity and acceleration of the last step; the obstacle
+  /// swarm (the kinematic bodies are placed from it). Bullet's contact manifolds (the solver's
+  /// warm-start impulses) are not part of it: a restored world starts without them
+  /// (docs/physics.md, "Checkpoints").
+  [[nodiscard]] nlohmann::json doSaveState() const override;
+  void doRestoreState(const nlohmann::json& state) override;
 
  private:
   struct Impl;

@@ -4,21 +4,9 @@ namespace mrnav::record {
 
 using nlohmann::json;
 
-json toJson(const Vector3& v) { return json::array({v.x(), v.y(), v.z()}); }
+json toJson(const Vector3& v) { return recording::vectorToJson(v); }
 
 json toJson(const geometry::AlignedBox& b) { return json{{"min", toJson(b.min())}, {"max", toJson(b.max())}}; }
-
-json toJson(const splines::PiecewiseBezier& t) {
-  json pieces = json::array();
-  for (const splines::Bezier& piece : t.pieces()) {
-    json points = json::array();
-    for (const Vector3& p : piece.controlPoints()) {
-      points.push_back(toJson(p));
-    }
-    pieces.push_back(json{{"degree", piece.degree()}, {"duration", piece.duration()}, {"control_points", points}});
-  }
-  return pieces;
-}
 
 json toJson(const dds::SampleHeader& h) {
   return json{{"stamp_s", h.stamp_s},
@@ -108,7 +96,7 @@ json toJson(const dds::TrajectorySample& s) {
               {"activation_time_s", s.activation_time_s},
               {"plan_id", s.plan_id},
               {"duration_s", s.trajectory.duration()},
-              {"pieces", toJson(s.trajectory)}};
+              {"pieces", recording::trajectoryToJson(s.trajectory)}};
 }
 
 json toJson(const dds::CollisionEventSample& s) {
@@ -131,20 +119,6 @@ json toJson(const dds::LifecycleEventSample& s) {
               {"detail", s.detail}};
 }
 
-Vector3 vectorFromJson(const json& j) {
-  return Vector3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>());
-}
-
-splines::PiecewiseBezier trajectoryFromJson(const json& j) {
-  std::vector<splines::Bezier> pieces;
-  for (const json& piece : j) {
-    Points points;
-    for (const json& p : piece.at("control_points")) {
-      points.push_back(vectorFromJson(p));
-    }
-    pieces.emplace_back(std::move(points), piece.at("duration").get<double>());
-  }
-  return splines::PiecewiseBezier(std::move(pieces));
-}
+Vector3 vectorFromJson(const json& j) { return recording::vectorFromJson(j); }
 
 }  // namespace mrnav::record

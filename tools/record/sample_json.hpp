@@ -4,6 +4,7 @@
 
 #include "dds/samples.hpp"
 #include "msgs/link_probe.h"
+#include "recording/trajectory_json.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -11,7 +12,6 @@ namespace mrnav::record {
 
 [[nodiscard]] nlohmann::json toJson(const Vector3& v);
 [[nodiscard]] nlohmann::json toJson(const geometry::AlignedBox& b);
-[[nodiscard]] nlohmann::json toJson(const splines::PiecewiseBezier& t);
 [[nodiscard]] nlohmann::json toJson(const dds::SampleHeader& h);
 [[nodiscard]] nlohmann::json toJson(const dds::ClockSample& s);
 [[nodiscard]] nlohmann::json toJson(const dds::OdometrySample& s);
@@ -27,9 +27,8 @@ namespace mrnav::record {
 [[nodiscard]] nlohmann::json toJson(const dds::GoalReachedEventSample& s);
 [[nodiscard]] nlohmann::json toJson(const dds::LifecycleEventSample& s);
 
-/// Parses "[x, y, z]"; throws nlohmann::json::exception on a malformed value.
+/// Parses "[x, y, z]" (recording::vectorFromJson); throws recording::JsonFormatError on a
+/// malformed value. Trajectories ("pieces") are recording::trajectoryToJson's form.
 [[nodiscard]] Vector3 vectorFromJson(const nlohmann::json& j);
-/// Parses toJson(PiecewiseBezier); throws nlohmann::json::exception or std::invalid_argument.
-[[nodiscard]] splines::PiecewiseBezier trajectoryFromJson(const nlohmann::json& j);
 
 }  // namespace mrnav::record

@@ -140,7 +140,7 @@ class StackScene {
     } else if ((topic == dds::topics::kActiveTrajectory ||
                 (topic == dds::topics::kReferenceTrajectory && !active_seen_)) && known) {
       active_seen_ = active_seen_ || topic == dds::topics::kActiveTrajectory;
-      plans_[robot] = recording::samplePlan(trajectoryFromJson(s.at("pieces")), s.at("activation_time_s").get<double>());
+      plans_[robot] = recording::samplePlan(recording::trajectoryFromJson(s.at("pieces"), "pieces"), s.at("activation_time_s").get<double>());
       has_plan_[robot] = true;
       scene_->addPlan(robot, plans_[robot]);
     } else if (topic == dds::topics::kHyperplanes && known) {

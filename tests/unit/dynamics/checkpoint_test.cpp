@@ -70,11 +70,11 @@ TEST(WorldCheckpoint, FileRoundTripContinuesTheRunExactly) {
   drive(original, 0.0, 2.2);
   ASSERT_FALSE(original.motion(0).pending().empty());  // a plan queued for later is saved too
   const std::string path = tempPath("roundtrip.json");
-  writeCheckpointFile(path, json{{"dynamics", saveDynamics(original)}});
+  writeCheckpointFile(path, json{{"dynamics", original.saveState()}});
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
 
   KinematicDynamics restored = makeWorld();
-  restoreDynamics(restored, readCheckpointFile(path).at("dynamics"));
+  restored.restoreState(readCheckpointFile(path).at("dynamics"));
   expectSameState(original, restored);
   // The obstacles' random decisions continue from the saved engine state: the two worlds stay
   // identical through later decisions.
@@ -88,7 +88,7 @@ TEST(WorldCheckpoint, RoundTripWithoutDynamicObstacles) {
   KinematicDynamics original(kStarts);
   drive(original, 0.0, 2.2);
   KinematicDynamics restored(kStarts);
-  restoreDynamics(restored, saveDynamics(original));
+  restored.restoreState(original.saveState());
   expectSameState(original, restored);
   drive(original, 2.2, 4.0);
   drive(restored, 2.2, 4.0);
@@ -98,28 +98,28 @@ TEST(WorldCheckpoint, RoundTripWithoutDynamicObstacles) {
 TEST(WorldCheckpoint, RejectsACheckpointOfAnotherScenarioAndKeepsTheState) {
   KinematicDynamics original = makeWorld();
   drive(original, 0.0, 1.0);
-  const json state = saveDynamics(original);
+  const json state = original.saveState();
 
   KinematicDynamics fewer(Points{Vector3::Zero()}, ObstacleSwarm(swarmConfig(), 17, Points{Vector3::Zero()}));
-  EXPECT_THROW(restoreDynamics(fewer, state), CheckpointError);
+  EXPECT_THROW(fewer.restoreState(state), CheckpointError);
   EXPECT_EQ(fewer.time(), 0.0);
 
   KinematicDynamics target = makeWorld();
   json bad = state;
-  bad["obstacles"]["obstacles"].erase(0);
-  EXPECT_THROW(restoreDynamics(target, bad), CheckpointError);
+  bad["state"]["obstacles"]["obstacles"].erase(0);
+  EXPECT_THROW(target.restoreState(bad), CheckpointError);
   bad = state;
-  bad["robots"][1]["active"]["pieces"][0]["duration"] = nullptr;  // what NaN becomes in JSON
-  EXPECT_THROW(restoreDynamics(target, bad), CheckpointError);
+  bad["state"]["robots"][1]["active"]["pieces"][0]["duration"] = nullptr;  // what NaN becomes in JSON
+  EXPECT_THROW(target.restoreState(bad), CheckpointError);
   bad = state;
-  bad["obstacles"]["rng"] = "not an engine";
-  EXPECT_THROW(restoreDynamics(target, bad), CheckpointError);
+  bad["state"]["obstacles"]["rng"] = "not an engine";
+  EXPECT_THROW(target.restoreState(bad), CheckpointError);
   bad = state;
   bad["kind"] = "rigid_body";
-  EXPECT_THROW(restoreDynamics(target, bad), CheckpointError);
+  EXPECT_THROW(target.restoreState(bad), CheckpointError);
   bad = state;
-  bad["robots"][0]["pending"][0]["pieces"] = json::array();
-  EXPECT_THROW(restoreDynamics(target, bad), CheckpointError);
+  bad["state"]["robots"][0]["pending"][0]["pieces"] = json::array();
+  EXPECT_THROW(target.restoreState(bad), CheckpointError);
   // Nothing of a failed restore is applied.
   expectSameState(makeWorld(), target);
 }
