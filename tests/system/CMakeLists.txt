@@ -62,7 +62,7 @@ endif()
 # Process faults (docs/faults.md): label `faults`, and `system`. Domains 160-179 keep them apart
 # from the other system tests' free-domain picks.
 set(MRNAV_FAULT_DOMAIN 170)
-foreach(case IN ITEMS planner_kill controller_kill partition frozen world_recorder_kill)
+foreach(case IN ITEMS planner_kill controller_kill partition frozen world_recorder_kill physics_world_kill)
   add_test(NAME faults.${case}
     COMMAND ${MRNAV_CHECKED} ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.py ${case} --domain ${MRNAV_FAULT_DOMAIN}
             --bin $<TARGET_FILE_DIR:mrnav-world> --work ${CMAKE_CURRENT_BINARY_DIR}/faults_${case})

@@ -5,8 +5,8 @@ launch.json, processes.json and summary.json (its `faults` section), never on ou
 
   faults_test.py CASE --bin DIR --work DIR [--domain N]
 
-CASE: planner_kill | controller_kill | partition | frozen | world_recorder_kill. Exit 0 pass,
-1 fail, 77 skipped.
+CASE: planner_kill | controller_kill | partition | frozen | world_recorder_kill |
+physics_world_kill. Exit 0 pass, 1 fail, 77 skipped.
 Each case asserts: the run ends with the world's all-at-goal (or every robot landed and
 accounted for), no teammate collision, the fault injected and recovered from, the restart
 counted, and no process or Fast DDS shared-memory file left behind.
@@ -164,14 +164,34 @@ def bad_checkpoint_rejected(args, scenario):
     """A restarted world given a corrupt checkpoint stops with exit code 2 and says why (no DDS
     entity is created: the checkpoint is read first)."""
     bad = Path(args.work) / "corrupt.checkpoint.json"
-    bad.write_text('{"format": "mrnav-world-checkpoint", "version": 1, "dynamics": {"ti')  # cut mid-write
+    bad.write_text('{"format": "mrnav-world-checkpoint", "version": 2, "dynamics": {"ti')  # cut mid-write
+    proc = resume_world(args, scenario, bad)
+    check(proc.returncode == 2 and "--resume" in proc.stdout and "corrupt" in proc.stdout,
+          f"a corrupt checkpoint: exit code 2 naming it ({proc.returncode}: {proc.stdout.strip()[-300:]})")
+
+
+def resume_world(args, scenario, checkpoint):
+    """mrnav-world of `scenario` resuming from `checkpoint`, run to its end (output in stdout)."""
     qos = REPO / "deploy" / "qos"
-    proc = subprocess.run([str(Path(args.bin) / "mrnav-world"), "--scenario", str(scenario), "--resume", str(bad),
+    return subprocess.run([str(Path(args.bin) / "mrnav-world"), "--scenario", str(scenario), "--resume", str(checkpoint),
                            "--profile-file", str(qos / "qos_classes.xml"), "--profile-file", str(qos / "link_clean.xml"),
                            "--profile", "mrnav_link_clean_udp", "--domain", str(args.domain), "--log-level", "warn"],
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=60, check=False)
-    check(proc.returncode == 2 and "--resume" in proc.stdout and "corrupt" in proc.stdout,
-          f"a corrupt checkpoint: exit code 2 naming it ({proc.returncode}: {proc.stdout.strip()[-300:]})")
+
+
+def world_resumed(summary, processes, kill):
+    """One world restart, no other process end, and the restarted world continued from its
+    checkpoint (at most checkpoint_period_s = 0.1 s sim before the kill), not from t = 0."""
+    f = summary["faults"]
+    check(f["unplanned_process_ends"] == 0, f"no process ended but the killed ones ({f['unplanned']})")
+    row = [p for p in processes if p["unit"] == "world"]
+    check(row and row[0]["restarts"] == 1 and len(row[0]["pids"]) == 2, f"processes.json: the world ran twice ({row})")
+    world = summary["stack"]["world"]
+    # The recorder's clock (the fault's trigger) lags the world by up to a loop tick or two.
+    check(world.get("resumed_at_s") is not None and
+          kill["injected_sim_s"] - 0.5 <= world["resumed_at_s"] <= kill["injected_sim_s"] + 0.1,
+          f"the restarted world continued the run from its checkpoint, not from t = 0 "
+          f"(resumed at {world.get('resumed_at_s')} s, killed at {kill['injected_sim_s']} s)")
 
 
 def case_world_recorder_kill(args):
@@ -187,15 +207,9 @@ def case_world_recorder_kill(args):
     check(f["restarts"] == 2 and f["restarts_by_process"] == {"world": 1, "recorder": 1},
           f"summary.json counts one world and one recorder restart ({f['restarts_by_process']})")
     check(f["unplanned_process_ends"] == 0, f"no process ended but the killed ones ({f['unplanned']})")
-    for unit in ("world", "recorder"):
-        row = [p for p in processes if p["unit"] == unit]
-        check(row and row[0]["restarts"] == 1 and len(row[0]["pids"]) == 2,
-              f"processes.json: the {unit} ran twice ({row})")
-    world = summary["stack"]["world"]
-    kill = f["events"][0]
-    check(world.get("resumed_at_s") is not None and 2.0 <= world["resumed_at_s"] <= kill["injected_sim_s"] + 1e-6,
-          f"the restarted world continued the run from its checkpoint, not from t = 0 "
-          f"(resumed at {world.get('resumed_at_s')} s, killed at {kill['injected_sim_s']} s)")
+    row = [p for p in processes if p["unit"] == "recorder"]
+    check(row and row[0]["restarts"] == 1 and len(row[0]["pids"]) == 2, f"processes.json: the recorder ran twice ({row})")
+    world_resumed(summary, processes, f["events"][0])
     stack = summary["stack"]
     check(stack["recorder_restarts"] == 1, f"the recording has one recorder restart marker ({stack['recorder_restarts']})")
     check(stack["planners_reported"] == ROBOTS and stack["robots_with_odometry"] == ROBOTS,
@@ -204,9 +218,40 @@ def case_world_recorder_kill(args):
     check(stack["malformed_lines"] <= 1, f"at most the line cut by the SIGKILL is malformed ({stack['malformed_lines']})")
 
 
+def case_physics_world_kill(args):
+    # The rigid-body world (physics_8 with 4 robots, as controller_kill) is killed mid-flight and
+    # resumes from its checkpoint: Bullet bodies, motors and command-timeout state
+    # (Dynamics::saveState). The controllers keep their processes; the world's command timeout
+    # does not fire on resume because the checkpoint holds every robot's last command time.
+    scenario = scenario_with_restarts(
+        SCENARIOS / "physics_8.yaml", Path(args.work), robots=ROBOTS,
+        replace={"  restart:\n": "  restart:\n    world: {policy: on_failure, max_restarts: 1, backoff_s: 0.2}\n"})
+    summary, processes = fault_run(args, scenario, ["kill:world@2.5s"], robots=ROBOTS)
+    f = summary["faults"]
+    check(f["restarts"] == 1 and f["restarts_by_process"] == {"world": 1},
+          f"summary.json counts one world restart ({f['restarts_by_process']})")
+    world_resumed(summary, processes, f["events"][0])
+    world = summary["stack"]["world"]
+    check(world["command_timeouts"] == 0, f"no robot fell into the safe descent ({world['command_timeouts']} timeouts)")
+    checkpoint = Path(args.work) / "world.checkpoint.json"
+    state = json.loads(checkpoint.read_text())
+    check(state["version"] == 2 and state["dynamics"]["kind"] == "rigid_body" and
+          len(state["dynamics"]["state"]["vehicles"]) == ROBOTS,
+          f"the checkpoint holds the rigid-body state of {ROBOTS} vehicles")
+    print(f"info: checkpoint {checkpoint.stat().st_size} bytes at t = {state['time_s']} s; "
+          f"world checkpoints written by the resumed world: {world.get('checkpoints_written')}", flush=True)
+    # The checkpoint of a 4-robot run given to a world of 3 robots: exit code 2 naming the file.
+    fewer = scenario_with_restarts(SCENARIOS / "physics_8.yaml", Path(args.work + "_3"), robots=3)
+    proc = resume_world(args, fewer, checkpoint)
+    check(proc.returncode == 2 and str(checkpoint) in proc.stdout and "4 robots" in proc.stdout,
+          f"a checkpoint of another robot count: exit code 2 naming the file and the reason "
+          f"({proc.returncode}: {proc.stdout.strip()[-300:]})")
+
+
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("case", choices=["planner_kill", "controller_kill", "partition", "frozen", "world_recorder_kill"])
+    p.add_argument("case", choices=["planner_kill", "controller_kill", "partition", "frozen", "world_recorder_kill",
+                                    "physics_world_kill"])
     p.add_argument("--bin", required=True)
     p.add_argument("--work", required=True)
     p.add_argument("--domain", type=int, default=170, help="DDS domain id of the run")
@@ -215,7 +260,8 @@ def main():
     try:
         rc = {"planner_kill": case_planner_kill, "controller_kill": case_controller_kill,
               "partition": case_partition, "frozen": case_frozen,
-              "world_recorder_kill": case_world_recorder_kill}[args.case](args)
+              "world_recorder_kill": case_world_recorder_kill,
+              "physics_world_kill": case_physics_world_kill}[args.case](args)
     except Failure as e:
         print(f"FAIL: {e}", flush=True)
         return 1

@@ -7,7 +7,7 @@ if(MRNAV_BUILD_BENCHMARKS)
   endforeach()
   mrnav_executable(NAME mrnav-bench-kernel SOURCES ${MRNAV_BENCH_SOURCES} DEPS mrnav::qp mrnav::map mrnav::collision benchmark::benchmark benchmark::benchmark_main)
   # Controller, safety filter and world dynamics (docs/results/control.md).
-  mrnav_executable(NAME mrnav-bench-control SOURCES bench_control.cpp bench_world.cpp
+  mrnav_executable(NAME mrnav-bench-control SOURCES bench_control.cpp bench_world.cpp bench_checkpoint.cpp
     DEPS mrnav::control mrnav::dynamics mrnav::scenario benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(mrnav-bench-control PRIVATE MRNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mrnav_executable(NAME mrnav-bench-dsht SOURCES bench_dsht.cpp DEPS mrnav::dsht benchmark::benchmark benchmark::benchmark_main)
