@@ -32,7 +32,8 @@ json trajectoryToJson(const splines::PiecewiseBezier& trajectory) {
     for (const Vector3& p : piece.controlPoints()) {
       points.push_back(vectorToJson(p));
     }
-    pieces.push_back(json{{"degree", piece.degree()}, {"duration", piece.duration()}, {"control_points", points}});
+    pieces.push_back(json{
+        {"degree", piece.degree()}, {"duration", piece.duration()}, {"control_points", points}});
   }
   return pieces;
 }
@@ -52,7 +53,8 @@ splines::PiecewiseBezier trajectoryFromJson(const json& j, const std::string& wh
       throw JsonFormatError(at + ": expected {\"duration\", \"control_points\"}");
     }
     const json& duration = piece.at("duration");
-    if (!duration.is_number() || !std::isfinite(duration.get<double>()) || !(duration.get<double>() > 0.0)) {
+    if (!duration.is_number() || !std::isfinite(duration.get<double>()) ||
+        !(duration.get<double>() > 0.0)) {
       throw JsonFormatError(at + ".duration: expected a finite number > 0, got " + duration.dump());
     }
     const json& points = piece.at("control_points");

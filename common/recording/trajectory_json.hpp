@@ -6,10 +6,9 @@
 /// Numbers are written by nlohmann::json with round-trip precision, so a parsed trajectory
 /// equals the written one exactly.
 
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "core/types.hpp"
 #include "splines/piecewise_bezier.hpp"

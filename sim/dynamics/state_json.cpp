@@ -47,11 +47,12 @@ const json& array(const json& j, const std::string& key, const std::string& wher
   return v;
 }
 
-std::vector<double> numbers(const json& j, const std::string& key, std::size_t size, const std::string& where) {
+std::vector<double> numbers(const json& j, const std::string& key, std::size_t size,
+                            const std::string& where) {
   const json& v = array(j, key, where);
   if (v.size() != size) {
-    throw CheckpointError(where + "." + key + ": expected " + std::to_string(size) + " numbers, got " +
-                          std::to_string(v.size()));
+    throw CheckpointError(where + "." + key + ": expected " + std::to_string(size) +
+                          " numbers, got " + std::to_string(v.size()));
   }
   std::vector<double> out;
   for (const json& x : v) {

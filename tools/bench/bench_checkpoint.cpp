@@ -8,20 +8,19 @@
 //                              built world (the world build itself excluded): what a restarted
 //                              world does once.
 // Counter bytes = size of the checkpoint file.
-#include "dynamics/checkpoint.hpp"
-#include "dynamics/make_dynamics.hpp"
-#include "dynamics/motor_model.hpp"
-#include "scenario/run_setup.hpp"
-#include "scenario/scenario.hpp"
-
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
 
-#include <unistd.h>
+#include "dynamics/checkpoint.hpp"
+#include "dynamics/make_dynamics.hpp"
+#include "dynamics/motor_model.hpp"
+#include "scenario/run_setup.hpp"
+#include "scenario/scenario.hpp"
 
 namespace {
 
@@ -37,8 +36,9 @@ struct FlownWorld {
 
 FlownWorld flownWorld(int obstacles) {
   FlownWorld f;
-  f.s = scenario::loadScenarioFile(std::string(MRNAV_SOURCE_DIR) + "/deploy/scenarios/rlss/table4_3_exp3.yaml", {},
-                                   {"robots.circle.count=8"});
+  f.s = scenario::loadScenarioFile(
+      std::string(MRNAV_SOURCE_DIR) + "/deploy/scenarios/rlss/table4_3_exp3.yaml", {},
+      {"robots.circle.count=8"});
   f.run = scenario::drawRun(f.s, f.s.seed);
   f.setup.kind = sim::DynamicsKind::kRigidBody;
   f.setup.dynamic_obstacles.count = obstacles;
@@ -55,7 +55,8 @@ FlownWorld flownWorld(int obstacles) {
 }
 
 std::string checkpointPath() {
-  return (std::filesystem::temp_directory_path() / ("mrnav_bench_checkpoint_" + std::to_string(::getpid()) + ".json"))
+  return (std::filesystem::temp_directory_path() /
+          ("mrnav_bench_checkpoint_" + std::to_string(::getpid()) + ".json"))
       .string();
 }
 

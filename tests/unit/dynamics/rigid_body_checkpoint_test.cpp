@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-#include <unistd.h>
 
 #include "dynamics/checkpoint.hpp"
 #include "dynamics/kinematic_dynamics.hpp"
@@ -41,7 +41,8 @@ RigidBodyDynamics makeWorld(std::size_t robots = kStarts.size()) {
   scene.floor = true;
   scene.floor_z = 0.0;
   const Points starts(kStarts.begin(), kStarts.begin() + static_cast<std::ptrdiff_t>(robots));
-  return RigidBodyDynamics(RigidBodyConfig{}, std::move(list), scene, ObstacleSwarm(farObstacles(), 5, starts));
+  return RigidBodyDynamics(RigidBodyConfig{}, std::move(list), scene,
+                           ObstacleSwarm(farObstacles(), 5, starts));
 }
 
 /// The same commands whatever the world: every 10 ms robots 0 and 1 get speeds varying with time
@@ -53,12 +54,13 @@ void drive(RigidBodyDynamics& d, double until) {
     const double t = d.time();
     for (std::size_t i = 0; i < 2; ++i) {
       const double s = std::sin(3.0 * t + double(i));
-      const RotorSpeeds w{hover * (1.0 + 0.01 * s), hover * (1.0 - 0.004 * s), hover * (1.0 + 0.006 * s),
-                          hover * (1.0 + 0.002 * s)};
+      const RotorSpeeds w{hover * (1.0 + 0.01 * s), hover * (1.0 - 0.004 * s),
+                          hover * (1.0 + 0.006 * s), hover * (1.0 + 0.002 * s)};
       ASSERT_EQ(d.command(i, MotorSpeedsCommand{w}), CommandOutcome::kAccepted);
     }
     if (t < 0.5 && d.robotCount() > 2) {
-      ASSERT_EQ(d.command(2, MotorSpeedsCommand{RotorSpeeds{hover, hover, hover, hover}}), CommandOutcome::kAccepted);
+      ASSERT_EQ(d.command(2, MotorSpeedsCommand{RotorSpeeds{hover, hover, hover, hover}}),
+                CommandOutcome::kAccepted);
     }
     d.advanceTo(t + 0.01);
   }
@@ -68,7 +70,8 @@ void drive(RigidBodyDynamics& d, double until) {
 double difference(const RigidBodyDynamics& a, const RigidBodyDynamics& b, std::size_t i) {
   const RobotState x = a.robot(i);
   const RobotState y = b.robot(i);
-  double d = std::max({(x.position - y.position).cwiseAbs().maxCoeff(), (x.velocity - y.velocity).cwiseAbs().maxCoeff(),
+  double d = std::max({(x.position - y.position).cwiseAbs().maxCoeff(),
+                       (x.velocity - y.velocity).cwiseAbs().maxCoeff(),
                        (x.angular_velocity - y.angular_velocity).cwiseAbs().maxCoeff(),
                        (x.orientation.coeffs() - y.orientation.coeffs()).cwiseAbs().maxCoeff()});
   for (std::size_t k = 0; k < 4; ++k) {
@@ -159,7 +162,8 @@ TEST(RigidBodyCheckpoint, RestingContactContinuesWithinTolerance) {
     drive(restored, restored.time() + 0.1);
     worst = std::max(worst, difference(original, restored, 2));
     for (std::size_t i = 0; i < 2; ++i) {
-      ASSERT_EQ(difference(original, restored, i), 0.0) << "robot " << i << " at t = " << original.time();
+      ASSERT_EQ(difference(original, restored, i), 0.0)
+          << "robot " << i << " at t = " << original.time();
     }
   }
   EXPECT_GT(worst, 0.0);  // if Bullet ever restores contacts exactly, say so in docs/physics.md

@@ -12,7 +12,8 @@ using nlohmann::json;
 
 splines::PiecewiseBezier twoPieces() {
   return splines::PiecewiseBezier(
-      {splines::Bezier(Points{Vector3(0.1, 0.2, 1.0 / 3.0), Vector3(1, 2, 3), Vector3(std::sqrt(2.0), -1e-17, 7)},
+      {splines::Bezier(Points{Vector3(0.1, 0.2, 1.0 / 3.0), Vector3(1, 2, 3),
+                              Vector3(std::sqrt(2.0), -1e-17, 7)},
                        0.7),
        splines::Bezier(Points{Vector3(std::sqrt(2.0), -1e-17, 7), Vector3(5, 5, 5)}, 1.0 / 7.0)});
 }

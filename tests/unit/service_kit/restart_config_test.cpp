@@ -3,7 +3,12 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+
+#include <unistd.h>
 
 namespace mrnav::service_kit {
 namespace {
@@ -55,6 +60,26 @@ TEST(RestartConfig, RejectsBadValuesAndUnknownKeysWithTheirPath) {
             std::string::npos);
   EXPECT_EQ(violations("restart: {world: {policy: on_failure}, recorder: {policy: always, max_restarts: 1}}"), "");
   EXPECT_EQ(violations("restart: {planner: {policy: always, max_restarts: 0, backoff_s: 0}}"), "");
+}
+
+// Either world resumes from its checkpoint (docs/faults.md): a rigid-body scenario file may
+// restart its world.
+TEST(RestartConfig, TheRigidBodyWorldIsRestartable) {
+  std::ifstream in(std::string(MRNAV_TEST_DATA_DIR) + "/../../deploy/scenarios/stack/physics_8.yaml");
+  ASSERT_TRUE(in);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::size_t stack = yaml.find("\nstack:\n");
+  ASSERT_NE(stack, std::string::npos);
+  yaml.insert(stack + 8, "  restart:\n    world: {policy: on_failure, max_restarts: 1}\n");
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("mrnav_restart_" + std::to_string(::getpid()) + ".yaml")).string();
+  std::ofstream(path) << yaml;
+  const StackScenario s = loadStackScenario(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(s.stack.world.dynamics, sim::DynamicsKind::kRigidBody);
+  EXPECT_EQ(s.stack.restart.world.policy, "on_failure");
 }
 
 }  // namespace
