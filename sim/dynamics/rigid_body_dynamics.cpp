@@ -47,20 +47,25 @@ const control::QuadrotorParams& RigidBodyConfig::vehicleOf(std::size_t i) const 
 }
 
 struct RigidBodyDynamics::Impl {
-  struct Vehicle {
-    Vehicle(RigidBodyRobot r, const RotorSpeeds& initial)
-        : robot(std::move(r)), motors(robot.params, initial), command(initial) {}
-    RigidBodyRobot robot;
-    MotorSet motors;
+  /// A vehicle's command, safe-descent and last-step state (part of its checkpoint).
+  struct Drive {
     RotorSpeeds command{};       ///< last command (or hover before the first)
     double last_command_s{0.0};  ///< time of the last command [s]
     bool descending{false};
     double descent_start_s{0.0};
     RotorSpeeds ramp_from{};
-    double descent_speed{0.0};
-    double max_acceleration{0.0};  ///< full thrust / mass + g [m/s^2]
     Vector3 previous_velocity{Vector3::Zero()};
     Vector3 acceleration{Vector3::Zero()};
+  };
+  struct Vehicle {
+    Vehicle(RigidBodyRobot r, const RotorSpeeds& initial) : robot(std::move(r)), motors(robot.params, initial) {
+      drive.command = initial;
+    }
+    RigidBodyRobot robot;
+    MotorSet motors;
+    Drive drive;
+    double descent_speed{0.0};
+    double max_acceleration{0.0};  ///< full thrust / mass + g [m/s^2]
     std::unique_ptr<btCollisionShape> shape;
     std::unique_ptr<btCollisionShape> child;  ///< box inside a compound when the shape is offset
     std::unique_ptr<btRigidBody> body;
@@ -188,7 +193,7 @@ struct RigidBodyDynamics::Impl {
     RobotState s;
     s.position = fromBullet(pose.getOrigin());
     s.velocity = fromBullet(v.body->getLinearVelocity());
-    s.acceleration = v.acceleration;
+    s.acceleration = v.drive.acceleration;
     s.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized();
     s.angular_velocity = s.orientation.conjugate() * fromBullet(v.body->getAngularVelocity());
     return s;
@@ -240,7 +245,7 @@ double RigidBodyDynamics::speedBound(double until) const {
 
 const RotorSpeeds& RigidBodyDynamics::motorSpeeds(std::size_t i) const { return impl_->vehicles.at(i).motors.speeds(); }
 
-bool RigidBodyDynamics::commandsTimedOut(std::size_t i) const { return impl_->vehicles.at(i).descending; }
+bool RigidBodyDynamics::commandsTimedOut(std::size_t i) const { return impl_->vehicles.at(i).drive.descending; }
 
 std::int64_t RigidBodyDynamics::steps() const { return impl_->steps; }
 
@@ -248,10 +253,10 @@ const RigidBodyConfig& RigidBodyDynamics::config() const { return impl_->config;
 
 CommandOutcome RigidBodyDynamics::doCommand(std::size_t robot, RobotCommand command) {
   Impl::Vehicle& v = impl_->vehicles[robot];
-  v.command = std::get<MotorSpeedsCommand>(command).speeds;
-  v.last_command_s = time();
-  if (v.descending) {
-    v.descending = false;
+  v.drive.command = std::get<MotorSpeedsCommand>(command).speeds;
+  v.drive.last_command_s = time();
+  if (v.drive.descending) {
+    v.drive.descending = false;
     ++counters_.command_resumes;
     notify(DynamicsNotice{DynamicsNotice::Kind::kCommandResumed, robot, time()});
   }
@@ -267,20 +272,20 @@ void RigidBodyDynamics::doAdvanceTo(double t) {
     const double now = m.time();
     for (std::size_t i = 0; i < m.vehicles.size(); ++i) {
       Impl::Vehicle& v = m.vehicles[i];
-      if (!v.descending && now - v.last_command_s > m.config.command_timeout_s + kTimeEpsilon) {
-        v.descending = true;
-        v.descent_start_s = now;
-        v.ramp_from = v.command;
+      if (!v.drive.descending && now - v.drive.last_command_s > m.config.command_timeout_s + kTimeEpsilon) {
+        v.drive.descending = true;
+        v.drive.descent_start_s = now;
+        v.drive.ramp_from = v.drive.command;
         ++counters_.command_timeouts;
         notify(DynamicsNotice{DynamicsNotice::Kind::kCommandTimeout, i, now});
       }
-      RotorSpeeds command = v.command;
-      if (v.descending) {
+      RotorSpeeds command = v.drive.command;
+      if (v.drive.descending) {
         const double s = m.config.ramp_down_s > 0.0
-                             ? std::min(1.0, (now - v.descent_start_s) / m.config.ramp_down_s)
+                             ? std::min(1.0, (now - v.drive.descent_start_s) / m.config.ramp_down_s)
                              : 1.0;
         for (std::size_t k = 0; k < command.size(); ++k) {
-          command[k] = v.ramp_from[k] + (v.descent_speed - v.ramp_from[k]) * s;
+          command[k] = v.drive.ramp_from[k] + (v.descent_speed - v.drive.ramp_from[k]) * s;
         }
       }
       v.motors.step(command, dt);
@@ -292,7 +297,7 @@ void RigidBodyDynamics::doAdvanceTo(double t) {
       v.body->applyTorque(rotation * toBullet(w.torque));
       positions[i] = fromBullet(pose.getOrigin());
       velocities[i] = fromBullet(v.body->getLinearVelocity());
-      v.previous_velocity = velocities[i];
+      v.drive.previous_velocity = velocities[i];
     }
     const double next = static_cast<double>(m.steps + 1) * dt;
     if (m.obstacles.size() > 0) {
@@ -304,7 +309,7 @@ void RigidBodyDynamics::doAdvanceTo(double t) {
     m.world.stepSimulation(dt, 1, dt);
     ++m.steps;
     for (Impl::Vehicle& v : m.vehicles) {
-      v.acceleration = (fromBullet(v.body->getLinearVelocity()) - v.previous_velocity) / dt;
+      v.drive.acceleration = (fromBullet(v.body->getLinearVelocity()) - v.drive.previous_velocity) / dt;
     }
   }
 }
@@ -338,13 +343,13 @@ nlohmann::json RigidBodyDynamics::doSaveState() const {
                                       {"linear_velocity", vec(fromBullet(v.body->getLinearVelocity()))},
                                       {"angular_velocity", vec(fromBullet(v.body->getAngularVelocity()))},
                                       {"motor_speeds", speedsJson(v.motors.speeds())},
-                                      {"command", speedsJson(v.command)},
-                                      {"last_command_s", v.last_command_s},
-                                      {"descending", v.descending},
-                                      {"descent_start_s", v.descent_start_s},
-                                      {"ramp_from", speedsJson(v.ramp_from)},
-                                      {"previous_velocity", vec(v.previous_velocity)},
-                                      {"acceleration", vec(v.acceleration)}});
+                                      {"command", speedsJson(v.drive.command)},
+                                      {"last_command_s", v.drive.last_command_s},
+                                      {"descending", v.drive.descending},
+                                      {"descent_start_s", v.drive.descent_start_s},
+                                      {"ramp_from", speedsJson(v.drive.ramp_from)},
+                                      {"previous_velocity", vec(v.drive.previous_velocity)},
+                                      {"acceleration", vec(v.drive.acceleration)}});
   }
   return nlohmann::json{{"step_s", m.config.step_s},
                         {"steps", m.steps},
@@ -377,13 +382,7 @@ void RigidBodyDynamics::doRestoreState(const nlohmann::json& state) {
     btVector3 linear_velocity;
     btVector3 angular_velocity;
     RotorSpeeds speeds{};
-    RotorSpeeds command{};
-    double last_command_s{0.0};
-    bool descending{false};
-    double descent_start_s{0.0};
-    RotorSpeeds ramp_from{};
-    Vector3 previous_velocity;
-    Vector3 acceleration;
+    Impl::Drive drive;
   };
   std::vector<Saved> saved(list.size());
   for (std::size_t i = 0; i < list.size(); ++i) {
@@ -405,23 +404,23 @@ void RigidBodyDynamics::doRestoreState(const nlohmann::json& state) {
     s.angular_velocity = toBullet(vec(j, "angular_velocity", at));
     const double max_speed = m.vehicles[i].robot.params.max_rotor_speed;
     s.speeds = fixedNumbers<4>(j, "motor_speeds", at);
-    s.command = fixedNumbers<4>(j, "command", at);
-    s.ramp_from = fixedNumbers<4>(j, "ramp_from", at);
+    s.drive.command = fixedNumbers<4>(j, "command", at);
+    s.drive.ramp_from = fixedNumbers<4>(j, "ramp_from", at);
     for (double w : s.speeds) {
       if (w < 0.0 || w > max_speed) {
         throw CheckpointError(at + ".motor_speeds: " + std::to_string(w) + " rad/s outside [0, " +
                               std::to_string(max_speed) + "] of the vehicle");
       }
     }
-    s.last_command_s = number(j, "last_command_s", at);
-    s.descending = flag(j, "descending", at);
-    s.descent_start_s = number(j, "descent_start_s", at);
-    if (s.last_command_s > t + kTimeEpsilon || s.descent_start_s > t + kTimeEpsilon) {
+    s.drive.last_command_s = number(j, "last_command_s", at);
+    s.drive.descending = flag(j, "descending", at);
+    s.drive.descent_start_s = number(j, "descent_start_s", at);
+    if (s.drive.last_command_s > t + kTimeEpsilon || s.drive.descent_start_s > t + kTimeEpsilon) {
       throw CheckpointError(at + ": last_command_s or descent_start_s after the checkpoint's time " +
                             std::to_string(t));
     }
-    s.previous_velocity = vec(j, "previous_velocity", at);
-    s.acceleration = vec(j, "acceleration", at);
+    s.drive.previous_velocity = vec(j, "previous_velocity", at);
+    s.drive.acceleration = vec(j, "acceleration", at);
   }
   ObstacleSwarm obstacles = m.obstacles;
   obstacles.restoreState(field(state, "obstacles", where), t);
@@ -435,13 +434,7 @@ void RigidBodyDynamics::doRestoreState(const nlohmann::json& state) {
     v.body->setAngularVelocity(s.angular_velocity);
     v.body->setCenterOfMassTransform(s.pose);  // also the interpolation transform and velocities
     v.motors = MotorSet(v.robot.params, s.speeds);
-    v.command = s.command;
-    v.last_command_s = s.last_command_s;
-    v.descending = s.descending;
-    v.descent_start_s = s.descent_start_s;
-    v.ramp_from = s.ramp_from;
-    v.previous_velocity = s.previous_velocity;
-    v.acceleration = s.acceleration;
+    v.drive = s.drive;
   }
   m.obstacles = std::move(obstacles);
   for (std::size_t j = 0; j < m.kinematic.size(); ++j) {
@@ -451,7 +444,7 @@ void RigidBodyDynamics::doRestoreState(const nlohmann::json& state) {
     k.body->setWorldTransform(pose);
     k.body->setInterpolationWorldTransform(pose);
   }
-  // Contacts of the old poses are stale: drop the pairs and manifolds so that the next step
+  // Contacts of the old poses are stale: drop every pair's manifold so that the next step
   // finds the contacts of the restored poses, as a world drawn afresh at these poses would.
   for (int o = 0; o < m.world.getNumCollisionObjects(); ++o) {
     btCollisionObject* object = m.world.getCollisionObjectArray()[o];
