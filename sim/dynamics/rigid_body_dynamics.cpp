@@ -7,6 +7,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include <nlohmann/json.hpp>
+
+#include "dynamics/state_json.hpp"
+
 namespace mrnav::sim {
 namespace {
 
@@ -43,20 +47,25 @@ const control::QuadrotorParams& RigidBodyConfig::vehicleOf(std::size_t i) const 
 }
 
 struct RigidBodyDynamics::Impl {
-  struct Vehicle {
-    Vehicle(RigidBodyRobot r, const RotorSpeeds& initial)
-        : robot(std::move(r)), motors(robot.params, initial), command(initial) {}
-    RigidBodyRobot robot;
-    MotorSet motors;
+  /// A vehicle's command, safe-descent and last-step state (part of its checkpoint).
+  struct Drive {
     RotorSpeeds command{};       ///< last command (or hover before the first)
     double last_command_s{0.0};  ///< time of the last command [s]
     bool descending{false};
     double descent_start_s{0.0};
     RotorSpeeds ramp_from{};
-    double descent_speed{0.0};
-    double max_acceleration{0.0};  ///< full thrust / mass + g [m/s^2]
     Vector3 previous_velocity{Vector3::Zero()};
     Vector3 acceleration{Vector3::Zero()};
+  };
+  struct Vehicle {
+    Vehicle(RigidBodyRobot r, const RotorSpeeds& initial) : robot(std::move(r)), motors(robot.params, initial) {
+      drive.command = initial;
+    }
+    RigidBodyRobot robot;
+    MotorSet motors;
+    Drive drive;
+    double descent_speed{0.0};
+    double max_acceleration{0.0};  ///< full thrust / mass + g [m/s^2]
     std::unique_ptr<btCollisionShape> shape;
     std::unique_ptr<btCollisionShape> child;  ///< box inside a compound when the shape is offset
     std::unique_ptr<btRigidBody> body;
@@ -184,7 +193,7 @@ struct RigidBodyDynamics::Impl {
     RobotState s;
     s.position = fromBullet(pose.getOrigin());
     s.velocity = fromBullet(v.body->getLinearVelocity());
-    s.acceleration = v.acceleration;
+    s.acceleration = v.drive.acceleration;
     s.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized();
     s.angular_velocity = s.orientation.conjugate() * fromBullet(v.body->getAngularVelocity());
     return s;
@@ -236,7 +245,7 @@ double RigidBodyDynamics::speedBound(double until) const {
 
 const RotorSpeeds& RigidBodyDynamics::motorSpeeds(std::size_t i) const { return impl_->vehicles.at(i).motors.speeds(); }
 
-bool RigidBodyDynamics::commandsTimedOut(std::size_t i) const { return impl_->vehicles.at(i).descending; }
+bool RigidBodyDynamics::commandsTimedOut(std::size_t i) const { return impl_->vehicles.at(i).drive.descending; }
 
 std::int64_t RigidBodyDynamics::steps() const { return impl_->steps; }
 
@@ -244,10 +253,10 @@ const RigidBodyConfig& RigidBodyDynamics::config() const { return impl_->config;
 
 CommandOutcome RigidBodyDynamics::doCommand(std::size_t robot, RobotCommand command) {
   Impl::Vehicle& v = impl_->vehicles[robot];
-  v.command = std::get<MotorSpeedsCommand>(command).speeds;
-  v.last_command_s = time();
-  if (v.descending) {
-    v.descending = false;
+  v.drive.command = std::get<MotorSpeedsCommand>(command).speeds;
+  v.drive.last_command_s = time();
+  if (v.drive.descending) {
+    v.drive.descending = false;
     ++counters_.command_resumes;
     notify(DynamicsNotice{DynamicsNotice::Kind::kCommandResumed, robot, time()});
   }
@@ -263,20 +272,20 @@ void RigidBodyDynamics::doAdvanceTo(double t) {
     const double now = m.time();
     for (std::size_t i = 0; i < m.vehicles.size(); ++i) {
       Impl::Vehicle& v = m.vehicles[i];
-      if (!v.descending && now - v.last_command_s > m.config.command_timeout_s + kTimeEpsilon) {
-        v.descending = true;
-        v.descent_start_s = now;
-        v.ramp_from = v.command;
+      if (!v.drive.descending && now - v.drive.last_command_s > m.config.command_timeout_s + kTimeEpsilon) {
+        v.drive.descending = true;
+        v.drive.descent_start_s = now;
+        v.drive.ramp_from = v.drive.command;
         ++counters_.command_timeouts;
         notify(DynamicsNotice{DynamicsNotice::Kind::kCommandTimeout, i, now});
       }
-      RotorSpeeds command = v.command;
-      if (v.descending) {
+      RotorSpeeds command = v.drive.command;
+      if (v.drive.descending) {
         const double s = m.config.ramp_down_s > 0.0
-                             ? std::min(1.0, (now - v.descent_start_s) / m.config.ramp_down_s)
+                             ? std::min(1.0, (now - v.drive.descent_start_s) / m.config.ramp_down_s)
                              : 1.0;
         for (std::size_t k = 0; k < command.size(); ++k) {
-          command[k] = v.ramp_from[k] + (v.descent_speed - v.ramp_from[k]) * s;
+          command[k] = v.drive.ramp_from[k] + (v.descent_speed - v.drive.ramp_from[k]) * s;
         }
       }
       v.motors.step(command, dt);
@@ -288,7 +297,7 @@ void RigidBodyDynamics::doAdvanceTo(double t) {
       v.body->applyTorque(rotation * toBullet(w.torque));
       positions[i] = fromBullet(pose.getOrigin());
       velocities[i] = fromBullet(v.body->getLinearVelocity());
-      v.previous_velocity = velocities[i];
+      v.drive.previous_velocity = velocities[i];
     }
     const double next = static_cast<double>(m.steps + 1) * dt;
     if (m.obstacles.size() > 0) {
@@ -300,11 +309,150 @@ void RigidBodyDynamics::doAdvanceTo(double t) {
     m.world.stepSimulation(dt, 1, dt);
     ++m.steps;
     for (Impl::Vehicle& v : m.vehicles) {
-      v.acceleration = (fromBullet(v.body->getLinearVelocity()) - v.previous_velocity) / dt;
+      v.drive.acceleration = (fromBullet(v.body->getLinearVelocity()) - v.drive.previous_velocity) / dt;
     }
   }
 }
 
 RobotState RigidBodyDynamics::doRobot(std::size_t i) const { return impl_->state(i); }
+
+namespace {
+
+nlohmann::json speedsJson(const RotorSpeeds& w) { return nlohmann::json::array({w[0], w[1], w[2], w[3]}); }
+
+nlohmann::json basisJson(const btMatrix3x3& m) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      out.push_back(m[r][c]);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json RigidBodyDynamics::doSaveState() const {
+  using state_json::vec;
+  const Impl& m = *impl_;
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (const Impl::Vehicle& v : m.vehicles) {
+    const btTransform& pose = v.body->getWorldTransform();
+    vehicles.push_back(nlohmann::json{{"origin", vec(fromBullet(pose.getOrigin()))},
+                                      {"basis", basisJson(pose.getBasis())},
+                                      {"linear_velocity", vec(fromBullet(v.body->getLinearVelocity()))},
+                                      {"angular_velocity", vec(fromBullet(v.body->getAngularVelocity()))},
+                                      {"motor_speeds", speedsJson(v.motors.speeds())},
+                                      {"command", speedsJson(v.drive.command)},
+                                      {"last_command_s", v.drive.last_command_s},
+                                      {"descending", v.drive.descending},
+                                      {"descent_start_s", v.drive.descent_start_s},
+                                      {"ramp_from", speedsJson(v.drive.ramp_from)},
+                                      {"previous_velocity", vec(v.drive.previous_velocity)},
+                                      {"acceleration", vec(v.drive.acceleration)}});
+  }
+  return nlohmann::json{{"step_s", m.config.step_s},
+                        {"steps", m.steps},
+                        {"vehicles", vehicles},
+                        {"obstacles", m.obstacles.saveState()}};
+}
+
+void RigidBodyDynamics::doRestoreState(const nlohmann::json& state) {
+  using namespace state_json;
+  Impl& m = *impl_;
+  const std::string where = "dynamics.state";
+  const double step_s = number(state, "step_s", where);
+  if (step_s != m.config.step_s) {
+    throw CheckpointError(where + ".step_s: " + std::to_string(step_s) + " s, this world steps " +
+                          std::to_string(m.config.step_s) + " s");
+  }
+  const nlohmann::json& steps_json = field(state, "steps", where);
+  if (!steps_json.is_number_integer() || steps_json.get<std::int64_t>() < 0) {
+    throw CheckpointError(where + ".steps: expected an integer >= 0, got " + steps_json.dump());
+  }
+  const auto steps = steps_json.get<std::int64_t>();
+  const double t = static_cast<double>(steps) * m.config.step_s;
+  const nlohmann::json& list = array(state, "vehicles", where);
+  if (list.size() != m.vehicles.size()) {
+    throw CheckpointError(where + ".vehicles: " + std::to_string(list.size()) + " vehicles, the scenario has " +
+                          std::to_string(m.vehicles.size()));
+  }
+  struct Saved {
+    btTransform pose;
+    btVector3 linear_velocity;
+    btVector3 angular_velocity;
+    RotorSpeeds speeds{};
+    Impl::Drive drive;
+  };
+  std::vector<Saved> saved(list.size());
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string at = where + ".vehicles[" + std::to_string(i) + "]";
+    const nlohmann::json& j = list[i];
+    Saved& s = saved[i];
+    const std::array<double, 9> b = fixedNumbers<9>(j, "basis", at);
+    const btMatrix3x3 basis(b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7], b[8]);
+    const btMatrix3x3 defect = basis * basis.transpose();
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        if (std::abs(defect[r][c] - (r == c ? 1.0 : 0.0)) > 1e-6 || basis.determinant() <= 0.0) {
+          throw CheckpointError(at + ".basis: not a rotation matrix");
+        }
+      }
+    }
+    s.pose = btTransform(basis, toBullet(vec(j, "origin", at)));
+    s.linear_velocity = toBullet(vec(j, "linear_velocity", at));
+    s.angular_velocity = toBullet(vec(j, "angular_velocity", at));
+    const double max_speed = m.vehicles[i].robot.params.max_rotor_speed;
+    s.speeds = fixedNumbers<4>(j, "motor_speeds", at);
+    s.drive.command = fixedNumbers<4>(j, "command", at);
+    s.drive.ramp_from = fixedNumbers<4>(j, "ramp_from", at);
+    for (double w : s.speeds) {
+      if (w < 0.0 || w > max_speed) {
+        throw CheckpointError(at + ".motor_speeds: " + std::to_string(w) + " rad/s outside [0, " +
+                              std::to_string(max_speed) + "] of the vehicle");
+      }
+    }
+    s.drive.last_command_s = number(j, "last_command_s", at);
+    s.drive.descending = flag(j, "descending", at);
+    s.drive.descent_start_s = number(j, "descent_start_s", at);
+    if (s.drive.last_command_s > t + kTimeEpsilon || s.drive.descent_start_s > t + kTimeEpsilon) {
+      throw CheckpointError(at + ": last_command_s or descent_start_s after the checkpoint's time " +
+                            std::to_string(t));
+    }
+    s.drive.previous_velocity = vec(j, "previous_velocity", at);
+    s.drive.acceleration = vec(j, "acceleration", at);
+  }
+  ObstacleSwarm obstacles = m.obstacles;
+  obstacles.restoreState(field(state, "obstacles", where), t);
+
+  // Everything read: apply.
+  for (std::size_t i = 0; i < saved.size(); ++i) {
+    Impl::Vehicle& v = m.vehicles[i];
+    const Saved& s = saved[i];
+    v.body->clearForces();
+    v.body->setLinearVelocity(s.linear_velocity);
+    v.body->setAngularVelocity(s.angular_velocity);
+    v.body->setCenterOfMassTransform(s.pose);  // also the interpolation transform and velocities
+    v.motors = MotorSet(v.robot.params, s.speeds);
+    v.drive = s.drive;
+  }
+  m.obstacles = std::move(obstacles);
+  for (std::size_t j = 0; j < m.kinematic.size(); ++j) {
+    const btTransform pose = Impl::pose(m.obstacles.states()[j]);
+    Impl::Kinematic& k = m.kinematic[j];
+    k.motion->setWorldTransform(pose);
+    k.body->setWorldTransform(pose);
+    k.body->setInterpolationWorldTransform(pose);
+  }
+  // Contacts of the old poses are stale: drop every pair's manifold so that the next step
+  // finds the contacts of the restored poses, as a world drawn afresh at these poses would.
+  for (int o = 0; o < m.world.getNumCollisionObjects(); ++o) {
+    btCollisionObject* object = m.world.getCollisionObjectArray()[o];
+    m.world.getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(object->getBroadphaseHandle(),
+                                                                            m.world.getDispatcher());
+  }
+  m.world.updateAabbs();
+  m.steps = steps;
+}
 
 }  // namespace mrnav::sim
