@@ -45,6 +45,10 @@ constexpr double kGapFactor = 1e-2;
 // Rows whose weight z/s is below this fraction of the smallest Hessian diagonal entry of their
 // columns are left out of the reduced KKT matrix (their right-hand side terms are kept).
 constexpr double kDropWeight = 1e-6;
+// Multiple of |H||x| (entrywise) below which the dual residual counts as converged: the rounding
+// error of evaluating Hx when its terms cancel, ~eps |H||x| per product, grown by the scaling and
+// the ~40 terms of a row; 1000 eps (2.2e-13) from the DREAM QPs of docs/qp.md "Ill-conditioning".
+constexpr double kDualRoundingFloor = 1000.0 * std::numeric_limits<double>::epsilon();
 // Iterative refinement steps of a corrector direction.
 constexpr int kMaxRefinements = 2;
 // Relative KKT residual below which a direction is not refined further.
@@ -129,6 +133,7 @@ class Ipm {
 
   // Scaled data.
   SparseMatrix h_;  // full symmetric
+  SparseMatrix h_abs_;  // |h_| entrywise: the dual residual's rounding floor
   VectorX c_;
   RowMatrix eq_;    // (equality rows; fixed variables) x n
   VectorX b_;
@@ -153,7 +158,7 @@ class Ipm {
   VectorX x_, y_, sl_, su_, zl_, zu_;
   VectorX r_, rpl_, rpu_, rd_, re_;
   VectorX dx_, dy_, dsl_, dsu_, dzl_, dzu_;
-  VectorX w_, rhs_, sol_, residual_, rhs_perm_, sol_perm_, tmp_n_, tmp_items_, ct_nu_, et_y_, hx_;
+  VectorX w_, rhs_, sol_, residual_, rhs_perm_, sol_perm_, tmp_n_, tmp_items_, ct_nu_, et_y_, hx_, hx_abs_;
   int sides_{0};
 };
 
@@ -258,6 +263,7 @@ void Ipm::buildScaled() {
   cost_scale_ = cost_norm > 0.0 ? std::clamp(1.0 / cost_norm, 1e-4, 1e4) : 1.0;
   h_ *= cost_scale_;
   c_ *= cost_scale_;
+  h_abs_ = h_.cwiseAbs();
 
   const RowMatrix& a = a_rows_;
   // Equality rows followed by fixed variables.
@@ -560,6 +566,7 @@ void Ipm::computeResiduals() {
   applyCt(zl_ - zu_, ct_nu_);
   et_y_.noalias() = eq_.transpose() * y_;
   hx_.noalias() = h_ * x_;
+  hx_abs_.noalias() = h_abs_ * x_.cwiseAbs();
   rd_ = hx_ + c_ - et_y_ - ct_nu_;
   re_.noalias() = eq_ * x_;
   re_ -= b_;
@@ -740,10 +747,16 @@ Result Ipm::run(const core::StopCondition& stop) {
                   c_.cwiseProduct(dual_unscale).lpNorm<Eigen::Infinity>(),
                   ct_nu_.cwiseProduct(dual_unscale).lpNorm<Eigen::Infinity>(),
                   et_y_.cwiseProduct(dual_unscale).lpNorm<Eigen::Infinity>()});
+    // The rounding floor of the dual residual: Hx is a sum of terms of size |H||x| (entrywise
+    // absolute values), which cancel when H has huge entries (DREAM's energy Hessian on short
+    // pieces, up to 1e18, docs/qp.md "Ill-conditioning"); no iterate gets below a few machine
+    // epsilons of |H||x|, however small |Hx| is.
+    const double dual_floor =
+        kDualRoundingFloor * hx_abs_.cwiseProduct(dual_unscale).lpNorm<Eigen::Infinity>();
     const double complementarity = has_lo_.cwiseProduct(sl_).dot(zl_) + has_hi_.cwiseProduct(su_).dot(zu_);
     const double objective = (0.5 * x_.dot(hx_) + c_.dot(x_)) / cost_scale_;
     result.iterations = iteration;
-    if (primal <= eps_primal && dual <= tol * (1.0 + dual_scale) &&
+    if (primal <= eps_primal && dual <= std::max(tol * (1.0 + dual_scale), dual_floor) &&
         complementarity / cost_scale_ <= kGapFactor * tol * (1.0 + std::abs(objective))) {
       result.status = Status::kOptimal;
       std::ostringstream out;

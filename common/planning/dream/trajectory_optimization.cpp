@@ -331,6 +331,17 @@ OptimizationResult TrajectoryOptimizer::optimizeOn(const OptimizationInput& inpu
     return (static_cast<int>(piece) * np + j) * 3 + axis;
   };
   const auto fixed = [c](std::size_t piece, int j) { return piece == 0 && j <= c; };
+  // The variables are the control points relative to their piece's origin o_l = x_l.p (the
+  // segment's start; x_1.p = the current position): P_{l,j} = o_l + Q_{l,j}. The energy and the
+  // derivative rows do not see a translation of a whole piece, so only the position rows (state,
+  // position continuity, planes, workspace) and the position-matching cost move by o_l, and the
+  // QP's numbers are metres of the piece instead of workspace coordinates: the rounding error of
+  // the energy gradient, about 1e-16 |H| |Q| with |H| up to 1e18 on short pieces, falls with |Q|
+  // (docs/dream.md "Solver").
+  std::vector<Vector3> origin(pieces);
+  for (std::size_t l = 0; l < pieces; ++l) {
+    origin[l] = path[l].p;
+  }
   qp::ProblemBuilder pb(static_cast<int>(pieces) * np * 3);
   std::vector<int> index;
   std::vector<double> coeff;
@@ -367,7 +378,7 @@ OptimizationResult TrajectoryOptimizer::optimizeOn(const OptimizationInput& inpu
   for (int k = 0; k <= c; ++k) {
     const Eigen::RowVectorXd row = splines::linear_maps::evaluation(h, k, 0.0, durations[0]);
     for (int axis = 0; axis < 3; ++axis) {
-      const double value = input.state[static_cast<std::size_t>(k)][axis];
+      const double value = input.state[static_cast<std::size_t>(k)][axis] - (k == 0 ? origin[0][axis] : 0.0);
       addAxisRow(0, row, axis, value, value);
     }
   }
@@ -378,7 +389,8 @@ OptimizationResult TrajectoryOptimizer::optimizeOn(const OptimizationInput& inpu
       const Eigen::RowVectorXd start =
           -splines::linear_maps::evaluation(h, k, 0.0, durations[l + 1]);
       for (int axis = 0; axis < 3; ++axis) {
-        addAxisRow(l, end, axis, 0.0, 0.0, l + 1, &start);
+        const double shift = k == 0 ? origin[l + 1][axis] - origin[l][axis] : 0.0;
+        addAxisRow(l, end, axis, shift, shift, l + 1, &start);
       }
     }
   }
@@ -409,7 +421,7 @@ OptimizationResult TrajectoryOptimizer::optimizeOn(const OptimizationInput& inpu
       const Vector3& n = pc.plane.normal();
       for (int j = 0; j < np; ++j) {
         pb.addRow({var(l, j, 0), var(l, j, 1), var(l, j, 2)}, {n.x(), n.y(), n.z()},
-                  -std::numeric_limits<double>::infinity(), -pc.plane.offset());
+                  -std::numeric_limits<double>::infinity(), -pc.plane.offset() - n.dot(origin[l]));
       }
     }
   }
@@ -422,7 +434,8 @@ OptimizationResult TrajectoryOptimizer::optimizeOn(const OptimizationInput& inpu
         continue;
       }
       for (int axis = 0; axis < 3; ++axis) {
-        pb.setBounds(var(l, j, axis), bounds.min()[axis], bounds.max()[axis]);
+        pb.setBounds(var(l, j, axis), bounds.min()[axis] - origin[l][axis],
+                     bounds.max()[axis] - origin[l][axis]);
       }
     }
   }
@@ -454,7 +467,7 @@ OptimizationResult TrajectoryOptimizer::optimizeOn(const OptimizationInput& inpu
         pb.addLinear(var(l, j, axis), -2.0 * beta * segment_velocity[axis] * v0[j]);
       }
       pb.addHessian(var(l, h, axis), var(l, h, axis), 2.0 * theta);
-      pb.addLinear(var(l, h, axis), -2.0 * theta * path[l + 1].p[axis]);
+      pb.addLinear(var(l, h, axis), -2.0 * theta * (path[l + 1].p[axis] - origin[l][axis]));
     }
   }
 
@@ -485,7 +498,7 @@ OptimizationResult TrajectoryOptimizer::optimizeOn(const OptimizationInput& inpu
   for (std::size_t l = 0; l < pieces; ++l) {
     for (int j = 0; j < np; ++j) {
       for (int axis = 0; axis < 3; ++axis) {
-        cps[l][static_cast<std::size_t>(j)][axis] = solved.solution[var(l, j, axis)];
+        cps[l][static_cast<std::size_t>(j)][axis] = origin[l][axis] + solved.solution[var(l, j, axis)];
       }
     }
   }

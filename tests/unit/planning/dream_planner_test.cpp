@@ -334,6 +334,66 @@ TEST(DreamTrajectory, PrunedPiecesAreBoxedAndVerifiedAgainstEveryPlane) {
   EXPECT_FALSE(r.widened);
 }
 
+// A plan whose last piece (REACHGOAL up to tau') lasts 0.04 s, in workspace coordinates ~20 m from
+// the origin, as on Table 6.16's circle: the snap term makes that piece's energy Hessian ~1e16.
+// The sparse IPM solves it without the dense fallback, and the control points meet every
+// constraint in world units.
+TEST(DreamTrajectory, ShortLastPieceFarFromTheOriginSolvesInTheSparseIpm) {
+  const Vector3 start(18.0, -12.0, 2.0);
+  const Vector3 velocity(3.0, 0.0, 0.0);
+  map::ObstacleMap map(0.5);
+  for (const Vector3& c : {Vector3(19.5, -11.0, 0.0), Vector3(21.5, -13.0, 0.0), Vector3(23.5, -11.0, 0.0)}) {
+    map.addBox(AlignedBox(c + Vector3(-0.5, -0.5, 0.0), c + Vector3(0.5, 0.5, 5.0)));
+  }
+  std::vector<PathState> path(6);
+  for (std::size_t l = 0; l < path.size(); ++l) {
+    path[l].t = 0.5 * static_cast<double>(std::min<std::size_t>(l, 4));
+    path[l].p = start + velocity * path[l].t;
+  }
+  path[5].t = path[4].t + 0.04;
+  path[5].p = path[4].p + Vector3(0.1, 0.02, 0.0);
+  path[5].action = Action::kReachGoal;
+  for (std::size_t l = 1; l < 5; ++l) {
+    path[l].action = Action::kForward;
+  }
+  DreamConfig config;
+  config.qp_fallback = false;
+  TrajectoryOptimizer optimizer(config, 2);
+  const DreamSearch search;
+  const std::vector<DynamicObstacle> none;
+  OptimizationInput in;
+  in.path = &path;
+  in.models = &search.models();
+  in.obstacles = &map;
+  in.dynamic = &none;
+  in.state = {start, velocity, Vector3(0.5, -0.2, 0.0)};
+  in.shape = AlignedBox::fromCenterSize(Vector3::Zero(), Vector3::Constant(0.25));
+  in.positions = AlignedBox(Vector3(-25, -25, 0), Vector3(25, 25, 6));
+  in.max_derivative = {10.0, 15.0};
+  const OptimizationResult r = optimizer.optimize(in, core::StopCondition{});
+  ASSERT_TRUE(r.ok()) << toString(r.status) << ": " << r.message;
+  EXPECT_EQ(r.solver_status, qp::Status::kOptimal);
+  EXPECT_FALSE(r.fallback_solve);
+  EXPECT_GT(r.static_planes, 0);
+  EXPECT_LE(r.max_violation, 1e-6);
+  ASSERT_EQ(r.trajectory.size(), 5U);
+  EXPECT_NEAR(r.trajectory.piece(4).duration(), 0.04, 1e-12);
+  for (int k = 0; k <= 2; ++k) {
+    EXPECT_LT((r.trajectory.derivative(0.0, k) - in.state[static_cast<std::size_t>(k)]).norm(), 1e-9);
+  }
+  EXPECT_LT(r.trajectory.continuityError(2), 1e-9);
+  EXPECT_LE(worstAxisLimit(r.trajectory, in.max_derivative), 1e-6);
+  // Every plane holds on every control point of its piece, in world coordinates.
+  for (std::size_t l = 0; l < r.constraints.size(); ++l) {
+    for (const PieceConstraint& c : r.constraints[l]) {
+      for (const Vector3& p : r.trajectory.piece(l).controlPoints()) {
+        EXPECT_LE(c.plane.signedDistance(p), 1e-6);
+      }
+    }
+  }
+  EXPECT_TRUE(std::isnan(testing::firstObstacleHit(r.trajectory, in.shape, map, 0.0, r.trajectory.duration())));
+}
+
 TEST(DreamPlanner, TimeLimitGivesABestEffortPlan) {
   // A long wall in front of the goal and a budget of one expansion: the plan still exists.
   map::ObstacleMap map(0.5);

@@ -92,5 +92,31 @@ TEST(MrnavIpmCaptured, FeasibleDreamQpIsNotDeclaredInfeasible) {
   EXPECT_LE(r.iterations, 30);
 }
 
+// DREAM QPs in workspace coordinates whose last piece is short (0.039 s and 0.140 s): Hessian
+// entries up to ~1e18 cancel in Hx, so the dual residual cannot fall below ~1e-16 |H||x|; measured
+// against |Hx| the solve stalled at the iteration cap (docs/qp.md "Ill-conditioning").
+TEST(MrnavIpmCaptured, DreamQpWithAShortPieceConverges) {
+  for (const char* name : {"dream_short_piece_0039.txt", "dream_short_piece_0140.txt"}) {
+    SCOPED_TRACE(name);
+    const Problem p = loadProblem(std::string(MRNAV_TEST_DATA_DIR) + "/qp/" + name);
+    ASSERT_EQ(p.numVariables(), 210);
+    const Result r = solveWith(p, Backend::kMrnavIpm);
+    ASSERT_EQ(r.status, Status::kOptimal) << r.message;
+    EXPECT_LE(r.max_violation, 1e-6);
+    EXPECT_LE(r.iterations, 50);
+  }
+}
+
+// On the 0.140 s problem the objective's own rounding error (~1e-16 x'|H|x) is ~10, so the
+// dense IPM's optimum is a fair reference to 1e-3 relative.
+TEST(MrnavIpmCaptured, DreamQpWithAShortPieceMatchesTheDenseIpm) {
+  const Problem p = loadProblem(std::string(MRNAV_TEST_DATA_DIR) + "/qp/dream_short_piece_0140.txt");
+  const Result reference = solveWith(p, Backend::kAlglibDenseIpm);
+  ASSERT_EQ(reference.status, Status::kOptimal) << reference.message;
+  const Result r = solveWith(p, Backend::kMrnavIpm);
+  ASSERT_EQ(r.status, Status::kOptimal) << r.message;
+  EXPECT_NEAR(r.objective, reference.objective, 1e-3 * std::abs(reference.objective));
+}
+
 }  // namespace
 }  // namespace mrnav::qp
