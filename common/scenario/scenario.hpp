@@ -291,10 +291,17 @@ struct DshtSimulationConfig {
   int capacity_per_teammate{900};
   /// U, bound on the time between successful plans [s]; 0 = none (Sec. 5.6.5: infinity).
   double max_success_interval{0.0};
+  /// Broadcast the newest own success signal again in every planning period that sends no new
+  /// one (docs/dsht.md "Repeated signals"): on a best-effort medium the newest stamp then
+  /// reaches every teammate eventually. Off: one broadcast per success, the medium of the
+  /// text's Sec. 5.6.3 experiments (the Table 5.1 / 5.2 scenarios set it off).
+  bool repeat_signals{true};
 
   template <class V>
   void visitFields(V& v) {
     v("detection_rate", detection_rate, "frame clock rate [Hz], in (0, 1000] (30)");
+    v("repeat_signals", repeat_signals,
+      "repeat the newest own success signal in every planning period without a new one");
     v("capacity_per_teammate", capacity_per_teammate,
       "stored hyperplane runs per teammate, in [2, 1000000] (900)");
     v("max_success_interval", max_success_interval,

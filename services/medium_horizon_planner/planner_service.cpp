@@ -246,9 +246,27 @@ void PlannerService::releaseSignals(double now_s) {
       signal.iteration = it->iteration;
       if (signal_writer_.write(std::move(signal))) {
         ++stats_.signals_sent;
+        signalled_ = true;
+        signalled_iteration_ = it->iteration;
       }
     }
     it = pending_signals_.erase(it);
+  }
+}
+
+void PlannerService::repeatSignal(double now_s) {
+  if (!std::exchange(signalled_, false) && scenario_.simulation.dsht.repeat_signals) {
+    if (const std::optional<planning::dsht::SuccessSignal> current = dsht_->currentSignal()) {
+      dds::PlanningSignalSample signal;
+      signal.header.stamp_s = now_s;
+      signal.header.time_source = clock_->source();
+      signal.header.robot_id = robot_;
+      signal.planning_start_s = current->stamp;
+      signal.iteration = signalled_iteration_;
+      if (signal_writer_.write(std::move(signal))) {
+        ++stats_.signals_repeated;
+      }
+    }
   }
 }
 
@@ -388,6 +406,7 @@ std::string PlannerService::statisticsDetail() const {
                          {"dsht_bound_violations", stats_.bound_violations},
                          {"planner_exceptions", stats_.exceptions},
                          {"signals_sent", stats_.signals_sent},
+                         {"signals_repeated", stats_.signals_repeated},
                          {"signals_received", stats_.signals_received},
                          {"stale_predictions", stats_.stale_predictions},
                          {"missing_predictions", stats_.missing_predictions},
@@ -421,6 +440,7 @@ int PlannerService::run() {
     receive();
     if (dsht_) {
       releaseSignals(clock_->now());
+      repeatSignal(clock_->now());
     }
     if (!odometry_) {
       if (!waiting_logged) {

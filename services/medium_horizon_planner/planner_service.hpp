@@ -50,6 +50,9 @@ struct PlanningStatistics {
   std::uint64_t dsht_holds{0};     ///< iterations skipped because the DSHT active set said hold
   std::uint64_t exceptions{0};     ///< plan() calls that threw (a bug; counted as failures)
   std::uint64_t signals_sent{0};   ///< own planning-success signals published
+  /// Newest own signal published again in a planning period without a new one
+  /// (simulation.dsht.repeat_signals, docs/dsht.md "Repeated signals").
+  std::uint64_t signals_repeated{0};
   std::uint64_t signals_received{0};  ///< teammates' signals applied or found stale
   /// Own plans that took effect more than U after the previous one's stamp (the bound U of
   /// docs/dsht.md "Upper bound U" broken by this robot; always 0 without U).
@@ -97,6 +100,9 @@ class PlannerService {
   /// `snapshot` for a plan started at `start_s`.
   void addDynamicObstacles(double start_s, planning::Snapshot& snapshot);
   [[nodiscard]] std::string statisticsDetail() const;
+  /// At a planning start: publishes the newest own success signal again unless a new one went out
+  /// since the previous start (docs/dsht.md "Repeated signals").
+  void repeatSignal(double now_s);
   /// Link counters of the participant that carries the planning signals.
   [[nodiscard]] nlohmann::json radioStatistics() const;
 
@@ -137,6 +143,10 @@ class PlannerService {
   /// Detection frames from the world's teammate-shape publications (with dsht_).
   std::optional<planning::dsht::DetectionFrames> frames_;
   std::vector<PendingSignal> pending_signals_;
+  /// A new own signal was published since the previous planning start.
+  bool signalled_{false};
+  /// Iteration of the newest own signal published (what a repeat carries).
+  std::uint64_t signalled_iteration_{0};
 };
 
 }  // namespace mrnav::mhp

@@ -96,6 +96,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
   };
 
   // A pending plan takes effect: the robot switches to it and a DSHT success is broadcast.
+  std::vector<bool> signalled(n, false);  // broadcast since the robot's last planning start
   const auto takeEffect = [&](std::size_t i, double t) {
     PendingPlan& p = *pending[i];
     motions[i] = Motion(std::move(p.trajectory), p.base);
@@ -104,9 +105,20 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
       if (own.accepted) {
         ++result.dsht.signals_broadcast;
         (void)medium.broadcast(t, i, own.signal);
+        signalled[i] = true;
       }
     }
     pending[i].reset();
+  };
+  // docs/dsht.md "Repeated signals": a planning period without a new signal repeats the newest.
+  const auto repeatSignal = [&](std::size_t i, double t) {
+    if (separator && scenario.simulation.dsht.repeat_signals && !signalled[i]) {
+      if (const std::optional<dsht::SuccessSignal> current = books[i].currentSignal()) {
+        ++result.dsht.signals_repeated;
+        (void)medium.broadcast(t, i, *current);
+      }
+    }
+    signalled[i] = false;
   };
 
   dsht::ActiveSet active;
@@ -196,6 +208,7 @@ RunResult simulateAsynchronousRun(const scenario::Scenario& scenario,
       while (nextStart(i) <= now) {
         ++starts[i];
       }
+      repeatSignal(i, t);
       if (pending[i]) {
         continue;  // still planning (a measured duration beyond the period): skip this start
       }

@@ -219,6 +219,7 @@ Summary summarize(const ExperimentResult& result) {
     s.predictor_observations += run.predictor_observations;
     s.dsht.used = s.dsht.used || run.dsht.used;
     s.dsht.signals_broadcast += run.dsht.signals_broadcast;
+    s.dsht.signals_repeated += run.dsht.signals_repeated;
     s.dsht.signals_dropped += run.dsht.signals_dropped;
     s.dsht.signal_deliveries += run.dsht.signal_deliveries;
     s.dsht.signals_stale += run.dsht.signals_stale;

@@ -268,6 +268,7 @@ std::string summaryJson(const scenario::Scenario& scenario, const ExperimentResu
   if (s.dsht.used) {
     j["dsht"] = json{
         {"signals_broadcast", s.dsht.signals_broadcast},
+        {"signals_repeated", s.dsht.signals_repeated},
         {"signals_dropped", s.dsht.signals_dropped},
         {"signal_deliveries", s.dsht.signal_deliveries},
         {"signals_stale", s.dsht.signals_stale},

@@ -61,6 +61,7 @@ struct PlanFailure {
 struct DshtRunStats {
   bool used{false};                     ///< the planner avoided teammates through DSHTs
   std::uint64_t signals_broadcast{0};   ///< success signals sent (accepted own successes)
+  std::uint64_t signals_repeated{0};    ///< newest own signals sent again (repeat_signals)
   std::uint64_t signals_dropped{0};     ///< lost in the medium
   std::uint64_t signal_deliveries{0};   ///< (signal, receiver) pairs delivered
   std::uint64_t signals_stale{0};       ///< delivered but not newer than T_ij (re-ordered)

@@ -47,7 +47,8 @@ def case_async_bvc_drop50(args):
     check(offered > 0 and 0.35 < dropped / offered < 0.65,
           f"the radio dropped about half of its datagrams ({dropped} of {offered})")
     received = sum(d["signals_received"] for d in details)
-    sent = sum(d["signals_sent"] for d in details)
+    # New signals and the repeats of the newest one (docs/dsht.md "Repeated signals").
+    sent = sum(d["signals_sent"] + d["signals_repeated"] for d in details)
     check(sent > 0 and received > 0, f"planning-success signals were sent ({sent}) and received ({received})")
     # Best effort: the drops act on the signals (no DDS repair), so well under the 3 deliveries
     # per signal of a lossless link arrive (about 1.5 expected).

@@ -316,6 +316,13 @@ OwnSuccess HyperplaneTrajectories::onOwnPlanSuccess(double stamp, double now) {
   return out;
 }
 
+std::optional<SuccessSignal> HyperplaneTrajectories::currentSignal() const {
+  if (stats_.own_successes == 0) {
+    return std::nullopt;
+  }
+  return SuccessSignal{self_, timeOf(own_stamp_)};
+}
+
 double HyperplaneTrajectories::ownStampAge(double now) const {
   return now - timeOf(std::max(own_stamp_, start_));
 }

@@ -150,6 +150,14 @@ class HyperplaneTrajectories {
   /// plan took effect at `now` [s]; returns the signal to broadcast.
   [[nodiscard]] OwnSuccess onOwnPlanSuccess(double stamp, double now);
 
+  /// The signal (self, a_i) of the plan the ego executes: its newest accepted stamp; nullopt
+  /// before the first accepted success. Broadcast again in every planning period that sends no
+  /// new signal (docs/dsht.md "Repeated signals"): Sec. 5.5.3's liveness needs the newest stamp
+  /// to arrive eventually, which a best-effort medium does not give a signal sent once. Safe to
+  /// repeat any number of times: a_i is the stamp of a plan that has taken effect, and a
+  /// receiver that has it already counts the repeat as stale (max() rule).
+  [[nodiscard]] std::optional<SuccessSignal> currentSignal() const;
+
   /// The constraints a plan started at `now` [s] must satisfy; first applies
   /// T_ij = max(T_ij, now - U) when U is set.
   [[nodiscard]] ActiveSet activeSet(double now);

@@ -40,7 +40,7 @@ simulation:
     phase: random          # start mismatch up to one period (Sec. 5.6.5)
     planning_duration: 0.1 # the text's planning never took longer than 100 ms
   communication: {mean_delay: 0.0, drop_probability: 0.0}
-  dsht: {detection_rate: 30.0, capacity_per_teammate: 900, max_success_interval: 0.0}
+  dsht: {detection_rate: 30.0, capacity_per_teammate: 900, max_success_interval: 0.0, repeat_signals: false}
 stack:
   # The multi-process stack (deploy/launch.sh, docs/results/dsht.md "Table 5.1 and 5.2 in the
   # stack"): kinematic world (robots execute their plans exactly, as in the lab) in real time;

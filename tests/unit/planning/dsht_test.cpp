@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -365,6 +366,70 @@ TEST(DshtOwnSuccess, StampsMustNotDecreaseAndMustHaveBeenHandedOut) {
   EXPECT_FALSE(dsht.onOwnPlanSuccess(std::nan(""), 0.6).accepted);
   EXPECT_EQ(dsht.stats().own_rejected, 4U);
   EXPECT_EQ(dsht.stats().own_successes, 2U);
+}
+
+// --- Repeated signals (docs/dsht.md "Repeated signals") -----------------------------------------
+
+TEST(DshtRepeatedSignals, CurrentSignalIsTheNewestAcceptedStamp) {
+  HyperplaneTrajectories dsht(kEgo, config());
+  addFrames(dsht, kMate, 0, 5);
+  EXPECT_FALSE(dsht.currentSignal().has_value());  // the stationary start: nothing to repeat
+  const ActiveSet first = dsht.activeSet(frameTime(3));
+  ASSERT_TRUE(dsht.onOwnPlanSuccess(first.information_time, 0.2).accepted);
+  ASSERT_TRUE(dsht.currentSignal().has_value());
+  EXPECT_EQ(dsht.currentSignal()->robot, kEgo);
+  EXPECT_DOUBLE_EQ(dsht.currentSignal()->stamp, frameTime(5));
+  addFrames(dsht, kMate, 6, 9);
+  const ActiveSet second = dsht.activeSet(frameTime(9));
+  EXPECT_FALSE(dsht.onOwnPlanSuccess(frameTime(2), 0.4).accepted);  // rejected: no change
+  EXPECT_DOUBLE_EQ(dsht.currentSignal()->stamp, frameTime(5));
+  ASSERT_TRUE(dsht.onOwnPlanSuccess(second.information_time, 0.4).accepted);
+  EXPECT_DOUBLE_EQ(dsht.currentSignal()->stamp, frameTime(9));
+}
+
+// Robot A succeeds once, its signal is lost, and then A fails for good (held back, late plans):
+// A broadcasts no new signal. Without repeats teammate B's tail T_BA never reaches A's executing
+// stamp and B keeps, and adds to, planes A's plan no longer needs (the overconstraint that
+// deadlocked the 8-robot stack). Repeating A's newest signal once per period over a medium that
+// drops 75 % of the messages brings T_BA to the stamp, and never beyond it (safety).
+void runLostLastSignal(bool repeat, double& tail, int& runs) {
+  HyperplaneTrajectories a(kEgo, config());
+  HyperplaneTrajectories b(kMate, config());
+  std::mt19937 rng(16);
+  std::bernoulli_distribution dropped(0.75);
+  double stamp = 0.0;
+  for (int k = 0; k <= 300; ++k) {
+    ASSERT_EQ(a.addPlane(frameTime(k), kMate, planeAt(k)), SampleOutcome::kRecorded) << k;
+    ASSERT_EQ(b.addPlane(frameTime(k), kEgo, planeAt(k).flipped()), SampleOutcome::kRecorded) << k;
+    if (k == 30) {
+      const ActiveSet set = a.activeSet(frameTime(k));
+      ASSERT_TRUE(set.ready());
+      const OwnSuccess own = a.onOwnPlanSuccess(set.information_time, frameTime(k) + 0.1);
+      ASSERT_TRUE(own.accepted);
+      stamp = own.signal.stamp;  // the broadcast of this success is lost
+    } else if (repeat && k > 30 && k % 3 == 0) {  // one planning period = 3 frames, no success
+      const std::optional<SuccessSignal> again = a.currentSignal();
+      ASSERT_TRUE(again.has_value());
+      if (!dropped(rng)) {
+        (void)b.onSuccessSignal(*again);
+      }
+    }
+    ASSERT_LE(*b.tailTime(kEgo), stamp + 1e-12) << "T_BA passed A's executing stamp at frame " << k;
+  }
+  tail = *b.tailTime(kEgo);
+  runs = b.runCount(kEgo);
+  EXPECT_DOUBLE_EQ(stamp, frameTime(30));
+}
+
+TEST(DshtRepeatedSignals, RepeatsBringTheTailToTheExecutingStampAfterALostSignal) {
+  double tail = -1.0;
+  int runs = 0;
+  runLostLastSignal(false, tail, runs);
+  EXPECT_DOUBLE_EQ(tail, 0.0);  // stuck at the start: every plane since it constrains B
+  EXPECT_EQ(runs, 301);
+  runLostLastSignal(true, tail, runs);
+  EXPECT_DOUBLE_EQ(tail, frameTime(30));
+  EXPECT_EQ(runs, 301 - 30);
 }
 
 // --- Capacity, gaps and holding ----------------------------------------------------------------
