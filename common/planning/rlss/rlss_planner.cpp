@@ -857,7 +857,10 @@ PlanResult RlssPlanner::stopInCell(const Snapshot& snapshot, const core::StopCon
   rescaled.status = RescalingStatus::kOptimizationFailed;
   std::string soft_note;
   for (bool soft : {false, true}) {
-    if (soft && (!config_.soft_stop_fallback || constraints.robot_planes == 0)) {
+    // With DSHT constraints (async RLSS) a plan is signalled as satisfying every plane of the
+    // active set, and a teammate may drop planes on that signal (docs/dsht.md "Invariant"): a
+    // soft plane would break the invariant, so the call fails and the robot keeps its plan.
+    if (soft && (!config_.soft_stop_fallback || constraints.robot_planes == 0 || dsht_teammates_)) {
       break;
     }
     impl_->optimizer.setSoftRobotPlanes(soft, decel);
