@@ -382,7 +382,7 @@ TEST(AsynchronousSimulation, ADshtPlannerWithoutSignalsStaysBehindItsFirstPlanes
   const RunResult run = simulateRun(s, 0, scenario::plannerFactory(s));
   ASSERT_TRUE(run.dsht.used);
   EXPECT_GT(run.dsht.signals_broadcast, 0U);
-  EXPECT_EQ(run.dsht.signals_dropped, run.dsht.signals_broadcast);
+  EXPECT_EQ(run.dsht.signals_dropped, run.dsht.signals_broadcast + run.dsht.signals_repeated);
   for (const metrics::RobotOutcome& o : run.robots) {
     EXPECT_FALSE(o.collided);
     EXPECT_TRUE(o.deadlocked);
