@@ -43,6 +43,26 @@ if(MRNAV_BUILD_TESTS AND TARGET mrnav-experiment)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/dsht_table_claim.cmake)
   set_tests_properties(lab.dsht_table5_1_05hz_bvc_mismatch lab.dsht_table5_2_exp8_async_bvc_safe
     PROPERTIES TIMEOUT 900)
+  # docs/dsht.md "Repeated signals": seeds whose lost signals deadlock the 8-robot swap without
+  # repeats reach every goal with them; seed 37 without repeats is the control.
+  foreach(seed IN ITEMS 23 29 37)
+    add_test(NAME lab.dsht_repeated_signals_seed${seed}
+      COMMAND ${CMAKE_COMMAND}
+        -DEXE=$<TARGET_FILE:mrnav-experiment>
+        -DSCENARIO=${PROJECT_SOURCE_DIR}/deploy/scenarios/stack/kinematic_8.yaml
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dsht_repeated_signals_seed${seed}
+        -DSEED=${seed} -DREPEAT=true -DDURATION=40 -DEXPECT=all_at_goal
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/dsht_repeated_signals.cmake)
+  endforeach()
+  add_test(NAME lab.dsht_without_repeats_seed37_stuck
+    COMMAND ${CMAKE_COMMAND}
+      -DEXE=$<TARGET_FILE:mrnav-experiment>
+      -DSCENARIO=${PROJECT_SOURCE_DIR}/deploy/scenarios/stack/kinematic_8.yaml
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dsht_without_repeats_seed37
+      -DSEED=37 -DREPEAT=false -DDURATION=20 -DEXPECT=stuck
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/dsht_repeated_signals.cmake)
+  set_tests_properties(lab.dsht_repeated_signals_seed23 lab.dsht_repeated_signals_seed29
+    lab.dsht_repeated_signals_seed37 lab.dsht_without_repeats_seed37_stuck PROPERTIES TIMEOUT 600)
   # Short CI versions of Tables 6.16 / 6.17 (docs/results/dream.md): exp. 94 for 60 s, exp. 99
   # with 4 of its 16 robots for 20 s, RLSS rows.
   find_package(Python3 COMPONENTS Interpreter)
