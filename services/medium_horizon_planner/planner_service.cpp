@@ -292,6 +292,16 @@ void PlannerService::planOnce(double start_s) {
       // Sec. 5.5 / docs/dsht.md "Holding": keep executing the current plan (and, restarted
       // mid-run, until every teammate is sensed: docs/faults.md).
       ++stats_.dsht_holds;
+      if (failure_log_.allow()) {
+        std::string on;
+        for (const RobotId id : active.holding_on) {
+          on += (on.empty() ? "" : ", ") + std::to_string(id.value);
+        }
+        spdlog::warn("t = {:.3f} s: DSHT hold ({} of {} teammates sensed; waiting for a signal of: {}); {} similar "
+                     "warnings suppressed",
+                     start_s, dsht_->teammates().size(), scenario_.robotCount() - 1, on.empty() ? "-" : on,
+                     failure_log_.heldBack());
+      }
       return;
     }
     information_time = active.information_time;
@@ -403,6 +413,8 @@ std::string PlannerService::statisticsDetail() const {
                          {"rejected_samples", monitor_.rejectedTotal()},
                          {"radio", radioStatistics()},
                          {"dsht_holds", stats_.dsht_holds},
+                         {"dsht_gaps", dsht_ ? dsht_->stats().gaps : 0},
+                         {"dsht_capacity_resets", dsht_ ? dsht_->stats().capacity_resets : 0},
                          {"dsht_bound_violations", stats_.bound_violations},
                          {"planner_exceptions", stats_.exceptions},
                          {"signals_sent", stats_.signals_sent},
