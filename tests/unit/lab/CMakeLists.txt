@@ -43,26 +43,27 @@ if(MRNAV_BUILD_TESTS AND TARGET mrnav-experiment)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/dsht_table_claim.cmake)
   set_tests_properties(lab.dsht_table5_1_05hz_bvc_mismatch lab.dsht_table5_2_exp8_async_bvc_safe
     PROPERTIES TIMEOUT 900)
-  # docs/dsht.md "Repeated signals": seeds whose lost signals deadlock the 8-robot swap without
-  # repeats reach every goal with them; seed 37 without repeats is the control.
-  foreach(seed IN ITEMS 23 29 37)
-    add_test(NAME lab.dsht_repeated_signals_seed${seed}
+  # docs/dsht.md "Repeated signals": kinematic_8 (8 robots, async RLSS) with 25 % drops; seeds
+  # whose lost signals deadlock the swap without repeats reach every goal with them, and seed 37
+  # without repeats (20 s) is the control. Each case: name, seed, repeat_signals, duration, claim.
+  set(lossy "simulation.asynchrony.enabled=true|simulation.asynchrony.planning_duration=0.09|simulation.communication.drop_probability=0.25|simulation.communication.mean_delay=0.02")
+  foreach(case IN ITEMS repeated_signals_seed23:23:true:40:safe repeated_signals_seed29:29:true:40:safe
+                        repeated_signals_seed37:37:true:40:safe without_repeats_seed37_stuck:37:false:20:stuck)
+    string(REPLACE ":" ";" fields "${case}")
+    list(GET fields 0 name)
+    list(GET fields 1 seed)
+    list(GET fields 2 repeat)
+    list(GET fields 3 duration)
+    list(GET fields 4 claim)
+    add_test(NAME lab.dsht_${name}
       COMMAND ${CMAKE_COMMAND}
         -DEXE=$<TARGET_FILE:mrnav-experiment>
         -DSCENARIO=${PROJECT_SOURCE_DIR}/deploy/scenarios/stack/kinematic_8.yaml
-        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dsht_repeated_signals_seed${seed}
-        -DSEED=${seed} -DREPEAT=true -DDURATION=40 -DEXPECT=all_at_goal
-        -P ${CMAKE_CURRENT_SOURCE_DIR}/dsht_repeated_signals.cmake)
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dsht_${name} -DSEED=${seed} -DDURATION=${duration}
+        -DROBOTS=8 "-DSETS=${lossy}|simulation.dsht.repeat_signals=${repeat}" -DCLAIM=${claim}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/dsht_table_claim.cmake)
+    set_tests_properties(lab.dsht_${name} PROPERTIES TIMEOUT 600)
   endforeach()
-  add_test(NAME lab.dsht_without_repeats_seed37_stuck
-    COMMAND ${CMAKE_COMMAND}
-      -DEXE=$<TARGET_FILE:mrnav-experiment>
-      -DSCENARIO=${PROJECT_SOURCE_DIR}/deploy/scenarios/stack/kinematic_8.yaml
-      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dsht_without_repeats_seed37
-      -DSEED=37 -DREPEAT=false -DDURATION=20 -DEXPECT=stuck
-      -P ${CMAKE_CURRENT_SOURCE_DIR}/dsht_repeated_signals.cmake)
-  set_tests_properties(lab.dsht_repeated_signals_seed23 lab.dsht_repeated_signals_seed29
-    lab.dsht_repeated_signals_seed37 lab.dsht_without_repeats_seed37_stuck PROPERTIES TIMEOUT 600)
   # Short CI versions of Tables 6.16 / 6.17 (docs/results/dream.md): exp. 94 for 60 s, exp. 99
   # with 4 of its 16 robots for 20 s, RLSS rows.
   find_package(Python3 COMPONENTS Interpreter)

@@ -1,33 +1,55 @@
-# Runs one Table 5.1 / 5.2 scenario for one run and checks the table's claim for the planner.
-# Arguments: EXE, SCENARIO, OUT, PLANNER, SEED, DURATION and CLAIM:
-#   safe        (AsyncBVC rows): no robot collides, none deadlocks, every robot reaches its goal
+# Runs one DSHT scenario in the lab for one run and checks a claim about its outcome.
+# Arguments: EXE, SCENARIO, OUT, SEED, DURATION, CLAIM, and optionally PLANNER (overrides
+# planner.name), ROBOTS (team size, default 4) and SETS (a |-separated list of KEY=VALUE
+# scenario overrides). CLAIM:
+#   safe        no robot collides, none deadlocks, every robot reaches its goal (the AsyncBVC rows
+#               of Tables 5.1 / 5.2; async RLSS with repeated signals, docs/dsht.md)
 #   mismatched  (BVC at 0.5 Hz): collisions + synchronization-induced deadlocks > 0
+#   stuck       no robot collides and at least one has not reached its goal at the end
+#               (lost signals without repeats, docs/dsht.md "Repeated signals")
+if(NOT DEFINED ROBOTS)
+  set(ROBOTS 4)
+endif()
+set(args run "${SCENARIO}" --runs 1 --jobs 1 --seed ${SEED} --set duration=${DURATION}
+    --no-trajectories --quiet --out "${OUT}")
+if(DEFINED PLANNER)
+  list(APPEND args --planner ${PLANNER})
+endif()
+if(DEFINED SETS)
+  string(REPLACE "|" ";" sets "${SETS}")
+  foreach(kv IN LISTS sets)
+    list(APPEND args --set ${kv})
+  endforeach()
+endif()
 file(REMOVE_RECURSE "${OUT}")
-execute_process(
-  COMMAND "${EXE}" run "${SCENARIO}" --runs 1 --jobs 1 --seed ${SEED} --planner ${PLANNER}
-          --set duration=${DURATION} --no-trajectories --quiet --out "${OUT}"
+execute_process(COMMAND "${EXE}" ${args}
   RESULT_VARIABLE status OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "mrnav-experiment exited with ${status}\nstdout:\n${stdout}\nstderr:\n${stderr}")
 endif()
 file(READ "${OUT}/summary.json" summary)
-foreach(key IN ITEMS colliding_robots deadlocked_robots sync_deadlocked_robots reached_robots)
+foreach(key IN ITEMS planner colliding_robots deadlocked_robots sync_deadlocked_robots reached_robots)
   string(JSON ${key} ERROR_VARIABLE missing GET "${summary}" ${key})
   if(missing)
     message(FATAL_ERROR "summary.json lacks '${key}': ${missing}")
   endif()
 endforeach()
-set(result "colliding ${colliding_robots}, deadlocked ${deadlocked_robots} (synchronization-induced ${sync_deadlocked_robots}), reached ${reached_robots}")
+set(result "colliding ${colliding_robots}, deadlocked ${deadlocked_robots} (synchronization-induced ${sync_deadlocked_robots}), reached ${reached_robots} of ${ROBOTS}")
+set(what "${planner} on ${SCENARIO} (seed ${SEED}, ${SETS})")
 if(CLAIM STREQUAL "safe")
-  if(NOT colliding_robots EQUAL 0 OR NOT deadlocked_robots EQUAL 0 OR NOT reached_robots EQUAL 4)
-    message(FATAL_ERROR "${PLANNER} on ${SCENARIO}: ${result}; the table claims 0, 0, 4\n${stdout}")
+  if(NOT colliding_robots EQUAL 0 OR NOT deadlocked_robots EQUAL 0 OR NOT reached_robots EQUAL ROBOTS)
+    message(FATAL_ERROR "${what}: ${result}; claimed 0, 0, ${ROBOTS}\n${stdout}")
   endif()
 elseif(CLAIM STREQUAL "mismatched")
   math(EXPR bad "${colliding_robots} + ${sync_deadlocked_robots}")
   if(bad EQUAL 0)
-    message(FATAL_ERROR "${PLANNER} on ${SCENARIO}: ${result}; the table claims collisions or synchronization-induced deadlocks\n${stdout}")
+    message(FATAL_ERROR "${what}: ${result}; the table claims collisions or synchronization-induced deadlocks\n${stdout}")
+  endif()
+elseif(CLAIM STREQUAL "stuck")
+  if(NOT colliding_robots EQUAL 0 OR reached_robots EQUAL ROBOTS)
+    message(FATAL_ERROR "${what}: ${result}; claimed no collision and a robot short of its goal\n${stdout}")
   endif()
 else()
   message(FATAL_ERROR "unknown CLAIM '${CLAIM}'")
 endif()
-message(STATUS "${PLANNER}: ${result}")
+message(STATUS "${what}: ${result}")
