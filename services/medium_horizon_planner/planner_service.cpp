@@ -246,9 +246,27 @@ void PlannerService::releaseSignals(double now_s) {
       signal.iteration = it->iteration;
       if (signal_writer_.write(std::move(signal))) {
         ++stats_.signals_sent;
+        signalled_ = true;
+        signalled_iteration_ = it->iteration;
       }
     }
     it = pending_signals_.erase(it);
+  }
+}
+
+void PlannerService::repeatSignal(double now_s) {
+  if (!std::exchange(signalled_, false) && scenario_.simulation.dsht.repeat_signals) {
+    if (const std::optional<planning::dsht::SuccessSignal> current = dsht_->currentSignal()) {
+      dds::PlanningSignalSample signal;
+      signal.header.stamp_s = now_s;
+      signal.header.time_source = clock_->source();
+      signal.header.robot_id = robot_;
+      signal.planning_start_s = current->stamp;
+      signal.iteration = signalled_iteration_;
+      if (signal_writer_.write(std::move(signal))) {
+        ++stats_.signals_repeated;
+      }
+    }
   }
 }
 
@@ -274,6 +292,16 @@ void PlannerService::planOnce(double start_s) {
       // Sec. 5.5 / docs/dsht.md "Holding": keep executing the current plan (and, restarted
       // mid-run, until every teammate is sensed: docs/faults.md).
       ++stats_.dsht_holds;
+      if (failure_log_.allow()) {
+        std::string on;
+        for (const RobotId id : active.holding_on) {
+          on += (on.empty() ? "" : ", ") + std::to_string(id.value);
+        }
+        spdlog::warn("t = {:.3f} s: DSHT hold ({} of {} teammates sensed; waiting for a signal of: {}); {} similar "
+                     "warnings suppressed",
+                     start_s, dsht_->teammates().size(), scenario_.robotCount() - 1, on.empty() ? "-" : on,
+                     failure_log_.heldBack());
+      }
       return;
     }
     information_time = active.information_time;
@@ -385,9 +413,12 @@ std::string PlannerService::statisticsDetail() const {
                          {"rejected_samples", monitor_.rejectedTotal()},
                          {"radio", radioStatistics()},
                          {"dsht_holds", stats_.dsht_holds},
+                         {"dsht_gaps", dsht_ ? dsht_->stats().gaps : 0},
+                         {"dsht_capacity_resets", dsht_ ? dsht_->stats().capacity_resets : 0},
                          {"dsht_bound_violations", stats_.bound_violations},
                          {"planner_exceptions", stats_.exceptions},
                          {"signals_sent", stats_.signals_sent},
+                         {"signals_repeated", stats_.signals_repeated},
                          {"signals_received", stats_.signals_received},
                          {"stale_predictions", stats_.stale_predictions},
                          {"missing_predictions", stats_.missing_predictions},
@@ -421,6 +452,7 @@ int PlannerService::run() {
     receive();
     if (dsht_) {
       releaseSignals(clock_->now());
+      repeatSignal(clock_->now());
     }
     if (!odometry_) {
       if (!waiting_logged) {
