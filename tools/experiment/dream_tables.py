@@ -78,8 +78,8 @@ PLANNERS = [("SBC", "sbc"), ("RMADER", None), ("RLSS", "rlss"), ("DREAM", "dream
 # The parameter studies of Sec. 6.4.2 (Tables 6.1-6.15, DREAM only): table -> (title, varied
 # parameter, {experiment: (value, text row in COLUMNS order)}). The text ran 1000 runs per
 # single-robot and 100 per multi-robot (Tables 6.14, 6.15) experiment. Table 6.14 lists two
-# rows per experiment; its "Constraint" rows are kept under experiment "<N>c" (no lab row: no
-# DREAM option enforces DSHTs as search constraints). Exp. 47's avg. nav. dur. (420.97) is the
+# rows per experiment; its "Constraint" rows are kept under experiment "<N>c", whose lab row is
+# OUT_DIR/exp<N>c_dream (the experiment's scenario with planner.dream.teammate_hard_constraints). Exp. 47's avg. nav. dur. (420.97) is the
 # text's, evidently its avg. pl. dur. copied.
 STUDIES = {
     1: ("Table 6.1: effects of desired trajectory quality", "prior, ρ, #D", {
@@ -254,7 +254,7 @@ def study_table(out_dir, number):
     found = False
     for k, (value, text) in rows.items():
         body.append("| " + " | ".join([str(k), value, "text", text_runs] + text.split()) + " |")
-        lab = lab_row(out_dir, k, "dream") if isinstance(k, int) else None
+        lab = lab_row(out_dir, k, "dream")  # "79c": OUT_DIR/exp79c_dream
         if lab is not None:
             found = True
             values, runs = lab

@@ -2,7 +2,8 @@
 # Runs the baseline comparisons of Tables 6.16 (single robot, exp. 93-98) and 6.17 (16 and 32
 # robots, exp. 99-104) with the batch lab and writes our rows beside the dissertation's
 # (docs/results/dream.md) to OUT/tables.md. With --only, also DREAM's parameter studies of
-# Tables 6.1-6.15 (exp. 1-92, docs/results/dream_studies.md; DREAM rows only).
+# Tables 6.1-6.15 (exp. 1-92, docs/results/dream_studies.md; DREAM rows only; exp. 79-86 also
+# run with planner.dream.teammate_hard_constraints, the "Constraint" rows of Table 6.14).
 #
 #   tools/experiment/reproduce_dream.sh [--out DIR] [--runs N] [--runs-multi M] [--jobs J]
 #                                       [--only LIST] [--planners LIST] [--bin PATH] [--seed S]
@@ -108,6 +109,9 @@ for k in $(seq 1 92); do
   fi
   if [ "$k" -le 78 ]; then n="${runs:-1000}"; else n="$runs_multi"; fi
   run "exp${k}_dream" "$scenario" dream "$n"
+  if [ "$k" -ge 79 ] && [ "$k" -le 86 ]; then  # Table 6.14's "Constraint" row of the experiment
+    run "exp${k}c_dream" "$scenario" dream "$n" --set planner.dream.teammate_hard_constraints=true
+  fi
 done
 python="${MRNAV_PYTHON:-/usr/bin/python3}"
 [ -x "$python" ] || python=python3

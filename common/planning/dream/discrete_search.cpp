@@ -346,6 +346,8 @@ int DreamSearch::makeStart() {
 
 int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, Action action) {
   const Node parent = nodes_[static_cast<std::size_t>(parent_index)];
+  const std::size_t lists_mark = lists_.size();
+  const std::size_t dyn_begin = dyn_.size();
   Node n = parent;
   n.parent = parent_index;
   n.p = to;
@@ -428,6 +430,13 @@ int DreamSearch::makeMove(int parent_index, const Vector3& to, double duration, 
       n.h_head = static_cast<int>(lists_.size()) - 1;
       ++n.h_count;
     }
+  }
+
+  if (input_->teammate_hard_constraints && n.h_count > parent.h_count &&
+      parent.t < input_->teammate_horizon) {
+    lists_.resize(lists_mark);  // the Constraint strategy: the move is not a state
+    truncateDyn(dyn_begin);
+    return -1;
   }
 
   // Costs: integrals of the linear interpolations Ps, Pd and Pc (cut off at T_team).
@@ -531,6 +540,9 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
   int goal_found = -1;
 
   const auto insert = [&](int child, std::size_t lists_mark, std::size_t dyn_mark) {
+    if (child < 0) {
+      return;  // discarded by makeMove (teammate_hard_constraints)
+    }
     const Node& c = nodes_[static_cast<std::size_t>(child)];
     const std::uint64_t key = stateKey(c.p, c.dir, c.t);
     bool fresh = false;
@@ -582,18 +594,20 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
     if (!rotated && duration > 1e-9) {
       const std::size_t dyn_mark = dyn_.size();
       const int child = makeMove(top.node, input.goal, duration, Action::kReachGoal);
-      ++result.generated;
-      push(child);
-      Node& c = nodes_[static_cast<std::size_t>(child)];
-      if (best_goal < 0 || lexicographicLess(c.g, nodes_[static_cast<std::size_t>(best_goal)].g)) {
-        best_goal = child;
-      } else if (lexicographicLess(nodes_[static_cast<std::size_t>(best_goal)].g, c.g)) {
-        // A goal state is never expanded, and one costlier than the best goal so far can be
-        // neither returned (best effort) nor selected (its f = g sorts after the best's), so
-        // its D is never read: release it.
-        truncateDyn(dyn_mark);
-        c.d_begin = static_cast<int>(dyn_mark);
-        c.d_count = 0;
+      if (child >= 0) {
+        ++result.generated;
+        push(child);
+        Node& c = nodes_[static_cast<std::size_t>(child)];
+        if (best_goal < 0 || lexicographicLess(c.g, nodes_[static_cast<std::size_t>(best_goal)].g)) {
+          best_goal = child;
+        } else if (lexicographicLess(nodes_[static_cast<std::size_t>(best_goal)].g, c.g)) {
+          // A goal state is never expanded, and one costlier than the best goal so far can be
+          // neither returned (best effort) nor selected (its f = g sorts after the best's), so
+          // its D is never read: release it.
+          truncateDyn(dyn_mark);
+          c.d_begin = static_cast<int>(dyn_mark);
+          c.d_count = 0;
+        }
       }
     }
     // FORWARD(s, t) along x.Delta.

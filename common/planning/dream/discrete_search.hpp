@@ -114,6 +114,10 @@ struct SearchInput {
   std::vector<double> forward_speeds;
   std::vector<double> forward_durations;
   double teammate_horizon{1.0};  ///< T_team [s]
+  /// Sec. 6.4.2.12, the "Constraint" strategy: a move that starts before T_team and ends
+  /// beyond a DSHT plane the path did not already violate (at the start) is discarded instead
+  /// of costed in J_team.
+  bool teammate_hard_constraints{false};
   int max_expansions{0};         ///< 0 = none
 };
 
@@ -207,7 +211,8 @@ class DreamSearch {
   void setUp(const SearchInput& input);
   int makeStart();
   /// Appends the child of `parent` reached by moving to `to` in `duration` (FORWARD or
-  /// REACHGOAL); returns its index. Reads desired_, which prepareDesired(parent) must have set.
+  /// REACHGOAL); returns its index, or -1 when teammate_hard_constraints discards the move.
+  /// Reads desired_, which prepareDesired(parent) must have set.
   int makeMove(int parent, const Vector3& to, double duration, Action action);
   /// desired_[i] = the movement model's desired velocity at the parent's i-th D entry: it
   /// depends on the obstacle position only, so all children of one expansion share it.

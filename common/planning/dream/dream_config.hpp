@@ -44,6 +44,12 @@ struct DreamConfig {
   /// Teammate safety enforcement duration T_team [s], >= 0: DSHT violations cost and DSHT
   /// planes constrain only the part of the plan before it (Sec. 6.4.2.13: 1.0 s).
   double teammate_horizon{1.0};
+  /// Teammate safety enforcement strategy (Sec. 6.4.2.12, Table 6.14): false = "Cost", the
+  /// text's method (DSHT violations are the cost J_team); true = "Constraint": the search
+  /// discards every move that starts before T_team and ends beyond a DSHT plane its path did
+  /// not already violate at the start, so when every path to the goal crosses a plane the
+  /// search finds none and the call fails (the robot keeps its plan).
+  bool teammate_hard_constraints{false};
   /// Expansion budget of one search, >= 0, 0 = only the time limit (not in the text; a budget
   /// makes benchmarks and tests independent of the machine's speed).
   int max_expansions{0};
@@ -105,6 +111,8 @@ void DreamConfig::visitFields(V& v) {
     "maximum search duration T_search [s], > 0 (Sec. 6.4.2.8: 0.075)");
   v("teammate_horizon", teammate_horizon,
     "teammate safety enforcement duration T_team [s], >= 0 (Sec. 6.4.2.13: 1.0)");
+  v("teammate_hard_constraints", teammate_hard_constraints,
+    "DSHT planes as search constraints, the 'Constraint' strategy of Sec. 6.4.2.12 (false: cost)");
   v("max_expansions", max_expansions, "search expansion budget, >= 0, 0 = time limit only");
   v("cap_search_speed", cap_search_speed,
     "cap search speeds at what the per-axis QP limits can follow (not in the text)");

@@ -119,6 +119,7 @@ PlanResult DreamPlanner::doPlan(const Snapshot& snapshot, const core::StopCondit
   in.dynamic = &snapshot.dynamic_obstacles;
   in.teammates = &snapshot.teammate_constraints;
   in.teammate_horizon = config_.teammate_horizon;
+  in.teammate_hard_constraints = config_.teammate_hard_constraints;
   in.max_expansions = config_.max_expansions;
   const double cap = config_.cap_search_speed ? searchSpeedCap(task, config_)
                                               : std::numeric_limits<double>::infinity();

@@ -240,6 +240,48 @@ TEST(DreamSearch, RespectsADshtPlaneAndCutsItsCostAtTTeam) {
   EXPECT_GT(r.path.back().cost[kTeam], 0.0);
 }
 
+TEST(DreamSearch, TheConstraintStrategyDiscardsMovesAcrossADshtPlane) {
+  // Sec. 6.4.2.12: with teammate_hard_constraints a move that crosses a DSHT plane before
+  // T_team is no state. A plane x <= 3 that leaves room to pass (its normal tilted, the goal at
+  // (6, 6) on the ego side) is respected by every state; a plane with the goal beyond it leaves
+  // no goal path at all, where the Cost strategy returns one through it.
+  std::vector<TeammateConstraint> wall{
+      TeammateConstraint{RobotId{2}, geometry::Hyperplane(Vector3::UnitX(), -3.0)}};
+  SearchInput in = baseInput(Vector3(0, 0, 2), Vector3(6, 0, 2));
+  in.teammates = &wall;
+  in.teammate_horizon = 100.0;
+  in.max_expansions = 5000;
+  DreamSearch search;
+  const SearchResult cost = search.search(in, core::StopCondition());
+  ASSERT_GE(cost.path.size(), 2U);
+  EXPECT_GT(cost.path.back().cost[kTeam], 0.0);
+  in.teammate_hard_constraints = true;
+  const SearchResult hard = search.search(in, core::StopCondition());
+  EXPECT_EQ(hard.status, SearchStatus::kStopped);
+  EXPECT_TRUE(hard.path.empty());
+
+  // A plane the goal satisfies: the path goes round it and every state respects it.
+  std::vector<TeammateConstraint> side{TeammateConstraint{
+      RobotId{2}, geometry::Hyperplane(Vector3(1, -1, 0).normalized(), -1.0)}};
+  in.teammates = &side;
+  in.goal = Vector3(3, 6, 2);
+  const SearchResult around = search.search(in, core::StopCondition());
+  ASSERT_GE(around.path.size(), 2U);
+  EXPECT_TRUE(around.path.back().p.isApprox(in.goal));
+  for (const PathState& s : around.path) {
+    EXPECT_TRUE(s.violated.empty()) << "t=" << s.t;
+    EXPECT_EQ(s.cost[kTeam], 0.0);
+  }
+
+  // A start beyond the plane: the inherited violation is no reason to discard, only new ones.
+  in.start = Vector3(4, 0, 2);
+  in.teammates = &wall;
+  in.goal = Vector3(6, 0, 2);
+  const SearchResult inherited = search.search(in, core::StopCondition());
+  ASSERT_GE(inherited.path.size(), 2U);
+  EXPECT_TRUE(inherited.path.back().p.isApprox(in.goal));
+}
+
 TEST(DreamSearch, TimeLimitedBestEffort) {
   // A goal behind a long wall of certain obstacles: an expired budget after the first
   // expansion still returns a goal path (the start's REACHGOAL), flagged best effort.
