@@ -13,6 +13,7 @@ mrnav_library(NAME service
     trace.cpp
     teammates.cpp
     dsht_guard.cpp
+    start_check.cpp
     service_main.cpp
   PUBLIC_DEPS mrnav::dsht mrnav::dds mrnav::scenario mrnav::dynamics mrnav::control mrnav::prediction mrnav::core spdlog::spdlog
   PRIVATE_DEPS CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -31,7 +31,7 @@ struct WorldStackConfig {
   /// in that step (their command timeout then applies in sim time).
   double lock_step_timeout_s{1.0};
   double odometry_period_s{0.02};    ///< odometry and teammate publication period [s], >= step
-  double start_timeout_s{60.0};      ///< wall time to wait for every planner to match [s], > 0
+  double start_timeout_s{60.0};      ///< wall time to wait for the robots' and recorders' endpoints to match (service_kit::StartCheck) [s], > 0
   /// Topic whose trajectories the robots follow: `reference` (medium_horizon_planner output,
   /// until the commander exists) or `active` (commander output).
   std::string trajectory_topic{"reference"};

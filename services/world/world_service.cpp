@@ -3,6 +3,7 @@
 #include "dds/topics.hpp"
 #include "dynamics/checkpoint.hpp"
 #include "dynamics/make_dynamics.hpp"
+#include "service_kit/start_check.hpp"
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -206,19 +207,31 @@ void WorldService::writeCheckpoint(std::int64_t step, double t) {
 
 WorldService::~WorldService() = default;
 
-bool WorldService::peersMatched() const {
+std::vector<service_kit::StartCheck> WorldService::startChecks() const {
   const auto robots = static_cast<std::int32_t>(run_.robots.size());
-  const std::int32_t inputs = motor_reader_ ? motor_reader_->statistics().endpoint.matched
-                                            : trajectory_reader_->statistics().endpoint.matched;
-  return inputs >= robots && odometry_writer_.writer().status().matched >= robots;
+  std::vector<service_kit::StartCheck> checks;
+  if (motor_reader_) {
+    checks.push_back({motor_reader_->topic(), "writers (safe_controller)", robots,
+                      motor_reader_->statistics().endpoint.matched});
+  } else {
+    checks.push_back({trajectory_reader_->topic(), "writers (medium_horizon_planner)", robots,
+                      trajectory_reader_->statistics().endpoint.matched});
+  }
+  checks.push_back({dds::topics::kOdometry, "readers (at least one per robot)", robots,
+                    odometry_writer_.writer().status().matched});
+  checks.push_back(service_kit::teammateReaders(context_.config, run_.robots.size(), options_.expect_readers,
+                                                teammate_writer_.writer().status().matched));
+  checks.push_back({dds::topics::kGoals, "readers (recorder)", options_.expect_readers, goal_writer_.status().matched});
+  checks.push_back({dds::topics::kLifecycle, "readers (recorder)", options_.expect_readers,
+                    lifecycle_.writer().status().matched});
+  return checks;
 }
 
 bool WorldService::waitForPeers() {
   const auto robots = static_cast<std::int32_t>(run_.robots.size());
   const auto deadline = SteadyClock::now() + seconds(config_.start_timeout_s);
-  const char* peers = motor_reader_ ? "controller" : "planner";
-  spdlog::info("waiting up to {} s for {} {}(s) and {} recorder(s)", config_.start_timeout_s, robots, peers,
-               options_.expect_readers);
+  spdlog::info("waiting up to {} s for the endpoints of {} robot(s) and {} recorder(s): {}", config_.start_timeout_s,
+               robots, options_.expect_readers, service_kit::missingEndpoints(startChecks()));
   const double t0 = dynamics_->time();
   while (!context_.shutdown.requested()) {
     publishClock(t0);
@@ -230,10 +243,10 @@ bool WorldService::waitForPeers() {
       monitor_.observe(*motor_reader_);
     }
     monitor_.observe(odometry_writer_.writer());
+    monitor_.observe(teammate_writer_.writer());
     monitor_.observe(goal_writer_);
-    const bool recorders = goal_writer_.status().matched >= options_.expect_readers &&
-                           lifecycle_.writer().status().matched >= options_.expect_readers;
-    if (peersMatched() && recorders) {
+    const std::string missing = service_kit::missingEndpoints(startChecks());
+    if (missing.empty()) {
       // Let the last matched peers receive the t = 0 state before time starts.
       context_.shutdown.waitFor(std::chrono::milliseconds(300));
       publishClock(t0);
@@ -241,10 +254,9 @@ bool WorldService::waitForPeers() {
       return true;
     }
     if (SteadyClock::now() > deadline) {
-      spdlog::error("start timeout: {} of {} {}s matched, {} of {} recorders",
-                    motor_reader_ ? motor_reader_->statistics().endpoint.matched
-                                  : trajectory_reader_->statistics().endpoint.matched,
-                    robots, peers, goal_writer_.status().matched, options_.expect_readers);
+      spdlog::error("start timeout: after {} s still unmatched: {} (matching is counted per topic and does not name "
+                    "the robot; see which robot processes are missing or still starting)",
+                    config_.start_timeout_s, missing);
       return false;
     }
     context_.shutdown.waitFor(std::chrono::milliseconds(50));

@@ -19,6 +19,7 @@
 #include "service_kit/logging.hpp"
 #include "service_kit/monitor.hpp"
 #include "service_kit/service_main.hpp"
+#include "service_kit/start_check.hpp"
 #include "service_kit/trace.hpp"
 
 #include <nlohmann/json.hpp>
@@ -61,7 +62,8 @@ class WorldService {
 
  private:
   bool waitForPeers();
-  [[nodiscard]] bool peersMatched() const;
+  /// The start handshake's endpoints and their matched counts now (docs/deploy.md, "Start-up").
+  [[nodiscard]] std::vector<service_kit::StartCheck> startChecks() const;
   void receiveCommands(double t);
   void waitForLockStep(double t);
   void advance(double t_prev, double t);
