@@ -247,10 +247,14 @@ bool WorldService::waitForPeers() {
     monitor_.observe(goal_writer_);
     const std::string missing = service_kit::missingEndpoints(startChecks());
     if (missing.empty()) {
-      // Let the last matched peers receive the t = 0 state before time starts.
-      context_.shutdown.waitFor(std::chrono::milliseconds(300));
-      publishClock(t0);
-      publishStates(t0);
+      // Matching is seen per side: keep publishing the t = 0 state for a while, so that the
+      // readers whose own side of the match completes a little later still receive it.
+      const auto settled = SteadyClock::now() + std::chrono::milliseconds(300);
+      while (SteadyClock::now() < settled && !context_.shutdown.requested()) {
+        context_.shutdown.waitFor(std::chrono::milliseconds(50));
+        publishClock(t0);
+        publishStates(t0);
+      }
       return true;
     }
     if (SteadyClock::now() > deadline) {
