@@ -230,8 +230,9 @@ std::vector<service_kit::StartCheck> WorldService::startChecks() const {
 bool WorldService::waitForPeers() {
   const auto robots = static_cast<std::int32_t>(run_.robots.size());
   const auto deadline = SteadyClock::now() + seconds(config_.start_timeout_s);
+  const std::string unmatched = service_kit::missingEndpoints(startChecks());
   spdlog::info("waiting up to {} s for the endpoints of {} robot(s) and {} recorder(s): {}", config_.start_timeout_s,
-               robots, options_.expect_readers, service_kit::missingEndpoints(startChecks()));
+               robots, options_.expect_readers, unmatched.empty() ? std::string("all matched") : unmatched);
   const double t0 = dynamics_->time();
   while (!context_.shutdown.requested()) {
     publishClock(t0);
