@@ -538,6 +538,7 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
   push(start);
   int best_goal = -1;
   int goal_found = -1;
+  int closest = -1;  // teammate_hard_constraints: the expanded state closest to the goal
 
   const auto insert = [&](int child, std::size_t lists_mark, std::size_t dyn_mark) {
     if (child < 0) {
@@ -582,6 +583,11 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
     }
     nodes_[static_cast<std::size_t>(top.node)].expanded = true;
     ++result.expansions;
+    if (input.teammate_hard_constraints && n.action != Action::kRotate &&
+        (closest < 0 || (n.p - input.goal).norm() <
+                            (nodes_[static_cast<std::size_t>(closest)].p - input.goal).norm())) {
+      closest = top.node;
+    }
 
     // A ROTATE state differs from its parent only by Delta and one more rotation, so its
     // REACHGOAL and ROTATE successors are dominated by the parent's own (same state, lower
@@ -646,6 +652,12 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
     result.status = SearchStatus::kOptimal;
   } else if (best_goal >= 0) {
     chosen = best_goal;
+    result.status = SearchStatus::kBestEffort;
+  } else if (closest > 0) {
+    // The Constraint strategy when every path to the goal crosses a DSHT plane: the path to the
+    // expanded state closest to the goal, inside the planes (the robot waits there for the
+    // planes to move).
+    chosen = closest;
     result.status = SearchStatus::kBestEffort;
   } else {
     result.status = SearchStatus::kStopped;

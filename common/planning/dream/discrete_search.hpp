@@ -116,7 +116,8 @@ struct SearchInput {
   double teammate_horizon{1.0};  ///< T_team [s]
   /// Sec. 6.4.2.12, the "Constraint" strategy: a move that starts before T_team and ends
   /// beyond a DSHT plane the path did not already violate (at the start) is discarded instead
-  /// of costed in J_team.
+  /// of costed in J_team. When no goal path is left, the search returns the path to the
+  /// expanded state closest to the goal (best effort).
   bool teammate_hard_constraints{false};
   int max_expansions{0};         ///< 0 = none
 };

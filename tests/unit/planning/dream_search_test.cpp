@@ -242,9 +242,9 @@ TEST(DreamSearch, RespectsADshtPlaneAndCutsItsCostAtTTeam) {
 
 TEST(DreamSearch, TheConstraintStrategyDiscardsMovesAcrossADshtPlane) {
   // Sec. 6.4.2.12: with teammate_hard_constraints a move that crosses a DSHT plane before
-  // T_team is no state. A plane x <= 3 that leaves room to pass (its normal tilted, the goal at
-  // (6, 6) on the ego side) is respected by every state; a plane with the goal beyond it leaves
-  // no goal path at all, where the Cost strategy returns one through it.
+  // T_team is no state. A plane with the goal beyond it leaves no goal path: the Cost strategy
+  // returns one through it, the Constraint strategy the path to the closest state before it.
+  // A plane the goal satisfies is gone round, every state respecting it.
   std::vector<TeammateConstraint> wall{
       TeammateConstraint{RobotId{2}, geometry::Hyperplane(Vector3::UnitX(), -3.0)}};
   SearchInput in = baseInput(Vector3(0, 0, 2), Vector3(6, 0, 2));
@@ -257,8 +257,13 @@ TEST(DreamSearch, TheConstraintStrategyDiscardsMovesAcrossADshtPlane) {
   EXPECT_GT(cost.path.back().cost[kTeam], 0.0);
   in.teammate_hard_constraints = true;
   const SearchResult hard = search.search(in, core::StopCondition());
-  EXPECT_EQ(hard.status, SearchStatus::kStopped);
-  EXPECT_TRUE(hard.path.empty());
+  EXPECT_EQ(hard.status, SearchStatus::kBestEffort);
+  ASSERT_GE(hard.path.size(), 2U);
+  for (const PathState& s : hard.path) {  // up to the plane, never across it
+    EXPECT_LE(s.p.x() + 0.1, 3.0 + 1e-9) << "t=" << s.t;
+    EXPECT_TRUE(s.violated.empty());
+  }
+  EXPECT_GT(hard.path.back().p.x(), 1.5);  // as close to the goal as the plane allows
 
   // A plane the goal satisfies: the path goes round it and every state respects it.
   std::vector<TeammateConstraint> side{TeammateConstraint{
