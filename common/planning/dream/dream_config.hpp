@@ -47,8 +47,8 @@ struct DreamConfig {
   /// Teammate safety enforcement strategy (Sec. 6.4.2.12, Table 6.14): false = "Cost", the
   /// text's method (DSHT violations are the cost J_team); true = "Constraint": the search
   /// discards every move that starts before T_team and ends beyond a DSHT plane its path did
-  /// not already violate at the start, so when every path to the goal crosses a plane the
-  /// search finds none and the call fails (the robot keeps its plan).
+  /// not already violate at the start; when every path to the goal crosses a plane, the plan
+  /// ends at the expanded state closest to the goal (the text does not say; docs/dream.md).
   bool teammate_hard_constraints{false};
   /// Expansion budget of one search, >= 0, 0 = only the time limit (not in the text; a budget
   /// makes benchmarks and tests independent of the machine's speed).
