@@ -49,8 +49,15 @@ def read_recording(path):
 
 
 def launch(args, work, extra, background=False):
-    # A previous run's pid files and recording must not be mistaken for this run's.
-    shutil.rmtree(work, ignore_errors=True)
+    # A previous run's pid files and recording must not be mistaken for this run's; they are
+    # kept beside it as WORK.previous (the failed attempt of a retried system test).
+    previous = work.with_name(work.name + ".previous")
+    if work.exists():
+        shutil.rmtree(previous, ignore_errors=True)
+        work.rename(previous)
+        old_log = work.parent / f"{work.name}.launch.log"
+        if old_log.exists():
+            old_log.rename(work.parent / f"{previous.name}.launch.log")
     work.mkdir(parents=True, exist_ok=True)
     cmd = [str(LAUNCH), str(args.scenario), "--bin", args.bin, "--out", str(work)] + extra
     print("running:", " ".join(cmd), flush=True)
