@@ -237,18 +237,10 @@ void PlannerService::releaseSignals(double now_s) {
     if (own.bound_violated) {
       ++stats_.bound_violations;
     }
-    if (own.accepted) {
-      dds::PlanningSignalSample signal;
-      signal.header.stamp_s = now_s;
-      signal.header.time_source = clock_->source();
-      signal.header.robot_id = robot_;
-      signal.planning_start_s = own.signal.stamp;
-      signal.iteration = it->iteration;
-      if (signal_writer_.write(std::move(signal))) {
-        ++stats_.signals_sent;
-        signalled_ = true;
-        signalled_iteration_ = it->iteration;
-      }
+    if (own.accepted && writeSignal(now_s, own.signal.stamp, it->iteration)) {
+      ++stats_.signals_sent;
+      signalled_ = true;
+      signalled_iteration_ = it->iteration;
     }
     it = pending_signals_.erase(it);
   }
@@ -257,17 +249,21 @@ void PlannerService::releaseSignals(double now_s) {
 void PlannerService::repeatSignal(double now_s) {
   if (!std::exchange(signalled_, false) && scenario_.simulation.dsht.repeat_signals) {
     if (const std::optional<planning::dsht::SuccessSignal> current = dsht_->currentSignal()) {
-      dds::PlanningSignalSample signal;
-      signal.header.stamp_s = now_s;
-      signal.header.time_source = clock_->source();
-      signal.header.robot_id = robot_;
-      signal.planning_start_s = current->stamp;
-      signal.iteration = signalled_iteration_;
-      if (signal_writer_.write(std::move(signal))) {
+      if (writeSignal(now_s, current->stamp, signalled_iteration_)) {
         ++stats_.signals_repeated;
       }
     }
   }
+}
+
+bool PlannerService::writeSignal(double now_s, double planning_start_s, std::uint64_t iteration) {
+  dds::PlanningSignalSample signal;
+  signal.header.stamp_s = now_s;
+  signal.header.time_source = clock_->source();
+  signal.header.robot_id = robot_;
+  signal.planning_start_s = planning_start_s;
+  signal.iteration = iteration;
+  return signal_writer_.write(std::move(signal));
 }
 
 void PlannerService::planOnce(double start_s) {

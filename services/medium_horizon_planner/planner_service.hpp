@@ -103,6 +103,9 @@ class PlannerService {
   /// At a planning start: publishes the newest own success signal again unless a new one went out
   /// since the previous start (docs/dsht.md "Repeated signals").
   void repeatSignal(double now_s);
+  /// Writes the success signal (robot_, planning_start_s, iteration) stamped `now_s`; false when
+  /// the writer refused it.
+  bool writeSignal(double now_s, double planning_start_s, std::uint64_t iteration);
   /// Link counters of the participant that carries the planning signals.
   [[nodiscard]] nlohmann::json radioStatistics() const;
 

@@ -539,6 +539,7 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
   int best_goal = -1;
   int goal_found = -1;
   int closest = -1;  // teammate_hard_constraints: the expanded state closest to the goal
+  double closest_distance = std::numeric_limits<double>::infinity();
 
   const auto insert = [&](int child, std::size_t lists_mark, std::size_t dyn_mark) {
     if (child < 0) {
@@ -584,9 +585,9 @@ SearchResult DreamSearch::search(const SearchInput& input, const core::StopCondi
     nodes_[static_cast<std::size_t>(top.node)].expanded = true;
     ++result.expansions;
     if (input.teammate_hard_constraints && n.action != Action::kRotate &&
-        (closest < 0 || (n.p - input.goal).norm() <
-                            (nodes_[static_cast<std::size_t>(closest)].p - input.goal).norm())) {
+        (n.p - input.goal).norm() < closest_distance) {
       closest = top.node;
+      closest_distance = (n.p - input.goal).norm();
     }
 
     // A ROTATE state differs from its parent only by Delta and one more rotation, so its
